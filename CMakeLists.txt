@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(meshlod VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Mesh simplification and multiresolution models")
+
+set(MESHLOD_IS_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
+option(MESHLOD_BUILD_CLI "Build the meshlod command-line tool" ${MESHLOD_IS_TOP_LEVEL})
+option(MESHLOD_BUILD_TESTS "Build the GoogleTest suite" ${MESHLOD_IS_TOP_LEVEL})
+option(MESHLOD_BUILD_BENCH "Build the benchmarks (needs the peers' -dev packages)" OFF)
+option(MESHLOD_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+option(MESHLOD_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(MESHLOD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(MeshlodWarnings)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(Threads REQUIRED)
+find_package(TBB REQUIRED)
+
+add_subdirectory(src)
+if(MESHLOD_BUILD_CLI)
+  find_package(CLI11 REQUIRED)
+  add_subdirectory(apps/meshlod)
+endif()
+if(MESHLOD_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(MESHLOD_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(MESHLOD_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()
+
+include(MeshlodInstall)

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages meshlod needs to build, test and benchmark.
+# Usage: scripts/install-deps.sh [build|test|bench]   (each level includes the previous)
+set -euo pipefail
+level=${1:-build}
+
+build_pkgs=(cmake g++ make pkg-config libeigen3-dev libcli11-dev libfmt-dev libtinygltf-dev nlohmann-json3-dev
+            libstb-dev libtbb-dev)
+test_pkgs=(libgtest-dev libgmock-dev clang libclang-rt-14-dev)
+bench_pkgs=(libbenchmark-dev libassimp-dev libmeshoptimizer-dev libcgal-dev libopenmesh-dev libcgal-demo
+            assimp-testmodels meshlab xvfb xauth time)
+
+pkgs=("${build_pkgs[@]}")
+[[ $level == test || $level == bench ]] && pkgs+=("${test_pkgs[@]}")
+[[ $level == bench ]] && pkgs+=("${bench_pkgs[@]}")
+
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  if [[ $(id -u) -ne 0 ]]; then
+    echo "install-deps: missing packages: ${missing[*]} (run as root to install them)" >&2
+    exit 1
+  fi
+  echo "install-deps: installing ${missing[*]}" >&2
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
