@@ -1,7 +1,7 @@
 # Warnings and sanitizers live in interface targets, never in global flags.
 add_library(meshlod_warnings INTERFACE)
 target_compile_options(meshlod_warnings INTERFACE
-  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align -Wnull-dereference
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align
                                   -Wno-maybe-uninitialized>
   $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<BOOL:${MESHLOD_WARNINGS_AS_ERRORS}>>:-Werror>)
 

@@ -2,17 +2,15 @@
 
 #include <utility>
 
+#include <fmt/format.h>
+
 namespace meshlod {
 namespace {
 
 std::string format_message(const std::string& path, const FileLocation& where, const std::string& reason) {
-  std::string message = path;
-  if (where.line) {
-    message += ":" + std::to_string(*where.line);
-  } else if (where.byte_offset) {
-    message += ": byte " + std::to_string(*where.byte_offset);
-  }
-  return message + ": " + reason;
+  if (where.line) return fmt::format("{}:{}: {}", path, *where.line, reason);
+  if (where.byte_offset) return fmt::format("{}: byte {}: {}", path, *where.byte_offset, reason);
+  return fmt::format("{}: {}", path, reason);
 }
 
 }  // namespace

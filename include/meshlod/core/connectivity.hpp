@@ -1,5 +1,6 @@
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "meshlod/core/indexed_mesh.hpp"
@@ -14,11 +15,10 @@ namespace meshlod {
 /// (one face), non-manifold (three or more faces) or inconsistently oriented (two faces, same direction) — leaves
 /// its half-edges unpaired, so the paired structure is always a manifold and traversals never loop.
 ///
-///        target
-///          /\          next(h) = 3f + (k+1)%3, prev(h) = 3f + (k+2)%3
-///    prev /  \ next    rotation around source(h), counter-clockwise: opposite(prev(h))
-///        / f  \
-///  source ---h-->
+///                 c               h = source → target, next(h) = target → c, prev(h) = c → source
+///      prev(h)  /     ^  next(h)    counter-clockwise rotation around source(h): opposite(prev(h))
+///              v   f   \           clockwise: next(opposite(h))
+///         source --h--> target
 class Connectivity {
  public:
   /// Builds the connectivity. Throws InvalidInput if the mesh is not a triangle mesh or an index is out of range.
@@ -28,7 +28,7 @@ class Connectivity {
   [[nodiscard]] std::size_t vertex_count() const { return vertex_halfedge_.size(); }
   [[nodiscard]] std::size_t face_count() const { return corners_.size() / 3; }
   [[nodiscard]] std::size_t halfedge_count() const { return corners_.size(); }
-  [[nodiscard]] std::size_t edge_count() const { return edge_halfedge_.size(); }
+  [[nodiscard]] std::size_t edge_count() const { return edge_offsets_.size() - 1; }
 
   // Half-edge navigation. Preconditions: h < halfedge_count().
   [[nodiscard]] static Index face(Index h) { return h / 3; }
@@ -42,15 +42,19 @@ class Connectivity {
   [[nodiscard]] Index edge(Index h) const { return halfedge_edge_[h]; }
 
   // Edges. Preconditions: e < edge_count().
-  /// One of the edge's half-edges.
-  [[nodiscard]] Index edge_halfedge(Index e) const { return edge_halfedge_[e]; }
+  /// The first of the edge's half-edges (in half-edge order).
+  [[nodiscard]] Index edge_halfedge(Index e) const { return edge_halfedges_[edge_offsets_[e]]; }
+  /// All half-edges of the edge, one per incident face, in half-edge order.
+  [[nodiscard]] std::span<const Index> edge_halfedges(Index e) const {
+    return {edge_halfedges_.data() + edge_offsets_[e], edge_face_count(e)};
+  }
   /// Number of faces around the edge (1: boundary, 2: regular or inconsistent, ≥ 3: non-manifold).
-  [[nodiscard]] Index edge_face_count(Index e) const { return edge_faces_[e]; }
-  [[nodiscard]] bool is_boundary_edge(Index e) const { return edge_faces_[e] == 1; }
-  [[nodiscard]] bool is_nonmanifold_edge(Index e) const { return edge_faces_[e] > 2; }
+  [[nodiscard]] Index edge_face_count(Index e) const { return edge_offsets_[e + 1] - edge_offsets_[e]; }
+  [[nodiscard]] bool is_boundary_edge(Index e) const { return edge_face_count(e) == 1; }
+  [[nodiscard]] bool is_nonmanifold_edge(Index e) const { return edge_face_count(e) > 2; }
   /// Two faces that traverse the edge in the same direction: their orientations disagree.
   [[nodiscard]] bool is_inconsistent_edge(Index e) const {
-    return edge_faces_[e] == 2 && opposite_[edge_halfedge_[e]] == kInvalidIndex;
+    return edge_face_count(e) == 2 && opposite_[edge_halfedge(e)] == kInvalidIndex;
   }
 
   // Vertices. Preconditions: v < vertex_count().
@@ -59,7 +63,7 @@ class Connectivity {
   [[nodiscard]] Index vertex_halfedge(Index v) const { return vertex_halfedge_[v]; }
   [[nodiscard]] bool is_isolated(Index v) const { return vertex_halfedge_[v] == kInvalidIndex; }
   /// True if v lies on an unpaired edge (boundary, non-manifold or inconsistent).
-  [[nodiscard]] bool is_boundary_vertex(Index v) const;
+  [[nodiscard]] bool is_boundary_vertex(Index v) const { return on_unpaired_edge_[v]; }
   /// True if the faces around v form one fan through regular edges and v is on no non-manifold edge.
   [[nodiscard]] bool is_manifold_vertex(Index v) const { return vertex_fans_[v] <= 1 && !on_nonmanifold_edge_[v]; }
   /// Number of fans (groups of faces joined through regular edges) around v; 0 for an isolated vertex.
@@ -101,15 +105,18 @@ class Connectivity {
  private:
   void build_edges();
   void build_vertex_fans();
+  [[nodiscard]] Index next_boundary_halfedge(Index h, const std::vector<Index>& offsets,
+                                             const std::vector<Index>& outgoing, std::vector<bool>& used) const;
 
   std::vector<Index> corners_;
   std::vector<Index> opposite_;
   std::vector<Index> halfedge_edge_;
-  std::vector<Index> edge_halfedge_;
-  std::vector<Index> edge_faces_;
+  std::vector<Index> edge_offsets_;    ///< edge e owns edge_halfedges_[edge_offsets_[e] .. edge_offsets_[e+1])
+  std::vector<Index> edge_halfedges_;
   std::vector<Index> vertex_halfedge_;
   std::vector<Index> vertex_fans_;
   std::vector<bool> on_nonmanifold_edge_;
+  std::vector<bool> on_unpaired_edge_;
 };
 
 }  // namespace meshlod
