@@ -1,1 +1,6 @@
-list(APPEND MESHLOD_SOURCES)
+list(APPEND MESHLOD_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/triangle_bvh.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/surface_sampling.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/compare.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/mesh_info.cpp
+)

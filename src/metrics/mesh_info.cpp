@@ -1,0 +1,110 @@
+#include "meshlod/metrics/mesh_info.hpp"
+
+#include <algorithm>
+#include <array>
+
+#include "meshlod/core/connectivity.hpp"
+#include "meshlod/core/mesh_measures.hpp"
+#include "meshlod/metrics/triangle_bvh.hpp"
+
+namespace meshlod {
+namespace {
+
+std::size_t count_duplicate_triangles(const IndexedMesh& mesh) {
+  std::vector<std::array<Index, 3>> keys(mesh.face_count());
+  for (std::size_t f = 0; f < keys.size(); ++f) {
+    keys[f] = mesh.triangle(f);
+    std::sort(keys[f].begin(), keys[f].end());
+  }
+  std::sort(keys.begin(), keys.end());
+  std::size_t duplicates = 0;
+  for (std::size_t i = 1; i < keys.size(); ++i) duplicates += keys[i] == keys[i - 1] ? 1 : 0;
+  return duplicates;
+}
+
+std::size_t count_flipped_faces(const IndexedMesh& mesh, const IndexedMesh& reference) {
+  const TriangleBvh bvh(reference);
+  std::size_t flipped = 0;
+  Index hint = kInvalidIndex;
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    const auto [a, b, c] = mesh.triangle(f);
+    const Vec3 n = triangle_area_vector(mesh.positions[a], mesh.positions[b], mesh.positions[c]);
+    if (n.squaredNorm() == 0) continue;
+    const ClosestPoint closest = bvh.closest_point((mesh.positions[a] + mesh.positions[b] + mesh.positions[c]) / 3,
+                                                   std::numeric_limits<double>::infinity(), hint);
+    if (!closest.found()) continue;
+    hint = closest.face;
+    const auto [ra, rb, rc] = reference.triangle(closest.face);
+    const Vec3 rn = triangle_area_vector(reference.positions[ra], reference.positions[rb], reference.positions[rc]);
+    flipped += n.dot(rn) < 0 ? 1 : 0;
+  }
+  return flipped;
+}
+
+}  // namespace
+
+MeshInfo mesh_info(const IndexedMesh& input, const IndexedMesh* reference) {
+  check_consistent(input);
+  MeshInfo info;
+  info.vertices = input.vertex_count();
+  info.faces = input.face_count();
+  for (std::size_t f = 0; f < input.face_count(); ++f) info.polygons += input.face_size(f) > 3 ? 1 : 0;
+  IndexedMesh triangulated;
+  const IndexedMesh* mesh = &input;
+  if (!input.is_triangle_mesh()) {
+    triangulated.positions = input.positions;
+    triangulated.indices = input.indices;
+    triangulated.face_offsets = input.face_offsets;
+    triangulate(triangulated);
+    mesh = &triangulated;
+  }
+  info.triangles = mesh->face_count();
+  info.bbox = mesh->bounding_box();
+
+  const Connectivity topology(*mesh);
+  info.unreferenced_vertices = info.vertices - topology.referenced_vertex_count();
+  info.edges = topology.edge_count();
+  info.components = topology.face_components().count;
+  for (Index e = 0; e < topology.edge_count(); ++e) {
+    info.boundary_edges += topology.is_boundary_edge(e) ? 1 : 0;
+    info.nonmanifold_edges += topology.is_nonmanifold_edge(e) ? 1 : 0;
+    info.inconsistent_edges += topology.is_inconsistent_edge(e) ? 1 : 0;
+  }
+  info.boundary_loops = topology.boundary_loops().size();
+  info.nonmanifold_vertices = topology.nonmanifold_vertices().size();
+  info.euler_characteristic = topology.euler_characteristic();
+  info.closed = info.boundary_edges == 0;
+  info.manifold = info.nonmanifold_edges == 0 && info.nonmanifold_vertices == 0;
+  info.oriented = info.inconsistent_edges == 0;
+
+  const double diagonal = info.bbox.diagonal();
+  const double area_epsilon = 1e-12 * diagonal * diagonal;
+  for (std::size_t f = 0; f < mesh->face_count(); ++f) {
+    const auto [a, b, c] = mesh->triangle(f);
+    const double area = triangle_area(mesh->positions[a], mesh->positions[b], mesh->positions[c]);
+    info.area += area;
+    const bool repeated = a == b || b == c || c == a;
+    info.degenerate_faces += (repeated || area <= area_epsilon) ? 1 : 0;
+  }
+  info.duplicate_faces = count_duplicate_triangles(*mesh);
+
+  if (info.closed && info.manifold && info.oriented) {
+    info.volume = signed_volume(*mesh);
+    // Each closed orientable component has χ = 2 − 2g, so the total genus is C − χ/2.
+    if (info.euler_characteristic % 2 == 0) {
+      info.genus = static_cast<long long>(info.components) - info.euler_characteristic / 2;
+    }
+  }
+  if (reference != nullptr) {
+    if (reference->is_triangle_mesh()) {
+      info.flipped_faces = count_flipped_faces(*mesh, *reference);
+    } else {
+      IndexedMesh ref = *reference;
+      triangulate(ref);
+      info.flipped_faces = count_flipped_faces(*mesh, ref);
+    }
+  }
+  return info;
+}
+
+}  // namespace meshlod

@@ -1,0 +1,142 @@
+#include "meshlod/metrics/triangle_bvh.hpp"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "meshlod/core/error.hpp"
+#include "meshlod/metrics/point_triangle_distance.hpp"
+#include "test_meshes.hpp"
+
+namespace meshlod {
+namespace {
+
+ClosestPoint brute_force(const IndexedMesh& mesh, const Vec3& p) {
+  ClosestPoint best;
+  double best2 = std::numeric_limits<double>::infinity();
+  for (std::size_t t = 0; t < mesh.face_count(); ++t) {
+    const auto [a, b, c] = mesh.triangle(t);
+    const TrianglePoint tp = closest_point_on_triangle(p, mesh.positions[a], mesh.positions[b], mesh.positions[c]);
+    if (tp.squared_distance < best2) {
+      best2 = tp.squared_distance;
+      best.face = static_cast<Index>(t);
+      best.point = tp.point;
+      best.barycentric = tp.barycentric;
+    }
+  }
+  best.distance = std::sqrt(best2);
+  return best;
+}
+
+/// A triangle soup of `n` random triangles of random sizes (some degenerate) in a box far from the origin.
+IndexedMesh random_soup(int n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> pos(-10, 10), size(0, 1);
+  IndexedMesh mesh;
+  const Vec3 offset(1e5, -2e5, 3e4);  // boxes are stored in float relative to the centre: check precision holds
+  for (int t = 0; t < n; ++t) {
+    const Vec3 c = offset + Vec3(pos(rng), pos(rng), pos(rng));
+    const double s = size(rng) * size(rng) * 3;
+    const auto base = static_cast<Index>(mesh.positions.size());
+    mesh.positions.push_back(c + s * Vec3(pos(rng), pos(rng), pos(rng)) / 10);
+    mesh.positions.push_back(c + s * Vec3(pos(rng), pos(rng), pos(rng)) / 10);
+    if (t % 17 == 0) mesh.positions.push_back(mesh.positions[base]);  // degenerate: a segment
+    else mesh.positions.push_back(c + s * Vec3(pos(rng), pos(rng), pos(rng)) / 10);
+    mesh.add_triangle(base, base + 1, base + 2);
+  }
+  return mesh;
+}
+
+void expect_matches_brute_force(const IndexedMesh& mesh, const TriangleBvh& bvh, const Vec3& p) {
+  const ClosestPoint ref = brute_force(mesh, p);
+  const ClosestPoint got = bvh.closest_point(p);
+  ASSERT_TRUE(got.found());
+  ASSERT_NEAR(got.distance, ref.distance, 1e-12 * (1 + ref.distance)) << p.transpose();
+  // The face may differ only between equidistant faces; the point must be on the reported face.
+  const auto [a, b, c] = mesh.triangle(got.face);
+  const Vec3 on_face = got.barycentric[0] * mesh.positions[a] + got.barycentric[1] * mesh.positions[b] +
+                       got.barycentric[2] * mesh.positions[c];
+  EXPECT_NEAR((on_face - got.point).norm(), 0, 1e-9 * (1 + p.norm()));
+  EXPECT_NEAR((p - got.point).norm(), got.distance, 1e-9);
+}
+
+TEST(TriangleBvh, RandomSoupMatchesBruteForce) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const IndexedMesh mesh = random_soup(3000, seed);
+    const TriangleBvh bvh(mesh);
+    EXPECT_EQ(bvh.triangle_count(), mesh.face_count());
+    std::mt19937_64 rng(seed * 77);
+    std::uniform_real_distribution<double> u(-15, 15);
+    const Vec3 offset(1e5, -2e5, 3e4);
+    for (int i = 0; i < 500; ++i) expect_matches_brute_force(mesh, bvh, offset + Vec3(u(rng), u(rng), u(rng)));
+    // Far away points too.
+    for (int i = 0; i < 20; ++i) expect_matches_brute_force(mesh, bvh, offset + 100 * Vec3(u(rng), u(rng), u(rng)));
+  }
+}
+
+TEST(TriangleBvh, SuiteMeshesMatchBruteForceNearTheSurface) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0, 0.05);
+  for (const test::KnownMesh& km : test::manifold_suite()) {
+    SCOPED_TRACE(km.name);
+    for (int leaf : {1, 4, 16}) {
+      const TriangleBvh bvh(km.mesh, {.max_leaf_size = leaf});
+      for (int i = 0; i < 300; ++i) {
+        const Vec3& v = km.mesh.positions[rng() % km.mesh.vertex_count()];
+        expect_matches_brute_force(km.mesh, bvh, v + Vec3(g(rng), g(rng), g(rng)));
+      }
+    }
+  }
+}
+
+TEST(TriangleBvh, HintDoesNotChangeTheDistance) {
+  const IndexedMesh mesh = generate::icosphere(4);
+  const TriangleBvh bvh(mesh);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (int i = 0; i < 300; ++i) {
+    const Vec3 p(u(rng), u(rng), u(rng));
+    const double plain = bvh.closest_point(p).distance;
+    const auto hint = static_cast<Index>(rng() % mesh.face_count());
+    EXPECT_NEAR(bvh.closest_point(p, std::numeric_limits<double>::infinity(), hint).distance, plain, 1e-15);
+  }
+}
+
+TEST(TriangleBvh, MaxDistanceLimitsTheSearch) {
+  const IndexedMesh mesh = generate::grid(4, 4);
+  const TriangleBvh bvh(mesh);
+  const Vec3 p(0.5, 0.5, 2.0);
+  EXPECT_FALSE(bvh.closest_point(p, 1.5).found());
+  const ClosestPoint cp = bvh.closest_point(p, 2.5);
+  ASSERT_TRUE(cp.found());
+  EXPECT_NEAR(cp.distance, 2.0, 1e-15);
+  EXPECT_NEAR((cp.point - Vec3(0.5, 0.5, 0)).norm(), 0, 1e-15);
+}
+
+TEST(TriangleBvh, TinyAndEmptyMeshes) {
+  IndexedMesh one;
+  one.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  one.add_triangle(0, 1, 2);
+  const TriangleBvh bvh(one);
+  EXPECT_NEAR(bvh.closest_point(Vec3(0.2, 0.2, -3)).distance, 3.0, 1e-15);
+  EXPECT_EQ(bvh.closest_point(Vec3(0.2, 0.2, -3)).face, 0u);
+
+  const TriangleBvh empty{IndexedMesh{}};
+  EXPECT_FALSE(empty.closest_point(Vec3::Zero()).found());
+  EXPECT_TRUE(empty.bounds().is_empty());
+}
+
+TEST(TriangleBvh, RejectsPolygonsAndBadIndices) {
+  IndexedMesh quad;
+  quad.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  quad.indices = {0, 1, 2, 3};
+  quad.face_offsets = {0, 4};
+  EXPECT_THROW(TriangleBvh{quad}, InvalidInput);
+  IndexedMesh bad;
+  bad.positions = {{0, 0, 0}};
+  bad.add_triangle(0, 0, 5);
+  EXPECT_THROW(TriangleBvh{bad}, InvalidInput);
+}
+
+}  // namespace
+}  // namespace meshlod
