@@ -1,0 +1,37 @@
+#include "io/detail/common.hpp"
+
+#include <fmt/format.h>
+
+namespace meshlod::io_detail {
+
+void check_count(std::uint64_t count, std::uint64_t min_bytes, std::uint64_t available, std::uint64_t max_elements,
+                 const char* what, const std::string& name, const FileLocation& where) {
+  if (count > max_elements) {
+    throw IoError(name, where, fmt::format("{} {} exceed the limit of {} (ReadOptions::max_elements)", count, what,
+                                           max_elements));
+  }
+  if (min_bytes != 0 && count > available / min_bytes) {
+    throw IoError(name, where,
+                  fmt::format("{} {} need at least {} bytes each, but only {} bytes remain in the file", count, what,
+                              min_bytes, available));
+  }
+}
+
+void warn(const ReadOptions& options, const std::string& name, const std::string& message) {
+  if (options.warn) options.warn(name + ": " + message);
+}
+
+void finish_faces(IndexedMesh& mesh, const ReadOptions& options) {
+  if (mesh.face_offsets.empty()) return;
+  if (!options.keep_polygons) {
+    triangulate(mesh);
+    return;
+  }
+  bool all_triangles = true;
+  for (std::size_t f = 0; f + 1 < mesh.face_offsets.size() && all_triangles; ++f) {
+    all_triangles = mesh.face_offsets[f + 1] - mesh.face_offsets[f] == 3;
+  }
+  if (all_triangles) mesh.face_offsets.clear();
+}
+
+}  // namespace meshlod::io_detail

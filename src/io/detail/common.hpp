@@ -1,0 +1,61 @@
+#pragma once
+
+#include <charconv>
+#include <cstring>
+#include <utility>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "meshlod/core/error.hpp"
+#include "meshlod/io/mesh_io.hpp"
+
+/// Helpers shared by the format readers and writers.
+namespace meshlod::io_detail {
+
+/// Throws IoError if `count` elements of at least `min_bytes` bytes each cannot fit in `available` bytes, or if
+/// `count` exceeds `max_elements`: the guard against headers that claim 10^12 elements, applied before anything is
+/// reserved. min_bytes may be 0 (then only max_elements applies).
+void check_count(std::uint64_t count, std::uint64_t min_bytes, std::uint64_t available, std::uint64_t max_elements,
+                 const char* what, const std::string& name, const FileLocation& where);
+
+/// Sends a warning to options.warn when set.
+void warn(const ReadOptions& options, const std::string& name, const std::string& message);
+
+/// Triangulates the mesh unless options.keep_polygons, and drops face_offsets when every face is a triangle.
+void finish_faces(IndexedMesh& mesh, const ReadOptions& options);
+
+/// Appends a number as text: `precision` significant digits (general format), or the shortest exact form when
+/// precision <= 0.
+inline void append_number(std::string& out, double value, int precision) {
+  char buffer[64];
+  const auto result = precision > 0
+                          ? std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general,
+                                          precision > 17 ? 17 : precision)
+                          : std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.append(buffer, result.ptr);
+}
+
+inline void append_number(std::string& out, std::uint64_t value) {
+  char buffer[24];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.append(buffer, result.ptr);
+}
+
+/// Raw little- or big-endian binary output.
+template <typename T>
+void append_binary(std::string& out, T value, bool big_endian) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  if (big_endian) {
+    for (std::size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(bytes[i], bytes[sizeof(T) - 1 - i]);
+  }
+  out.append(bytes, sizeof(T));
+}
+
+/// Byte-swaps `size` bytes in place.
+inline void swap_bytes(unsigned char* bytes, std::size_t size) {
+  for (std::size_t i = 0; i < size / 2; ++i) std::swap(bytes[i], bytes[size - 1 - i]);
+}
+
+}  // namespace meshlod::io_detail

@@ -1,0 +1,519 @@
+// glTF 2.0 reader and writer on top of tinygltf (JSON parsing, GLB chunks, data: URIs). tinygltf checks the JSON
+// structure but not that accessors stay inside their buffers, so every accessor is bounds-checked here before a
+// byte of it is read, and the node graph is walked with a visited set (a cyclic file would otherwise recurse
+// forever).
+#include "meshlod/io/gltf.hpp"
+
+#define TINYGLTF_IMPLEMENTATION
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+#include <tiny_gltf.h>
+
+#include <fmt/format.h>
+
+#include <Eigen/Geometry>
+#include <set>
+#include <sstream>
+#include <type_traits>
+
+#include "io/detail/common.hpp"
+#include "io/detail/file_buffer.hpp"
+
+namespace meshlod {
+namespace {
+
+struct FsContext {
+  std::filesystem::path base_dir;
+};
+
+bool fs_file_exists(const std::string& path, void* user) {
+  const auto* ctx = static_cast<const FsContext*>(user);
+  std::error_code ec;
+  return !ctx->base_dir.empty() && std::filesystem::is_regular_file(path, ec);
+}
+
+std::string fs_expand(const std::string& path, void*) { return path; }
+
+bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+  const auto* ctx = static_cast<const FsContext*>(user);
+  if (ctx->base_dir.empty()) {
+    if (err) *err += "external file '" + path + "' cannot be read from memory\n";
+    return false;
+  }
+  try {
+    const auto buffer = io_detail::FileBuffer::read(path);
+    const auto bytes = buffer.bytes();
+    out->assign(reinterpret_cast<const unsigned char*>(bytes.data()),
+                reinterpret_cast<const unsigned char*>(bytes.data()) + bytes.size());
+    return true;
+  } catch (const IoError& e) {
+    if (err) *err += std::string(e.what()) + "\n";
+    return false;
+  }
+}
+
+bool fs_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err += "meshlod does not let tinygltf write files\n";
+  return false;
+}
+
+bool ignore_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
+                  void*) {
+  return true;  // images are not part of the mesh
+}
+
+std::size_t component_size(int type) {
+  switch (type) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_INT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+    case TINYGLTF_COMPONENT_TYPE_DOUBLE: return 8;
+    default: return 0;
+  }
+}
+
+/// A bounds-checked view of an accessor's elements.
+struct View {
+  const unsigned char* data = nullptr;
+  std::size_t count = 0;
+  std::size_t stride = 0;
+  int component_type = 0;
+  int components = 0;
+  bool normalized = false;
+
+  [[nodiscard]] double get(std::size_t element, int component) const {
+    const unsigned char* p = data + element * stride + static_cast<std::size_t>(component) * component_size(component_type);
+    switch (component_type) {
+      case TINYGLTF_COMPONENT_TYPE_BYTE: {
+        const auto v = static_cast<std::int8_t>(*p);
+        return normalized ? std::max(v / 127.0, -1.0) : v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? *p / 255.0 : *p;
+      case TINYGLTF_COMPONENT_TYPE_SHORT: {
+        std::int16_t v;
+        std::memcpy(&v, p, 2);
+        return normalized ? std::max(v / 32767.0, -1.0) : v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        std::uint16_t v;
+        std::memcpy(&v, p, 2);
+        return normalized ? v / 65535.0 : v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_INT: {
+        std::int32_t v;
+        std::memcpy(&v, p, 4);
+        return v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+        std::uint32_t v;
+        std::memcpy(&v, p, 4);
+        return normalized ? v / 4294967295.0 : v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+        float v;
+        std::memcpy(&v, p, 4);
+        return v;
+      }
+      default: {
+        double v;
+        std::memcpy(&v, p, 8);
+        return v;
+      }
+    }
+  }
+};
+
+class GltfReader {
+ public:
+  GltfReader(const tinygltf::Model& model, const std::string& name, const ReadOptions& options)
+      : model_(model), name_(name), options_(options) {}
+
+  IndexedMesh read() {
+    const auto& scenes = model_.scenes;
+    if (scenes.empty()) {
+      for (std::size_t m = 0; m < model_.meshes.size(); ++m) add_mesh(static_cast<int>(m), Eigen::Matrix4d::Identity());
+    } else {
+      std::vector<std::size_t> chosen;
+      if (model_.defaultScene >= 0 && static_cast<std::size_t>(model_.defaultScene) < scenes.size()) {
+        chosen.push_back(static_cast<std::size_t>(model_.defaultScene));
+      } else {
+        for (std::size_t s = 0; s < scenes.size(); ++s) chosen.push_back(s);
+      }
+      visited_.assign(model_.nodes.size(), false);
+      for (std::size_t s : chosen) {
+        for (int node : scenes[s].nodes) visit(node, Eigen::Matrix4d::Identity());
+      }
+    }
+    finish();
+    return std::move(mesh_);
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& reason) const { throw IoError(name_, {}, reason); }
+
+  void visit(int node_index, const Eigen::Matrix4d& parent) {
+    if (node_index < 0 || static_cast<std::size_t>(node_index) >= model_.nodes.size()) {
+      fail(fmt::format("node {} does not exist", node_index));
+    }
+    if (visited_[static_cast<std::size_t>(node_index)]) {
+      warn_once(fmt::format("node {} is reached twice (a cycle or a shared node); visited once", node_index));
+      return;
+    }
+    visited_[static_cast<std::size_t>(node_index)] = true;
+    const tinygltf::Node& node = model_.nodes[static_cast<std::size_t>(node_index)];
+    const Eigen::Matrix4d world = parent * local_transform(node);
+    if (node.mesh >= 0) add_mesh(node.mesh, world);
+    for (int child : node.children) visit(child, world);
+  }
+
+  Eigen::Matrix4d local_transform(const tinygltf::Node& node) const {
+    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+    if (node.matrix.size() == 16) {
+      for (int c = 0; c < 4; ++c) {
+        for (int r = 0; r < 4; ++r) m(r, c) = node.matrix[static_cast<std::size_t>(4 * c + r)];
+      }
+      return m;
+    }
+    if (node.translation.size() == 3) m.block<3, 1>(0, 3) = Vec3(node.translation[0], node.translation[1], node.translation[2]);
+    Eigen::Matrix3d rs = Eigen::Matrix3d::Identity();
+    if (node.rotation.size() == 4) {
+      Eigen::Quaterniond q(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);
+      if (q.norm() > 0) rs = q.normalized().toRotationMatrix();
+    }
+    if (node.scale.size() == 3) rs = rs * Vec3(node.scale[0], node.scale[1], node.scale[2]).asDiagonal();
+    m.block<3, 3>(0, 0) = rs;
+    return m;
+  }
+
+  View view(int accessor_index, const char* what) const {
+    if (accessor_index < 0 || static_cast<std::size_t>(accessor_index) >= model_.accessors.size()) {
+      fail(fmt::format("{} accessor {} does not exist", what, accessor_index));
+    }
+    const tinygltf::Accessor& a = model_.accessors[static_cast<std::size_t>(accessor_index)];
+    if (a.sparse.isSparse) fail(fmt::format("{} accessor {} is sparse, which is not supported", what, accessor_index));
+    View v;
+    v.count = a.count;
+    v.component_type = a.componentType;
+    v.normalized = a.normalized;
+    const int components = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
+    const std::size_t csize = component_size(a.componentType);
+    if (components <= 0 || csize == 0) fail(fmt::format("{} accessor {} has an invalid type", what, accessor_index));
+    v.components = components;
+    if (a.count > options_.max_elements) fail(fmt::format("{} accessor {} has too many elements", what, accessor_index));
+    if (a.count == 0) return v;
+    if (a.bufferView < 0 || static_cast<std::size_t>(a.bufferView) >= model_.bufferViews.size()) {
+      fail(fmt::format("{} accessor {} has no valid bufferView", what, accessor_index));
+    }
+    const tinygltf::BufferView& bv = model_.bufferViews[static_cast<std::size_t>(a.bufferView)];
+    if (bv.buffer < 0 || static_cast<std::size_t>(bv.buffer) >= model_.buffers.size()) {
+      fail(fmt::format("bufferView {} refers to a missing buffer", a.bufferView));
+    }
+    const auto& buffer = model_.buffers[static_cast<std::size_t>(bv.buffer)].data;
+    const std::uint64_t element = csize * static_cast<std::size_t>(components);
+    const std::uint64_t stride = bv.byteStride != 0 ? bv.byteStride : element;
+    if (stride < element) fail(fmt::format("bufferView {} has a stride smaller than its elements", a.bufferView));
+    const std::uint64_t view_end = std::uint64_t{bv.byteOffset} + bv.byteLength;
+    if (bv.byteOffset > buffer.size() || bv.byteLength > buffer.size() || view_end > buffer.size()) {
+      fail(fmt::format("bufferView {} (bytes {}..{}) exceeds its buffer of {} bytes", a.bufferView, bv.byteOffset,
+                       view_end, buffer.size()));
+    }
+    const std::uint64_t needed = std::uint64_t{a.byteOffset} + stride * (a.count - 1) + element;
+    if (a.byteOffset > bv.byteLength || stride > (1ull << 32) || needed > bv.byteLength) {
+      fail(fmt::format("{} accessor {} ({} elements) exceeds its bufferView of {} bytes", what, accessor_index,
+                       a.count, bv.byteLength));
+    }
+    v.data = buffer.data() + bv.byteOffset + a.byteOffset;
+    v.stride = static_cast<std::size_t>(stride);
+    return v;
+  }
+
+  void add_mesh(int mesh_index, const Eigen::Matrix4d& transform) {
+    if (mesh_index < 0 || static_cast<std::size_t>(mesh_index) >= model_.meshes.size()) {
+      fail(fmt::format("mesh {} does not exist", mesh_index));
+    }
+    const Eigen::Matrix3d linear = transform.block<3, 3>(0, 0);
+    const Eigen::Matrix3d normal_matrix = linear.inverse().transpose();
+    const bool flips = linear.determinant() < 0;
+    for (const tinygltf::Primitive& prim : model_.meshes[static_cast<std::size_t>(mesh_index)].primitives) {
+      const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+        warn_once(fmt::format("skipped a primitive of mode {} (points or lines)", mode));
+        continue;
+      }
+      const auto pos_it = prim.attributes.find("POSITION");
+      if (pos_it == prim.attributes.end()) {
+        warn_once("skipped a primitive without POSITION");
+        continue;
+      }
+      const View pos = view(pos_it->second, "POSITION");
+      if (pos.components != 3) fail("POSITION is not a VEC3");
+      const std::size_t base = mesh_.positions.size();
+      if (base + pos.count > options_.max_elements) fail("too many vertices (ReadOptions::max_elements)");
+      for (std::size_t i = 0; i < pos.count; ++i) {
+        const Eigen::Vector4d p(pos.get(i, 0), pos.get(i, 1), pos.get(i, 2), 1.0);
+        const Vec3 q = (transform * p).head<3>();
+        if (!q.allFinite()) fail(fmt::format("POSITION {} is not finite", i));
+        mesh_.positions.push_back(q);
+      }
+      add_attribute(prim, "NORMAL", 3, has_normals_, mesh_.normals, base, pos.count, Vec3::Zero(),
+                    [&](const View& v, std::size_t i) {
+                      Vec3 n = normal_matrix * Vec3(v.get(i, 0), v.get(i, 1), v.get(i, 2));
+                      const double len = n.norm();
+                      return len > 0 && std::isfinite(len) ? Vec3(n / len) : Vec3::Zero();
+                    });
+      add_attribute(prim, "TEXCOORD_0", 2, has_uvs_, mesh_.uvs, base, pos.count, Vec2::Zero(),
+                    [](const View& v, std::size_t i) { return Vec2(v.get(i, 0), v.get(i, 1)); });
+      add_attribute(prim, "COLOR_0", 0, has_colors_, mesh_.colors, base, pos.count, Color::Ones(),
+                    [](const View& v, std::size_t i) {
+                      Color c = Color::Ones();
+                      for (int k = 0; k < std::min(v.components, 4); ++k) c[k] = static_cast<float>(v.get(i, k));
+                      return c;
+                    });
+
+      // Corners of this primitive, local to it.
+      std::vector<std::uint64_t> local;
+      if (prim.indices >= 0) {
+        const View idx = view(prim.indices, "indices");
+        if (idx.components != 1 || idx.component_type == TINYGLTF_COMPONENT_TYPE_FLOAT ||
+            idx.component_type == TINYGLTF_COMPONENT_TYPE_DOUBLE) {
+          fail("indices accessor is not a scalar integer");
+        }
+        local.resize(idx.count);
+        for (std::size_t i = 0; i < idx.count; ++i) {
+          const double value = idx.get(i, 0);
+          if (value < 0 || value >= static_cast<double>(pos.count)) {
+            fail(fmt::format("index {} at position {} is out of range: the primitive has {} vertices", value, i,
+                             pos.count));
+          }
+          local[i] = static_cast<std::uint64_t>(value);
+        }
+      } else {
+        local.resize(pos.count);
+        for (std::size_t i = 0; i < pos.count; ++i) local[i] = i;
+      }
+      const std::size_t corners_before = mesh_.indices.size();
+      const auto emit = [&](std::uint64_t a, std::uint64_t b, std::uint64_t c) {
+        if (flips) std::swap(b, c);
+        mesh_.indices.push_back(static_cast<Index>(base + a));
+        mesh_.indices.push_back(static_cast<Index>(base + b));
+        mesh_.indices.push_back(static_cast<Index>(base + c));
+      };
+      if (mode == TINYGLTF_MODE_TRIANGLES) {
+        if (local.size() % 3 != 0) warn_once("a triangle primitive's corner count is not a multiple of 3");
+        for (std::size_t i = 0; i + 2 < local.size(); i += 3) emit(local[i], local[i + 1], local[i + 2]);
+      } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+        for (std::size_t i = 0; i + 2 < local.size(); ++i) {
+          if (i % 2 == 0) {
+            emit(local[i], local[i + 1], local[i + 2]);
+          } else {
+            emit(local[i + 1], local[i], local[i + 2]);
+          }
+        }
+      } else {
+        for (std::size_t i = 1; i + 1 < local.size(); ++i) emit(local[0], local[i], local[i + 1]);
+      }
+      if (mesh_.indices.size() > options_.max_elements) fail("too many corners (ReadOptions::max_elements)");
+      const std::size_t new_faces = (mesh_.indices.size() - corners_before) / 3;
+      face_material_.insert(face_material_.end(), new_faces, prim.material);
+    }
+  }
+
+  template <typename T, typename Convert>
+  void add_attribute(const tinygltf::Primitive& prim, const char* key, int components, bool& present,
+                     std::vector<T>& out, std::size_t base, std::size_t count, const std::type_identity_t<T>& fallback,
+                     Convert convert) {
+    const auto it = prim.attributes.find(key);
+    if (it == prim.attributes.end()) {
+      if (present) out.resize(base + count, fallback);
+      return;
+    }
+    const View v = view(it->second, key);
+    if (v.count != count) fail(fmt::format("{} has {} elements but POSITION has {}", key, v.count, count));
+    if (components != 0 ? v.components != components : (v.components != 3 && v.components != 4)) {
+      fail(fmt::format("{} has {} components", key, v.components));
+    }
+    if (!present) {
+      present = true;
+      out.assign(base, fallback);
+    }
+    out.resize(base);
+    for (std::size_t i = 0; i < count; ++i) out.push_back(convert(v, i));
+  }
+
+  void finish() {
+    const std::size_t nv = mesh_.positions.size();
+    if (has_normals_) mesh_.normals.resize(nv, Vec3::Zero());
+    if (has_uvs_) mesh_.uvs.resize(nv, Vec2::Zero());
+    if (has_colors_) mesh_.colors.resize(nv, Color::Ones());
+    const bool any_material = std::any_of(face_material_.begin(), face_material_.end(), [](int m) { return m >= 0; });
+    if (!any_material) return;
+    std::vector<std::int32_t> remap(model_.materials.size() + 1, -1);
+    for (int m : face_material_) {
+      const std::size_t slot = m >= 0 && static_cast<std::size_t>(m) < model_.materials.size()
+                                   ? static_cast<std::size_t>(m)
+                                   : model_.materials.size();
+      if (remap[slot] < 0) {
+        remap[slot] = static_cast<std::int32_t>(mesh_.material_names.size());
+        std::string material = slot < model_.materials.size() ? model_.materials[slot].name : std::string("default");
+        if (material.empty()) material = fmt::format("material_{}", slot);
+        mesh_.material_names.push_back(std::move(material));
+      }
+      mesh_.face_materials.push_back(remap[slot]);
+    }
+  }
+
+  void warn_once(const std::string& message) {
+    if (warned_.insert(message).second) io_detail::warn(options_, name_, message);
+  }
+
+  const tinygltf::Model& model_;
+  const std::string& name_;
+  const ReadOptions& options_;
+  IndexedMesh mesh_;
+  std::vector<bool> visited_;
+  std::vector<int> face_material_;
+  bool has_normals_ = false, has_uvs_ = false, has_colors_ = false;
+  std::set<std::string> warned_;
+};
+
+template <typename T>
+int add_accessor(tinygltf::Model& model, const std::vector<T>& data, int type, int component_type, int target,
+                 std::size_t count) {
+  auto& buffer = model.buffers[0].data;
+  while (buffer.size() % 4 != 0) buffer.push_back(0);
+  tinygltf::BufferView bv;
+  bv.buffer = 0;
+  bv.byteOffset = buffer.size();
+  bv.byteLength = data.size() * sizeof(T);
+  bv.target = target;
+  const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
+  buffer.insert(buffer.end(), bytes, bytes + bv.byteLength);
+  model.bufferViews.push_back(bv);
+  tinygltf::Accessor a;
+  a.bufferView = static_cast<int>(model.bufferViews.size() - 1);
+  a.componentType = component_type;
+  a.type = type;
+  a.count = count;
+  model.accessors.push_back(a);
+  return static_cast<int>(model.accessors.size() - 1);
+}
+
+}  // namespace
+
+IndexedMesh read_gltf(std::span<const std::byte> data, bool binary, const std::string& name,
+                      const std::filesystem::path& base_dir, const ReadOptions& options) {
+  if (data.size() > 0xffffffffull) throw IoError(name, {}, "glTF files above 4 GB are not supported");
+  tinygltf::TinyGLTF loader;
+  FsContext ctx{base_dir};
+  loader.SetFsCallbacks({&fs_file_exists, &fs_expand, &fs_read, &fs_write, &ctx});
+  loader.SetImageLoader(&ignore_image, nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
+  const auto size = static_cast<unsigned int>(data.size());
+  bool ok = false;
+  try {
+    ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes, size, base_dir.string())
+                : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes), size,
+                                             base_dir.string());
+  } catch (const std::exception& e) {
+    // nlohmann::json throws on some malformed input even though tinygltf asks it not to.
+    throw IoError(name, {}, std::string("invalid glTF: ") + e.what());
+  }
+  if (!ok) {
+    while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
+    for (char& c : err) {
+      if (c == '\n') c = ';';
+    }
+    throw IoError(name, {}, "invalid glTF: " + (err.empty() ? std::string("unknown error") : err));
+  }
+  if (!warn.empty()) io_detail::warn(options, name, "tinygltf: " + warn);
+  IndexedMesh mesh = GltfReader(model, name, options).read();
+  return mesh;
+}
+
+std::string write_gltf(const IndexedMesh& input, bool binary, const WriteOptions&) {
+  IndexedMesh triangulated;
+  const IndexedMesh* mesh = &input;
+  if (!input.is_triangle_mesh()) {
+    triangulated = input;
+    triangulated.corner_normals = {};
+    triangulated.corner_uvs = {};
+    triangulate(triangulated);
+    mesh = &triangulated;
+  }
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = "meshlod";
+  model.buffers.emplace_back();
+  tinygltf::Primitive prim;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  const std::size_t nv = mesh->positions.size();
+  std::vector<float> positions;
+  positions.reserve(nv * 3);
+  std::vector<double> lo(3, 0.0), hi(3, 0.0);
+  for (std::size_t v = 0; v < nv; ++v) {
+    for (int k = 0; k < 3; ++k) {
+      const auto value = static_cast<float>(mesh->positions[v][k]);
+      positions.push_back(value);
+      if (v == 0 || value < lo[static_cast<std::size_t>(k)]) lo[static_cast<std::size_t>(k)] = value;
+      if (v == 0 || value > hi[static_cast<std::size_t>(k)]) hi[static_cast<std::size_t>(k)] = value;
+    }
+  }
+  prim.attributes["POSITION"] = add_accessor(model, positions, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                             TINYGLTF_TARGET_ARRAY_BUFFER, nv);
+  model.accessors.back().minValues = lo;
+  model.accessors.back().maxValues = hi;
+  if (!mesh->normals.empty()) {
+    std::vector<float> normals;
+    normals.reserve(nv * 3);
+    for (const Vec3& n : mesh->normals) {
+      for (int k = 0; k < 3; ++k) normals.push_back(static_cast<float>(n[k]));
+    }
+    prim.attributes["NORMAL"] = add_accessor(model, normals, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                             TINYGLTF_TARGET_ARRAY_BUFFER, nv);
+  }
+  if (!mesh->uvs.empty()) {
+    std::vector<float> uvs;
+    uvs.reserve(nv * 2);
+    for (const Vec2& uv : mesh->uvs) {
+      uvs.push_back(static_cast<float>(uv.x()));
+      uvs.push_back(static_cast<float>(uv.y()));
+    }
+    prim.attributes["TEXCOORD_0"] = add_accessor(model, uvs, TINYGLTF_TYPE_VEC2, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                                 TINYGLTF_TARGET_ARRAY_BUFFER, nv);
+  }
+  if (!mesh->colors.empty()) {
+    std::vector<float> colors;
+    colors.reserve(nv * 4);
+    for (const Color& c : mesh->colors) colors.insert(colors.end(), c.data(), c.data() + 4);
+    prim.attributes["COLOR_0"] = add_accessor(model, colors, TINYGLTF_TYPE_VEC4, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                              TINYGLTF_TARGET_ARRAY_BUFFER, nv);
+  }
+  prim.indices = add_accessor(model, mesh->indices, TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
+                              TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, mesh->indices.size());
+  tinygltf::Mesh gmesh;
+  gmesh.primitives.push_back(prim);
+  model.meshes.push_back(gmesh);
+  tinygltf::Node node;
+  node.mesh = 0;
+  model.nodes.push_back(node);
+  tinygltf::Scene scene;
+  scene.nodes.push_back(0);
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+
+  tinygltf::TinyGLTF writer;
+  std::ostringstream stream;
+  if (!writer.WriteGltfSceneToStream(&model, stream, false, binary)) {
+    throw IoError("<memory>", {}, "tinygltf could not encode the mesh");
+  }
+  return std::move(stream).str();
+}
+
+}  // namespace meshlod

@@ -1,0 +1,727 @@
+// Stanford PLY reader and writer.
+//
+// Hand-written rather than delegated to assimp or rply: assimp converts every property through a generic
+// per-element tree of heap-allocated values and loads a multi-million-triangle binary PLY several times slower.
+// Here the header is parsed once into a plan (which property goes where), and the binary body is decoded straight
+// from the file buffer with bounds checks per element.
+#include "meshlod/io/ply.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <bit>
+#include <cstring>
+#include <limits>
+#include <optional>
+
+#include "io/detail/common.hpp"
+#include "io/detail/text_cursor.hpp"
+
+namespace meshlod {
+namespace {
+
+using io_detail::TextCursor;
+
+enum class PlyType : std::uint8_t { int8, uint8, int16, uint16, int32, uint32, float32, float64 };
+
+std::optional<PlyType> parse_type(std::string_view s) {
+  if (s == "char" || s == "int8") return PlyType::int8;
+  if (s == "uchar" || s == "uint8") return PlyType::uint8;
+  if (s == "short" || s == "int16") return PlyType::int16;
+  if (s == "ushort" || s == "uint16") return PlyType::uint16;
+  if (s == "int" || s == "int32") return PlyType::int32;
+  if (s == "uint" || s == "uint32") return PlyType::uint32;
+  if (s == "float" || s == "float32") return PlyType::float32;
+  if (s == "double" || s == "float64") return PlyType::float64;
+  return std::nullopt;
+}
+
+constexpr std::size_t type_size(PlyType t) {
+  switch (t) {
+    case PlyType::int8:
+    case PlyType::uint8: return 1;
+    case PlyType::int16:
+    case PlyType::uint16: return 2;
+    case PlyType::int32:
+    case PlyType::uint32:
+    case PlyType::float32: return 4;
+    case PlyType::float64: return 8;
+  }
+  return 0;
+}
+
+constexpr bool is_float(PlyType t) { return t == PlyType::float32 || t == PlyType::float64; }
+
+/// Where a vertex property's value goes.
+enum class Role : std::uint8_t { skip, x, y, z, nx, ny, nz, red, green, blue, alpha, u, v, channel, indices, texcoord };
+
+struct Property {
+  std::string name;
+  PlyType type = PlyType::float32;
+  bool is_list = false;
+  PlyType count_type = PlyType::uint8;
+  Role role = Role::skip;
+  std::size_t channel = 0;
+};
+
+struct Element {
+  std::string name;
+  std::uint64_t count = 0;
+  std::uint64_t line = 0;
+  std::vector<Property> properties;
+
+  [[nodiscard]] std::uint64_t min_binary_size() const {
+    std::uint64_t size = 0;
+    for (const Property& p : properties) size += type_size(p.is_list ? p.count_type : p.type);
+    return size;
+  }
+  [[nodiscard]] bool is_fixed_size() const {
+    return std::none_of(properties.begin(), properties.end(), [](const Property& p) { return p.is_list; });
+  }
+};
+
+enum class Encoding { ascii, little, big };
+
+Role vertex_role(std::string_view n) {
+  if (n == "x") return Role::x;
+  if (n == "y") return Role::y;
+  if (n == "z") return Role::z;
+  if (n == "nx") return Role::nx;
+  if (n == "ny") return Role::ny;
+  if (n == "nz") return Role::nz;
+  if (n == "red" || n == "diffuse_red" || n == "r") return Role::red;
+  if (n == "green" || n == "diffuse_green" || n == "g") return Role::green;
+  if (n == "blue" || n == "diffuse_blue" || n == "b") return Role::blue;
+  if (n == "alpha" || n == "diffuse_alpha" || n == "a") return Role::alpha;
+  if (n == "u" || n == "s" || n == "texture_u" || n == "texture_s") return Role::u;
+  if (n == "v" || n == "t" || n == "texture_v" || n == "texture_t") return Role::v;
+  return Role::channel;
+}
+
+/// Scale that maps an integer color type to [0, 1].
+float color_scale(PlyType t) {
+  switch (t) {
+    case PlyType::uint8:
+    case PlyType::int8: return 1.0f / 255.0f;
+    case PlyType::uint16:
+    case PlyType::int16: return 1.0f / 65535.0f;
+    default: return 1.0f;
+  }
+}
+
+template <typename T>
+T load(const unsigned char* p, bool swap) {
+  unsigned char bytes[sizeof(T)];
+  std::memcpy(bytes, p, sizeof(T));
+  if (swap) io_detail::swap_bytes(bytes, sizeof(T));
+  T value;
+  std::memcpy(&value, bytes, sizeof(T));
+  return value;
+}
+
+double load_double(const unsigned char* p, PlyType t, bool swap) {
+  switch (t) {
+    case PlyType::int8: return static_cast<std::int8_t>(*p);
+    case PlyType::uint8: return *p;
+    case PlyType::int16: return load<std::int16_t>(p, swap);
+    case PlyType::uint16: return load<std::uint16_t>(p, swap);
+    case PlyType::int32: return load<std::int32_t>(p, swap);
+    case PlyType::uint32: return load<std::uint32_t>(p, swap);
+    case PlyType::float32: return load<float>(p, swap);
+    case PlyType::float64: return load<double>(p, swap);
+  }
+  return 0.0;
+}
+
+/// The mesh being filled, plus what the header said it will contain.
+struct Builder {
+  IndexedMesh mesh;
+  bool has_normals = false, has_colors = false, has_alpha = false, has_uvs = false;
+  bool vertices_read = false;
+  bool has_polygons = false;
+  std::vector<Vec2> corner_uv_values;  // from a face "texcoord" list (MeshLab's per-wedge UVs)
+  bool has_corner_uvs = false;
+};
+
+class PlyReader {
+ public:
+  PlyReader(std::span<const std::byte> data, const std::string& name, const ReadOptions& options)
+      : data_(data), name_(name), options_(options) {}
+
+  IndexedMesh read() {
+    parse_header();
+    for (Element& e : elements_) prepare(e);
+    for (const Element& e : elements_) {
+      if (encoding_ == Encoding::ascii) {
+        read_ascii(e);
+      } else {
+        read_binary(e);
+      }
+    }
+    return finish();
+  }
+
+ private:
+  [[noreturn]] void fail_at_line(std::uint64_t line, const std::string& reason) const {
+    throw IoError(name_, FileLocation{line, {}}, reason);
+  }
+  [[noreturn]] void fail_at_byte(std::uint64_t offset, const std::string& reason) const {
+    throw IoError(name_, FileLocation{{}, offset}, reason);
+  }
+
+  void parse_header() {
+    TextCursor in(data_, name_);
+    if (in.word() != "ply") in.fail("not a PLY file: the first line must be 'ply'");
+    if (!in.at_eol()) in.fail("unexpected text after 'ply'");
+    in.next_line();
+    bool has_format = false;
+    while (true) {
+      if (in.at_end()) in.fail("the header ends without 'end_header'");
+      const std::string_view key = in.word();
+      if (key.empty()) {
+        // blank line: tolerated
+      } else if (key == "comment" || key == "obj_info") {
+        // free text
+      } else if (key == "format") {
+        const std::string_view kind = in.word();
+        if (kind == "ascii") {
+          encoding_ = Encoding::ascii;
+        } else if (kind == "binary_little_endian") {
+          encoding_ = Encoding::little;
+        } else if (kind == "binary_big_endian") {
+          encoding_ = Encoding::big;
+        } else {
+          in.fail(fmt::format("unknown PLY format '{}'", kind));
+        }
+        const std::string_view version = in.word();
+        if (version != "1.0" && version != "1") in.fail(fmt::format("unsupported PLY version '{}'", version));
+        has_format = true;
+      } else if (key == "element") {
+        Element e;
+        e.name = std::string(in.word());
+        if (e.name.empty()) in.fail("element without a name");
+        e.count = in.number<std::uint64_t>("an element count");
+        e.line = in.line();
+        elements_.push_back(std::move(e));
+      } else if (key == "property") {
+        if (elements_.empty()) in.fail("property before any element");
+        Property p;
+        std::string_view type_name = in.word();
+        if (type_name == "list") {
+          p.is_list = true;
+          const std::string_view count_name = in.word();
+          const auto count_type = parse_type(count_name);
+          if (!count_type) in.fail(fmt::format("unknown PLY type '{}'", count_name));
+          if (is_float(*count_type)) in.fail(fmt::format("list count type '{}' is not an integer type", count_name));
+          p.count_type = *count_type;
+          type_name = in.word();
+        }
+        const auto type = parse_type(type_name);
+        if (!type) in.fail(fmt::format("unknown PLY type '{}'", type_name));
+        p.type = *type;
+        p.name = std::string(in.word());
+        if (p.name.empty()) in.fail("property without a name");
+        elements_.back().properties.push_back(std::move(p));
+      } else if (key == "end_header") {
+        if (!in.at_eol()) in.fail("unexpected text after 'end_header'");
+        if (!has_format) in.fail("the header has no 'format' line");
+        header_end_line_ = in.line();
+        in.next_line();
+        body_offset_ = in.offset();
+        return;
+      } else {
+        in.fail(fmt::format("unknown header keyword '{}'", key));
+      }
+      in.next_line();
+    }
+  }
+
+  /// Assigns roles and checks the declared counts against the file size before anything is allocated.
+  void prepare(Element& e) {
+    const std::uint64_t available = data_.size() - body_offset_;
+    const FileLocation where{e.line, {}};
+    const std::uint64_t min_size =
+        encoding_ == Encoding::ascii ? e.properties.size() : e.min_binary_size();
+    io_detail::check_count(e.count, min_size, available, options_.max_elements, (e.name + " elements").c_str(), name_,
+                           where);
+    if (e.properties.empty() && e.count != 0) {
+      io_detail::warn(options_, name_, fmt::format("element '{}' has no properties; ignored", e.name));
+    }
+    if (e.name == "vertex") {
+      if (vertex_element_) fail_at_line(e.line, "a second 'vertex' element");
+      vertex_element_ = &e;
+      bool xyz[3] = {false, false, false};
+      for (Property& p : e.properties) {
+        if (p.is_list) continue;
+        p.role = vertex_role(p.name);
+        switch (p.role) {
+          case Role::x: xyz[0] = true; break;
+          case Role::y: xyz[1] = true; break;
+          case Role::z: xyz[2] = true; break;
+          case Role::nx:
+          case Role::ny:
+          case Role::nz: b_.has_normals = true; break;
+          case Role::red:
+          case Role::green:
+          case Role::blue:
+          case Role::alpha:
+            b_.has_colors = true;
+            if (p.role == Role::alpha) b_.has_alpha = true;
+            break;
+          case Role::u:
+          case Role::v: b_.has_uvs = true; break;
+          case Role::channel:
+            p.channel = b_.mesh.channels.size();
+            b_.mesh.channels.push_back({p.name, {}});
+            break;
+          default: break;
+        }
+      }
+      if (!(xyz[0] && xyz[1] && xyz[2])) fail_at_line(e.line, "the vertex element lacks an x, y or z property");
+      const auto n = static_cast<std::size_t>(e.count);
+      b_.mesh.positions.resize(n, Vec3::Zero());
+      if (b_.has_normals) b_.mesh.normals.resize(n, Vec3::Zero());
+      if (b_.has_colors) b_.mesh.colors.resize(n, Color::Ones());
+      if (b_.has_uvs) b_.mesh.uvs.resize(n, Vec2::Zero());
+      for (NamedChannel& c : b_.mesh.channels) c.values.resize(n, 0.0f);
+    } else if (e.name == "face" || e.name == "tristrips") {
+      bool found = false;
+      for (Property& p : e.properties) {
+        if (p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index") && !found) {
+          if (is_float(p.type)) fail_at_line(e.line, fmt::format("{} is a list of floats, not indices", p.name));
+          p.role = Role::indices;
+          found = true;
+        } else if (p.is_list && p.name == "texcoord" && e.name == "face") {
+          p.role = Role::texcoord;
+          b_.has_corner_uvs = true;
+        }
+      }
+      if (!found && e.count != 0) {
+        fail_at_line(e.line, fmt::format("the {} element has no vertex_indices list", e.name));
+      }
+      if (e.name == "face") b_.mesh.indices.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(e.count, available / 4) * 3));
+    }
+  }
+
+  // ---- per-value sinks shared by the ascii and binary paths -------------------------------------------------
+
+  void store_vertex_value(const Property& p, std::size_t v, double value) {
+    IndexedMesh& m = b_.mesh;
+    switch (p.role) {
+      case Role::x: m.positions[v].x() = value; break;
+      case Role::y: m.positions[v].y() = value; break;
+      case Role::z: m.positions[v].z() = value; break;
+      case Role::nx: m.normals[v].x() = value; break;
+      case Role::ny: m.normals[v].y() = value; break;
+      case Role::nz: m.normals[v].z() = value; break;
+      case Role::red:
+      case Role::green:
+      case Role::blue:
+      case Role::alpha: {
+        const auto k = static_cast<int>(p.role) - static_cast<int>(Role::red);
+        m.colors[v][k] = static_cast<float>(value) * color_scale(p.type);
+        break;
+      }
+      case Role::u: m.uvs[v].x() = value; break;
+      case Role::v: m.uvs[v].y() = value; break;
+      case Role::channel: m.channels[p.channel].values[v] = static_cast<float>(value); break;
+      default: break;
+    }
+  }
+
+  /// Checks a finished vertex: finite position.
+  template <typename Fail>
+  void check_vertex(std::size_t v, Fail&& fail) const {
+    if (!b_.mesh.positions[v].allFinite()) fail(fmt::format("vertex {} has a non-finite coordinate", v));
+  }
+
+  /// Appends one face or strip from its index list. `fail` reports a problem at the current place.
+  template <typename Fail>
+  void add_index_list(const Element& e, std::span<const std::int64_t> list, Fail&& fail) {
+    IndexedMesh& m = b_.mesh;
+    const std::uint64_t nv = vertex_element_ ? vertex_element_->count : 0;
+    const bool strip = e.name == "tristrips";
+    for (std::int64_t i : list) {
+      if (strip && i == -1) continue;
+      if (i < 0 || static_cast<std::uint64_t>(i) >= nv) {
+        fail(fmt::format("vertex index {} is out of range: the file has {} vertices", i, nv));
+      }
+    }
+    if (strip) {
+      // Strips restart at -1; the winding alternates, and repeated indices (stitching) give skipped triangles.
+      std::size_t start = 0;
+      while (start < list.size()) {
+        std::size_t end = start;
+        while (end < list.size() && list[end] != -1) ++end;
+        for (std::size_t k = start + 2; k < end; ++k) {
+          auto a = static_cast<Index>(list[k - 2]), b = static_cast<Index>(list[k - 1]);
+          const auto c = static_cast<Index>(list[k]);
+          if ((k - start) % 2 == 1) std::swap(a, b);
+          if (a == b || b == c || a == c) continue;
+          push_face({a, b, c});
+        }
+        start = end + 1;
+      }
+      return;
+    }
+    if (list.size() < 3) {
+      ++short_faces_;
+      return;
+    }
+    if (list.size() != 3 && !b_.has_polygons) {
+      b_.has_polygons = true;
+      for (std::size_t k = 0; k <= m.indices.size(); k += 3) m.face_offsets.push_back(static_cast<Index>(k));
+    }
+    for (std::int64_t i : list) m.indices.push_back(static_cast<Index>(i));
+    if (b_.has_polygons) m.face_offsets.push_back(static_cast<Index>(m.indices.size()));
+  }
+
+  void push_face(std::array<Index, 3> t) {
+    IndexedMesh& m = b_.mesh;
+    m.indices.insert(m.indices.end(), t.begin(), t.end());
+    if (b_.has_polygons) m.face_offsets.push_back(static_cast<Index>(m.indices.size()));
+    if (b_.has_corner_uvs) {
+      corner_uv_indices_.resize(m.indices.size(), kInvalidIndex);
+    }
+  }
+
+  template <typename Fail>
+  void add_texcoords(std::span<const double> values, std::size_t corners_before, Fail&& fail) {
+    const std::size_t corners = b_.mesh.indices.size() - corners_before;
+    if (values.size() != 2 * corners) {
+      fail(fmt::format("texcoord list has {} values for a face of {} corners", values.size(), corners));
+    }
+    corner_uv_indices_.resize(corners_before, kInvalidIndex);
+    for (std::size_t k = 0; k < corners; ++k) {
+      corner_uv_indices_.push_back(static_cast<Index>(b_.corner_uv_values.size()));
+      b_.corner_uv_values.emplace_back(values[2 * k], values[2 * k + 1]);
+    }
+  }
+
+  // ---- ascii body --------------------------------------------------------------------------------------------
+
+  void read_ascii(const Element& e) {
+    if (!ascii_) {
+      ascii_.emplace(data_.subspan(body_offset_), name_);
+      ascii_line_base_ = header_end_line_;
+    }
+    TextCursor& in = *ascii_;
+    const auto fail = [&](const std::string& reason) {
+      throw IoError(name_, FileLocation{in.line() + ascii_line_base_, {}}, reason);
+    };
+    if (e.properties.empty()) return;
+    const bool is_vertex = &e == vertex_element_;
+    std::vector<std::int64_t> list;
+    std::vector<double> texcoords;
+    for (std::uint64_t i = 0; i < e.count; ++i) {
+      const std::size_t corners_before = b_.mesh.indices.size();
+      bool has_list = false, has_tex = false;
+      for (const Property& p : e.properties) {
+        in.skip_space();
+        std::uint64_t n = 1;
+        if (p.is_list) {
+          double count = 0;
+          if (!in.try_number(count) || count < 0 || count != std::floor(count)) fail(expected(in, "a list count"));
+          if (count > static_cast<double>(in.remaining())) fail(fmt::format("list count {} exceeds the file", count));
+          n = static_cast<std::uint64_t>(count);
+          if (p.role == Role::indices) list.clear();
+          if (p.role == Role::texcoord) texcoords.clear();
+        }
+        for (std::uint64_t k = 0; k < n; ++k) {
+          in.skip_space();
+          double value = 0;
+          if (!in.try_number(value)) fail(expected(in, fmt::format("a value of property '{}'", p.name)));
+          if (is_vertex) {
+            store_vertex_value(p, static_cast<std::size_t>(i), value);
+          } else if (p.role == Role::indices) {
+            if (value != std::floor(value) || std::abs(value) > 9.0e18) fail(fmt::format("bad vertex index {}", value));
+            list.push_back(static_cast<std::int64_t>(value));
+          } else if (p.role == Role::texcoord) {
+            texcoords.push_back(value);
+          }
+        }
+        if (p.role == Role::indices) has_list = true;
+        if (p.role == Role::texcoord) has_tex = true;
+      }
+      if (is_vertex) check_vertex(static_cast<std::size_t>(i), fail);
+      if (has_list) {
+        add_index_list(e, list, fail);
+        if (b_.mesh.indices.size() > options_.max_elements) fail("too many face corners (ReadOptions::max_elements)");
+      }
+      if (has_tex && b_.mesh.indices.size() > corners_before) add_texcoords(texcoords, corners_before, fail);
+    }
+  }
+
+  static std::string expected(TextCursor& in, const std::string& what) {
+    if (in.at_end()) return "expected " + what + ", found the end of the file";
+    const std::string_view w = in.word();
+    return fmt::format("expected {}, found '{}'", what, w.substr(0, 24));
+  }
+
+  // ---- binary body -------------------------------------------------------------------------------------------
+
+  void read_binary(const Element& e) {
+    const bool swap = (encoding_ == Encoding::big) != (std::endian::native == std::endian::big);
+    const auto* bytes = reinterpret_cast<const unsigned char*>(data_.data());
+    const std::size_t size = data_.size();
+    std::size_t pos = body_offset_ + binary_pos_;
+    const auto need = [&](std::size_t n, std::uint64_t index) {
+      if (n > size - pos) {
+        fail_at_byte(pos, fmt::format("truncated file: {} element {} of {} needs {} more bytes, {} remain", e.name,
+                                      index, e.count, n, size - pos));
+      }
+    };
+    const bool is_vertex = &e == vertex_element_;
+    if (e.is_fixed_size()) {
+      const std::size_t stride = e.min_binary_size();
+      need(stride * e.count, 0);  // cannot overflow: prepare() bounded count by the file size
+      if (is_vertex) {
+        std::vector<std::size_t> offsets;
+        std::size_t off = 0;
+        for (const Property& p : e.properties) {
+          offsets.push_back(off);
+          off += type_size(p.type);
+        }
+        for (std::uint64_t v = 0; v < e.count; ++v) {
+          const unsigned char* base = bytes + pos + v * stride;
+          for (std::size_t k = 0; k < e.properties.size(); ++k) {
+            const Property& p = e.properties[k];
+            if (p.role != Role::skip) store_vertex_value(p, static_cast<std::size_t>(v), load_double(base + offsets[k], p.type, swap));
+          }
+          check_vertex(static_cast<std::size_t>(v), [&](const std::string& reason) {
+            fail_at_byte(pos + v * stride, reason);
+          });
+        }
+      }
+      pos += stride * e.count;
+      binary_pos_ = pos - body_offset_;
+      return;
+    }
+    std::vector<std::int64_t> list;
+    std::vector<double> texcoords;
+    for (std::uint64_t i = 0; i < e.count; ++i) {
+      const std::size_t element_start = pos;
+      const std::size_t corners_before = b_.mesh.indices.size();
+      const auto fail = [&](const std::string& reason) { fail_at_byte(element_start, reason); };
+      bool has_list = false, has_tex = false;
+      for (const Property& p : e.properties) {
+        if (!p.is_list) {
+          need(type_size(p.type), i);
+          if (is_vertex && p.role != Role::skip) store_vertex_value(p, static_cast<std::size_t>(i), load_double(bytes + pos, p.type, swap));
+          pos += type_size(p.type);
+          continue;
+        }
+        need(type_size(p.count_type), i);
+        const double count = load_double(bytes + pos, p.count_type, swap);
+        if (count < 0) fail_at_byte(pos, fmt::format("negative list count {}", count));
+        pos += type_size(p.count_type);
+        const auto n = static_cast<std::size_t>(count);
+        const std::size_t item = type_size(p.type);
+        if (n > (size - pos) / item) need(n * item, i);
+        if (p.role == Role::indices) {
+          list.resize(n);
+          for (std::size_t k = 0; k < n; ++k) {
+            const double value = load_double(bytes + pos + k * item, p.type, swap);
+            list[k] = static_cast<std::int64_t>(value);
+          }
+          has_list = true;
+        } else if (p.role == Role::texcoord) {
+          texcoords.resize(n);
+          for (std::size_t k = 0; k < n; ++k) texcoords[k] = load_double(bytes + pos + k * item, p.type, swap);
+          has_tex = true;
+        }
+        pos += n * item;
+      }
+      if (is_vertex) check_vertex(static_cast<std::size_t>(i), fail);
+      if (has_list) {
+        add_index_list(e, list, fail);
+        if (b_.mesh.indices.size() > options_.max_elements) fail("too many face corners (ReadOptions::max_elements)");
+      }
+      if (has_tex && b_.mesh.indices.size() > corners_before) add_texcoords(texcoords, corners_before, fail);
+    }
+    binary_pos_ = pos - body_offset_;
+  }
+
+  IndexedMesh finish() {
+    IndexedMesh& m = b_.mesh;
+    if (encoding_ != Encoding::ascii && body_offset_ + binary_pos_ < data_.size()) {
+      io_detail::warn(options_, name_,
+                      fmt::format("{} bytes after the last element ignored", data_.size() - body_offset_ - binary_pos_));
+    }
+    if (short_faces_ != 0) {
+      io_detail::warn(options_, name_, fmt::format("skipped {} faces with fewer than 3 corners", short_faces_));
+    }
+    if (b_.has_colors && !b_.has_alpha) {
+      for (Color& c : m.colors) c[3] = 1.0f;
+    }
+    if (b_.has_corner_uvs && !b_.corner_uv_values.empty()) {
+      corner_uv_indices_.resize(m.indices.size(), kInvalidIndex);
+      bool missing = false;
+      for (Index& i : corner_uv_indices_) {
+        if (i == kInvalidIndex) {
+          i = static_cast<Index>(b_.corner_uv_values.size());
+          missing = true;
+        }
+      }
+      if (missing) b_.corner_uv_values.emplace_back(0.0, 0.0);
+      m.corner_uvs.values = std::move(b_.corner_uv_values);
+      m.corner_uvs.indices = std::move(corner_uv_indices_);
+    }
+    io_detail::finish_faces(m, options_);
+    return std::move(m);
+  }
+
+  std::span<const std::byte> data_;
+  const std::string& name_;
+  const ReadOptions& options_;
+  Encoding encoding_ = Encoding::ascii;
+  std::vector<Element> elements_;
+  const Element* vertex_element_ = nullptr;
+  std::size_t body_offset_ = 0;
+  std::uint64_t header_end_line_ = 0;
+  std::size_t binary_pos_ = 0;
+  std::optional<TextCursor> ascii_;
+  std::uint64_t ascii_line_base_ = 0;
+  std::uint64_t short_faces_ = 0;
+  std::vector<Index> corner_uv_indices_;
+  Builder b_;
+};
+
+}  // namespace
+
+IndexedMesh read_ply(std::span<const std::byte> data, const std::string& name, const ReadOptions& options) {
+  return PlyReader(data, name, options).read();
+}
+
+// ---- writer --------------------------------------------------------------------------------------------------
+
+namespace {
+
+class PlyWriter {
+ public:
+  PlyWriter(const IndexedMesh& mesh, const WriteOptions& options) : m_(mesh), o_(options) {}
+
+  std::string write() {
+    double_positions_ = std::any_of(m_.positions.begin(), m_.positions.end(), [](const Vec3& p) {
+      return static_cast<double>(static_cast<float>(p.x())) != p.x() ||
+             static_cast<double>(static_cast<float>(p.y())) != p.y() ||
+             static_cast<double>(static_cast<float>(p.z())) != p.z();
+    });
+    std::size_t max_face = 3;
+    for (std::size_t f = 0; f < m_.face_count() && !m_.is_triangle_mesh(); ++f) max_face = std::max(max_face, m_.face_size(f));
+    wide_count_ = max_face > 255;
+    header();
+    for (std::size_t v = 0; v < m_.positions.size(); ++v) vertex(v);
+    for (std::size_t f = 0; f < m_.face_count(); ++f) face(f);
+    return std::move(out_);
+  }
+
+ private:
+  void header() {
+    out_ += "ply\nformat ";
+    out_ += !o_.binary ? "ascii" : o_.big_endian ? "binary_big_endian" : "binary_little_endian";
+    out_ += " 1.0\ncomment written by meshlod\n";
+    out_ += fmt::format("element vertex {}\n", m_.positions.size());
+    const char* pt = double_positions_ ? "double" : "float";
+    out_ += fmt::format("property {0} x\nproperty {0} y\nproperty {0} z\n", pt);
+    if (!m_.normals.empty()) out_ += "property float nx\nproperty float ny\nproperty float nz\n";
+    if (!m_.colors.empty()) {
+      out_ += "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n";
+    }
+    if (!m_.uvs.empty()) out_ += "property float u\nproperty float v\n";
+    for (const NamedChannel& c : m_.channels) out_ += fmt::format("property float {}\n", sanitize(c.name));
+    out_ += fmt::format("element face {}\n", m_.face_count());
+    out_ += wide_count_ ? "property list uint int vertex_indices\n" : "property list uchar int vertex_indices\n";
+    out_ += "end_header\n";
+    out_.reserve(out_.size() + m_.positions.size() * (o_.binary ? 40 : 80) + m_.indices.size() * (o_.binary ? 5 : 10));
+  }
+
+  static std::string sanitize(const std::string& name) {
+    std::string s = name.empty() ? std::string("channel") : name;
+    for (char& c : s) {
+      if (TextCursor::is_space(c)) c = '_';
+    }
+    return s;
+  }
+
+  void real(double value, bool as_double) {
+    if (!o_.binary) {
+      if (!first_) out_ += ' ';
+      io_detail::append_number(out_, value, as_double ? 17 : std::min(o_.precision <= 0 ? 9 : o_.precision, 9));
+    } else if (as_double) {
+      io_detail::append_binary(out_, value, o_.big_endian);
+    } else {
+      io_detail::append_binary(out_, static_cast<float>(value), o_.big_endian);
+    }
+    first_ = false;
+  }
+  void byte(std::uint8_t value) {
+    if (!o_.binary) {
+      if (!first_) out_ += ' ';
+      io_detail::append_number(out_, std::uint64_t{value});
+    } else {
+      out_ += static_cast<char>(value);
+    }
+    first_ = false;
+  }
+  void integer(std::uint32_t value, bool as_int32) {
+    if (!o_.binary) {
+      if (!first_) out_ += ' ';
+      io_detail::append_number(out_, std::uint64_t{value});
+    } else if (as_int32) {
+      io_detail::append_binary(out_, static_cast<std::int32_t>(value), o_.big_endian);
+    } else {
+      io_detail::append_binary(out_, value, o_.big_endian);
+    }
+    first_ = false;
+  }
+  void end_line() {
+    if (!o_.binary) out_ += '\n';
+    first_ = true;
+  }
+
+  void vertex(std::size_t v) {
+    const Vec3& p = m_.positions[v];
+    const bool prec = double_positions_ || (o_.precision > 9 && !o_.binary);
+    for (int k = 0; k < 3; ++k) real(p[k], double_positions_ || prec);
+    if (!m_.normals.empty()) {
+      for (int k = 0; k < 3; ++k) real(m_.normals[v][k], false);
+    }
+    if (!m_.colors.empty()) {
+      for (int k = 0; k < 4; ++k) {
+        const float c = std::clamp(m_.colors[v][k], 0.0f, 1.0f);
+        byte(static_cast<std::uint8_t>(std::lround(c * 255.0f)));
+      }
+    }
+    if (!m_.uvs.empty()) {
+      real(m_.uvs[v].x(), false);
+      real(m_.uvs[v].y(), false);
+    }
+    for (const NamedChannel& c : m_.channels) real(static_cast<double>(c.values[v]), false);
+    end_line();
+  }
+
+  void face(std::size_t f) {
+    const auto corners = m_.face(f);
+    if (wide_count_) {
+      integer(static_cast<std::uint32_t>(corners.size()), false);
+    } else {
+      byte(static_cast<std::uint8_t>(corners.size()));
+    }
+    for (Index i : corners) integer(i, true);
+    end_line();
+  }
+
+  const IndexedMesh& m_;
+  const WriteOptions& o_;
+  std::string out_;
+  bool double_positions_ = false;
+  bool wide_count_ = false;
+  bool first_ = true;
+};
+
+}  // namespace
+
+std::string write_ply(const IndexedMesh& mesh, const WriteOptions& options) { return PlyWriter(mesh, options).write(); }
+
+}  // namespace meshlod
