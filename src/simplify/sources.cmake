@@ -1,1 +1,4 @@
-list(APPEND MESHLOD_SOURCES)
+list(APPEND MESHLOD_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/simplify.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/edge_collapse.cpp
+)

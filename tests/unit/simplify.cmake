@@ -1,1 +1,5 @@
 # Tests of the simplify module: meshlod_add_test(test_name file.cpp ...)
+meshlod_add_test(test_simplify
+  ${CMAKE_CURRENT_LIST_DIR}/simplify/test_simplify.cpp
+)
+target_include_directories(test_simplify PRIVATE ${CMAKE_CURRENT_LIST_DIR})

@@ -1,0 +1,164 @@
+#pragma once
+
+/// Mesh simplification by edge collapse (and, later, vertex removal, triangle collapse, clustering, pair contraction).
+///
+/// The edge-collapse engine (methods qem and halfedge):
+///
+///     classify vertices: interior | boundary | complex (non-manifold) | locked
+///     Q[v] = sum of area-weighted plane quadrics of v's faces (+ boundary_weight × perpendicular planes on borders)
+///     push every edge (a, b) into a min-heap keyed by its placement's error  E = Q(p) / weight(Q)   (squared length)
+///     while no stop rule holds:                  // target_faces | target_ratio | max_error | cancelled
+///         pop the cheapest candidate; skip it if an endpoint died or changed since it was pushed (lazy invalidation)
+///         reject it if it breaks the link condition, flips or degenerates a face, or touches locked vertices
+///         collapse removed → kept at p;  Q[kept] += Q[removed];  report to the observer
+///         re-push the edges around kept (and edges refused earlier whose neighbourhood has just changed)
+///     compact the mesh; vertex_origin / face_origin give each output element's input index
+///
+/// References: M. Garland, P. Heckbert, "Surface simplification using quadric error metrics", SIGGRAPH 1997;
+/// T. Dey et al., "Topology preserving edge contraction", 1999 (link condition);
+/// A. Kapoulkine, meshoptimizer (vertex-kind legality table, error normalisation).
+
+#include <array>
+#include <cstddef>
+#include <functional>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "meshlod/core/indexed_mesh.hpp"
+
+namespace meshlod {
+
+/// Which simplification algorithm runs. Every method shares SimplifySettings' stop rules and SimplifyResult.
+enum class SimplifyMethod {
+  /// Edge collapse ordered by Garland–Heckbert quadric error, the kept vertex moved to the quadric's optimum
+  /// (3×3 solve; on a singular system the best point of the edge segment).
+  qem,
+  /// Half-edge collapse: the same engine, but the kept vertex stays at its input position (the better direction
+  /// of each edge is chosen). The output's positions are a subset of the input's.
+  halfedge,
+};
+
+/// Why simplify() stopped.
+enum class StopReason {
+  target_faces,       ///< the face count reached SimplifySettings::target_faces
+  target_ratio,       ///< the face count reached target_ratio × input faces
+  max_error,          ///< the next collapse would exceed SimplifySettings::max_error
+  no_legal_collapse,  ///< every remaining collapse is refused by a filter (topology, flips, locks, boundary)
+  cancelled,          ///< the progress callback returned false
+};
+
+/// The kind of filter that refused a candidate collapse (index into SimplifyResult::rejected).
+enum class RejectReason {
+  flip,            ///< a face would turn over (against its current normal or the input surface's normal)
+  degenerate,      ///< a face would become a sliver below SimplifySettings::min_triangle_quality
+  link_condition,  ///< the collapse would change the topology (pinch, close a hole, create a non-manifold edge)
+  boundary,        ///< preserve_boundary forbids moving a boundary vertex
+  locked,          ///< both endpoints are locked (or non-manifold, which the engine treats as locked)
+  observer,        ///< SimplifyObserver::allow_collapse returned false
+  count_,
+};
+
+/// Options of simplify(). Aggregate: use designated initializers, e.g.
+/// `simplify(mesh, {.target_ratio = 0.1, .max_error = 1e-3})`.
+///
+/// Stop rules: the simplifier stops at the first of target_faces, target_ratio and max_error to be reached. When
+/// neither target_faces nor target_ratio is set, target_ratio = 0.5 is used.
+struct SimplifySettings {
+  SimplifyMethod method = SimplifyMethod::qem;
+
+  /// Stop when the face count would drop below this. 0 = unset. A collapse removes two faces (one on a boundary),
+  /// so a closed mesh ends at target_faces or target_faces + 1; it never goes below the target.
+  std::size_t target_faces = 0;
+  /// Stop when the face count would drop below target_ratio × input faces (rounded). 0 = unset; range (0, 1].
+  double target_ratio = 0.0;
+  /// Stop before the first collapse whose error exceeds this. Unit: relative to the input's bounding-box diagonal,
+  /// or the mesh's length unit when error_is_absolute. The error of a collapse is the RMS distance of the new
+  /// position to the (area-weighted) planes of the input faces merged into it. Infinity = unset.
+  double max_error = std::numeric_limits<double>::infinity();
+  bool error_is_absolute = false;
+
+  /// Boundary vertices are never moved nor removed (the boundary polyline is kept exactly).
+  bool preserve_boundary = false;
+  /// Weight of the perpendicular-plane quadrics added along boundary edges, relative to the face quadrics
+  /// (a boundary edge of length l gets weight boundary_weight × l²). 0 lets borders erode freely.
+  double boundary_weight = 10.0;
+  /// Vertices that must keep their position and stay in the output. Empty, or one entry per input vertex.
+  std::vector<bool> locked_vertices{};
+
+  /// A collapse is refused if a changed face's quality 4√3·area / Σ edge² (1 for an equilateral triangle, 0 for a
+  /// degenerate one) falls below this and below its quality before the collapse. Range [0, 1).
+  double min_triangle_quality = 0.05;
+
+  /// Called about every 1 % of the work with the fraction done in [0, 1]; returning false stops the simplifier
+  /// (StopReason::cancelled) with a valid, partly simplified mesh. May be empty.
+  std::function<bool(double)> progress{};
+
+  /// Worker threads for the set-up phase (quadrics, initial costs); 0 = all hardware threads. The output does not
+  /// depend on this value.
+  int threads = 1;
+};
+
+/// What simplify() did.
+struct SimplifyResult {
+  std::size_t input_vertices = 0;  ///< vertices referenced by the input's faces
+  std::size_t input_faces = 0;
+  std::size_t output_vertices = 0;
+  std::size_t output_faces = 0;
+  std::size_t collapses = 0;  ///< collapses applied
+  /// Candidate collapses refused, by RejectReason. A candidate may be refused more than once (it is re-examined
+  /// when its neighbourhood changes).
+  std::array<std::size_t, static_cast<std::size_t>(RejectReason::count_)> rejected{};
+  /// Largest error of an applied collapse: relative to the input's bounding-box diagonal, and in mesh units.
+  double error = 0.0;
+  double error_absolute = 0.0;
+  StopReason stop_reason = StopReason::no_legal_collapse;
+  double time_ms = 0.0;  ///< wall time of the algorithm (set-up, collapses, compaction), excluding validation
+
+  /// Birth indices: the input vertex each output vertex is (its position may have moved), and the input face each
+  /// output face is (its corners may have been replaced by the vertices they collapsed into).
+  std::vector<Index> vertex_origin;
+  std::vector<Index> face_origin;
+
+  [[nodiscard]] std::size_t rejected_by(RejectReason r) const { return rejected[static_cast<std::size_t>(r)]; }
+};
+
+/// One applied edge collapse, in input indices (vertex and face ids are stable during the run: the kept vertex
+/// keeps its input index, surviving faces keep theirs).
+struct CollapseRecord {
+  Index kept = kInvalidIndex;     ///< the vertex that stays
+  Index removed = kInvalidIndex;  ///< the vertex that disappears
+  Vec3 kept_position_before;      ///< kept's position before the collapse
+  Vec3 removed_position;          ///< removed's position before the collapse
+  Vec3 new_position;              ///< kept's position after the collapse
+  double error = 0.0;             ///< the collapse's error, relative to the bounding-box diagonal
+  std::span<const Index> removed_faces;  ///< faces deleted (1 or 2); valid only during the callback
+};
+
+/// Receives the simplifier's events, so that progressive meshes, LOD chains or logging can be built on top without
+/// the simplifier knowing them. All callbacks run on the calling thread, in collapse order.
+struct SimplifyObserver {
+  virtual ~SimplifyObserver() = default;
+  /// Before the first collapse, with the input as given.
+  virtual void on_start(const IndexedMesh& /*input*/) {}
+  /// An extra filter: return false to refuse the collapse (counted as RejectReason::observer).
+  virtual bool allow_collapse(Index /*kept*/, Index /*removed*/, const Vec3& /*new_position*/) { return true; }
+  /// After each applied collapse.
+  virtual void on_collapse(const CollapseRecord& /*record*/) {}
+  /// After compaction, with the final result (vertex_origin and face_origin set).
+  virtual void on_finish(const SimplifyResult& /*result*/) {}
+};
+
+/// Simplifies a triangle mesh in place.
+///
+/// Polygon meshes are triangulated first. Per-vertex attributes (normals, colors, uvs, channels) and face materials
+/// are carried to the surviving vertices and faces; corner (wedge) attributes are dropped in this version.
+/// Vertices no face uses are dropped. Non-manifold vertices are kept fixed; the topology of the manifold part
+/// (Euler characteristic, genus, boundary loops, no new non-manifold edge) is preserved. Deterministic.
+///
+/// Throws InvalidInput if the mesh is inconsistent (see check_consistent), a setting is out of range, or
+/// locked_vertices has the wrong size. "Target not reached" is not an error: see SimplifyResult::stop_reason.
+/// Complexity: O(F log F) time, O(V + F) memory.
+SimplifyResult simplify(IndexedMesh& mesh, const SimplifySettings& settings = {}, SimplifyObserver* observer = nullptr);
+
+}  // namespace meshlod

@@ -1,0 +1,647 @@
+#include "simplify/detail/edge_collapse.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "meshlod/simplify/quadric.hpp"
+
+// Data layout. The engine does not use core's Connectivity: a collapse rewrites the faces around the removed
+// vertex, which a static half-edge structure cannot follow, and the collapse loop only ever needs "faces around a
+// vertex". So it keeps its own flat vertex → face lists (CSR-like slots in one pool, each slot with spare capacity;
+// a slot that overflows moves to the pool's end, and the pool is compacted when it would grow), the triangle
+// corners of the input (rewritten in place), and a binary min-heap of candidate collapses with lazy invalidation
+// by per-vertex version stamps. There is no per-collapse heap allocation.
+//
+/* Collapse of `removed` (r) into `kept` (k), interior edge:
+
+          w1                       w1
+         /  \                     /  \
+        / f1 \                   /    \
+     r ------- k      ==>       /  k'  \         f1, f2 deleted; r's other faces now use k;
+        \ f2 /                   \    /          k' = k moved to the placement p
+         \  /                     \  /
+          w2                       w2
+
+*/
+// Legality, by vertex kind (r removed, k kept):
+//                 k interior  k boundary  k complex  k locked
+//   r interior       yes         yes        yes        yes (p = k)
+//   r boundary       yes         yes (*)    no         yes (p = k)
+//   r complex/locked no          no         no         no
+// (*) through the link condition with a virtual vertex joined to every boundary vertex: a boundary edge's link
+// holds the virtual vertex, an interior edge's does not, so pinches and hole closures are refused.
+
+namespace meshlod::detail {
+namespace {
+
+constexpr std::uint8_t kBoundary = 1;      // on one boundary loop, one open fan
+constexpr std::uint8_t kComplex = 2;       // non-manifold edge or several fans: kept fixed
+constexpr std::uint8_t kLocked = 4;        // SimplifySettings::locked_vertices
+constexpr std::uint8_t kBorderLocked = 8;  // SimplifySettings::preserve_boundary on a boundary vertex
+constexpr std::uint8_t kFixed = kComplex | kLocked | kBorderLocked;
+constexpr std::uint8_t kDead = 16;      // collapsed away
+constexpr std::uint8_t kRefused = 32;   // a candidate at this vertex was refused: re-examine when its ring changes
+
+// Reference-normal guard: a changed face must keep dot(n, reference) > kNormalMargin · |n| · |reference|.
+constexpr double kNormalMargin = 1e-3;
+
+struct Candidate {
+  float cost;  // mean squared distance (absolute length²); float is enough for ordering
+  Index removed;
+  Index kept;
+  std::uint32_t removed_version;
+  std::uint32_t kept_version;
+};
+
+struct CandidateGreater {
+  bool operator()(const Candidate& a, const Candidate& b) const { return a.cost > b.cost; }
+};
+
+struct Slot {
+  Index begin = 0;
+  std::uint32_t size = 0;
+  std::uint32_t capacity = 0;
+};
+
+// What choose() decided for an edge.
+struct Choice {
+  Index removed = kInvalidIndex;
+  Index kept = kInvalidIndex;
+  Vec3 position;
+  double cost = 0;  // mean squared distance, length²
+};
+
+Vec3 triangle_normal(const Vec3& a, const Vec3& b, const Vec3& c) { return (b - a).cross(c - a); }
+
+// 4√3·area / Σ edge²; |n| = 2·area.
+double triangle_quality(const Vec3& a, const Vec3& b, const Vec3& c, double normal_length) {
+  const double l2 = (b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm();
+  return l2 > 0 ? 2.0 * std::sqrt(3.0) * normal_length / l2 : 0.0;
+}
+
+class Engine {
+ public:
+  Engine(IndexedMesh& mesh, const SimplifySettings& settings, const StopRule& stop, Placement placement,
+         SimplifyObserver* observer, SimplifyResult& result)
+      : pos_(mesh.positions),
+        tri_(mesh.indices),
+        settings_(settings),
+        stop_(stop),
+        placement_(placement),
+        observer_(observer),
+        result_(result) {}
+
+  void run();
+
+ private:
+  void build_adjacency();
+  void classify_and_build_quadrics();
+  void build_queue();
+
+  [[nodiscard]] bool choose(Index a, Index b, Choice& choice, RejectReason& why) const;
+  [[nodiscard]] Vec3 optimal_position(const Quadric& q, const Vec3& pa, const Vec3& pb) const;
+  [[nodiscard]] bool check_link(Index r, Index k, std::array<Index, 2>& removed_faces, int& removed_count);
+  [[nodiscard]] bool check_faces(Index moving, Index replacement, const Vec3& p, Index skip_vertex,
+                                 RejectReason& why) const;
+  void apply(const Choice& c, const std::array<Index, 2>& removed_faces, int removed_count);
+  void push_edges_of(Index v, Index skip);
+  void push_candidate(Index a, Index b);
+  void collect_ring(Index v, std::vector<Index>& out);
+  void erase_face(Index v, Index f);
+  void compact_pool(std::size_t extra);
+  std::uint32_t next_stamp();
+  void refuse(Index r, Index k, RejectReason why) {
+    ++result_.rejected[static_cast<std::size_t>(why)];
+    flags_[r] |= kRefused;
+    flags_[k] |= kRefused;
+  }
+
+  [[nodiscard]] std::span<const Index> faces_of(Index v) const { return {pool_.data() + slot_[v].begin, slot_[v].size}; }
+
+  std::vector<Vec3>& pos_;
+  std::vector<Index>& tri_;
+  const SimplifySettings& settings_;
+  const StopRule& stop_;
+  Placement placement_;
+  SimplifyObserver* observer_;
+  SimplifyResult& result_;
+
+  std::size_t vertex_count_ = 0;
+  std::size_t face_count_ = 0;  // faces alive
+  std::vector<Quadric> quadric_;
+  std::vector<Vec3> reference_normal_;  // unit area-weighted normal of the input at each vertex
+  std::vector<std::uint8_t> flags_;
+  std::vector<std::uint32_t> version_;
+  std::vector<Slot> slot_;
+  std::vector<Index> pool_;
+  std::vector<std::uint32_t> mark_;
+  std::uint32_t stamp_ = 0;
+  std::vector<Candidate> heap_;
+  std::vector<Index> ring_;
+  std::vector<Index> ring2_;
+};
+
+std::uint32_t Engine::next_stamp() {
+  if (++stamp_ == 0) {
+    std::fill(mark_.begin(), mark_.end(), 0u);
+    stamp_ = 1;
+  }
+  return stamp_;
+}
+
+void Engine::build_adjacency() {
+  vertex_count_ = pos_.size();
+  const std::size_t nf = tri_.size() / 3;
+  slot_.assign(vertex_count_, Slot{});
+  // Faces that repeat a vertex carry no surface: drop them up front.
+  face_count_ = 0;
+  for (std::size_t f = 0; f < nf; ++f) {
+    const Index a = tri_[3 * f], b = tri_[3 * f + 1], c = tri_[3 * f + 2];
+    if (a == b || b == c || c == a) {
+      tri_[3 * f] = tri_[3 * f + 1] = tri_[3 * f + 2] = kInvalidIndex;
+      continue;
+    }
+    ++face_count_;
+    ++slot_[a].size, ++slot_[b].size, ++slot_[c].size;
+  }
+  // Spare capacity per slot: a collapse merges two lists, most merges then fit in place.
+  constexpr std::uint32_t kSpare = 3;
+  Index offset = 0;
+  for (Slot& s : slot_) {
+    s.begin = offset;
+    s.capacity = s.size + (s.size > 0 ? kSpare : 0);
+    offset += s.capacity;
+    s.size = 0;
+  }
+  pool_.reserve(static_cast<std::size_t>(offset) * 3 / 2 + 16);
+  pool_.resize(offset);
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (tri_[3 * f] == kInvalidIndex) continue;
+    for (int k = 0; k < 3; ++k) {
+      Slot& s = slot_[tri_[3 * f + k]];
+      pool_[s.begin + s.size++] = static_cast<Index>(f);
+    }
+  }
+}
+
+// Per vertex, from its face list alone: the kind of each incident edge (manifold, boundary, complex) from the
+// counts of faces using it in each direction, the number of fans by walking them, the face and boundary quadrics,
+// and the reference normal. O(Σ valence²).
+void Engine::classify_and_build_quadrics() {
+  const std::size_t nf = tri_.size() / 3;
+  std::vector<Vec3> face_normal(nf, Vec3::Zero());  // unit
+  std::vector<double> face_area(nf, 0.0);
+  std::vector<Vec3> face_cross(nf, Vec3::Zero());
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (tri_[3 * f] == kInvalidIndex) continue;
+    const Vec3 n = triangle_normal(pos_[tri_[3 * f]], pos_[tri_[3 * f + 1]], pos_[tri_[3 * f + 2]]);
+    const double len = n.norm();
+    face_cross[f] = n;
+    face_area[f] = 0.5 * len;
+    if (len > 0) face_normal[f] = n / len;
+  }
+
+  quadric_.assign(vertex_count_, Quadric{});
+  reference_normal_.assign(vertex_count_, Vec3::Zero());
+  flags_.assign(vertex_count_, 0);
+  version_.assign(vertex_count_, 0);
+  mark_.assign(vertex_count_, 0);
+
+  std::vector<Index> nxt, prv, face;
+  for (Index v = 0; v < vertex_count_; ++v) {
+    const auto faces = faces_of(v);
+    const std::size_t d = faces.size();
+    if (d == 0) continue;
+    nxt.resize(d), prv.resize(d), face.resize(d);
+    Quadric q;
+    Vec3 ref = Vec3::Zero();
+    for (std::size_t i = 0; i < d; ++i) {
+      const Index f = faces[i];
+      const int c = tri_[3 * f] == v ? 0 : (tri_[3 * f + 1] == v ? 1 : 2);
+      nxt[i] = tri_[3 * f + (c + 1) % 3];
+      prv[i] = tri_[3 * f + (c + 2) % 3];
+      face[i] = f;
+      const Vec3& n = face_normal[f];
+      q += Quadric::plane(n, -n.dot(pos_[v]), face_area[f], face_area[f]);
+      ref += face_cross[f];
+    }
+    const auto count = [&](const std::vector<Index>& side, Index w) {
+      return static_cast<int>(std::count(side.begin(), side.end(), w));
+    };
+    bool complex = false;
+    int boundary_out = 0, boundary_in = 0;
+    std::size_t start = 0;
+    for (std::size_t i = 0; i < d && !complex; ++i) {
+      // Edge v → nxt[i]: the same direction count (out) must be 1, the reverse (in) 0 or 1.
+      const int out_n = count(nxt, nxt[i]), in_n = count(prv, nxt[i]);
+      if (out_n != 1 || in_n > 1) complex = true;
+      if (in_n == 0) {
+        ++boundary_out;
+        const Vec3 e = pos_[nxt[i]] - pos_[v];
+        const Vec3 nb = e.cross(face_normal[face[i]]);
+        const double len = nb.norm();
+        if (len > 0) {
+          const Vec3 u = nb / len;
+          q += Quadric::plane(u, -u.dot(pos_[v]), settings_.boundary_weight * e.squaredNorm(), 0.0);
+        }
+      }
+      // Edge prv[i] → v.
+      const int in_p = count(prv, prv[i]), out_p = count(nxt, prv[i]);
+      if (in_p != 1 || out_p > 1) complex = true;
+      if (out_p == 0) {
+        ++boundary_in;
+        start = i;  // the open fan starts at the face whose incoming edge is a boundary
+        const Vec3 e = pos_[v] - pos_[prv[i]];
+        const Vec3 nb = e.cross(face_normal[face[i]]);
+        const double len = nb.norm();
+        if (len > 0) {
+          const Vec3 u = nb / len;
+          q += Quadric::plane(u, -u.dot(pos_[v]), settings_.boundary_weight * e.squaredNorm(), 0.0);
+        }
+      }
+    }
+    if (!complex && boundary_out != boundary_in) complex = true;
+    if (!complex && boundary_out > 1) complex = true;  // several open fans
+    if (!complex) {
+      // Walk the fan across v → nxt edges; it must visit every face once.
+      std::size_t visited = 1, i = start;
+      while (visited <= d) {
+        const auto it = std::find(prv.begin(), prv.end(), nxt[i]);
+        if (it == prv.end()) break;  // reached the boundary
+        i = static_cast<std::size_t>(it - prv.begin());
+        if (i == start) break;
+        ++visited;
+      }
+      if (visited != d) complex = true;
+    }
+    if (complex) {
+      flags_[v] |= kComplex;
+    } else if (boundary_out == 1) {
+      flags_[v] |= kBoundary;
+      if (settings_.preserve_boundary) flags_[v] |= kBorderLocked;
+    }
+    if (!settings_.locked_vertices.empty() && settings_.locked_vertices[v]) flags_[v] |= kLocked;
+    quadric_[v] = q;
+    const double len = ref.norm();
+    reference_normal_[v] = len > 0 ? Vec3(ref / len) : Vec3::Zero();
+  }
+}
+
+Vec3 Engine::optimal_position(const Quadric& q, const Vec3& pa, const Vec3& pb) const {
+  Vec3 p;
+  if (q.minimizer(p)) {
+    // A well-conditioned optimum far from the edge is still a numerical accident more often than a feature.
+    const Vec3 mid = 0.5 * (pa + pb);
+    if ((p - mid).squaredNorm() <= 4.0 * (pb - pa).squaredNorm()) return p;
+  }
+  return q.segment_minimizer(pa, pb);
+}
+
+bool Engine::choose(Index a, Index b, Choice& c, RejectReason& why) const {
+  const std::uint8_t fa = flags_[a], fb = flags_[b];
+  // a may go into b if a is free, and b is not complex unless a is interior.
+  const bool a_into_b = !(fa & kFixed) && (!(fb & kComplex) || !(fa & kBoundary));
+  const bool b_into_a = !(fb & kFixed) && (!(fa & kComplex) || !(fb & kBoundary));
+  if (!a_into_b && !b_into_a) {
+    why = ((fa | fb) & (kLocked | kComplex)) ? RejectReason::locked : RejectReason::boundary;
+    return false;
+  }
+  const Quadric q = quadric_[a] + quadric_[b];
+  if (a_into_b && b_into_a) {
+    if (placement_ == Placement::endpoint) {
+      const double cost_keep_b = q.mean_squared_distance(pos_[b]);
+      const double cost_keep_a = q.mean_squared_distance(pos_[a]);
+      const bool keep_b = cost_keep_b < cost_keep_a || (cost_keep_b == cost_keep_a && b < a);
+      c.removed = keep_b ? a : b;
+      c.kept = keep_b ? b : a;
+      c.position = pos_[c.kept];
+      c.cost = keep_b ? cost_keep_b : cost_keep_a;
+      return true;
+    }
+    c.position = optimal_position(q, pos_[a], pos_[b]);
+    c.cost = q.mean_squared_distance(c.position);
+    // Keep the boundary vertex (its kind survives), else the one nearer the new position (its birth index
+    // describes the output vertex best).
+    bool keep_b;
+    if ((fa & kBoundary) != (fb & kBoundary)) {
+      keep_b = (fb & kBoundary) != 0;
+    } else {
+      const double da = (pos_[a] - c.position).squaredNorm(), db = (pos_[b] - c.position).squaredNorm();
+      keep_b = db < da || (db == da && b < a);
+    }
+    c.removed = keep_b ? a : b;
+    c.kept = keep_b ? b : a;
+    return true;
+  }
+  c.removed = a_into_b ? a : b;
+  c.kept = a_into_b ? b : a;
+  c.position = pos_[c.kept];  // the kept vertex is fixed
+  c.cost = q.mean_squared_distance(c.position);
+  return true;
+}
+
+void Engine::push_candidate(Index a, Index b) {
+  Choice c;
+  RejectReason why;
+  if (!choose(a, b, c, why)) {
+    ++result_.rejected[static_cast<std::size_t>(why)];
+    return;
+  }
+  heap_.push_back({static_cast<float>(c.cost), c.removed, c.kept, version_[c.removed], version_[c.kept]});
+  std::push_heap(heap_.begin(), heap_.end(), CandidateGreater{});
+}
+
+void Engine::collect_ring(Index v, std::vector<Index>& out) {
+  out.clear();
+  const std::uint32_t s = next_stamp();
+  mark_[v] = s;
+  for (const Index f : faces_of(v)) {
+    for (int k = 0; k < 3; ++k) {
+      const Index w = tri_[3 * f + k];
+      if (mark_[w] != s) {
+        mark_[w] = s;
+        out.push_back(w);
+      }
+    }
+  }
+}
+
+void Engine::build_queue() {
+  heap_.reserve(tri_.size() + 64);  // ≈ 3 edges per face before the loop; grows amortised afterwards
+  for (Index v = 0; v < vertex_count_; ++v) {
+    collect_ring(v, ring_);
+    for (const Index w : ring_) {
+      if (w <= v) continue;
+      Choice c;
+      RejectReason why;
+      if (!choose(v, w, c, why)) continue;  // kind refusals of the initial edges are not counted as rejections
+      heap_.push_back({static_cast<float>(c.cost), c.removed, c.kept, 0u, 0u});
+    }
+  }
+  std::make_heap(heap_.begin(), heap_.end(), CandidateGreater{});
+}
+
+// Link condition (Dey et al.) with a virtual vertex joined to all boundary vertices:
+// |Lk(r) ∩ Lk(k)| == |Lk(rk)|, plus the tetrahedron exception (both valences 3 would leave two coincident faces).
+bool Engine::check_link(Index r, Index k, std::array<Index, 2>& removed_faces, int& removed_count) {
+  const std::uint32_t s1 = next_stamp();
+  const std::uint32_t s2 = next_stamp();
+  for (const Index f : faces_of(k)) {
+    mark_[tri_[3 * f]] = s1, mark_[tri_[3 * f + 1]] = s1, mark_[tri_[3 * f + 2]] = s1;
+  }
+  removed_count = 0;
+  int common = 0;
+  for (const Index f : faces_of(r)) {
+    const Index* t = &tri_[3 * f];
+    if (t[0] == k || t[1] == k || t[2] == k) {
+      if (removed_count == 2) return false;
+      removed_faces[removed_count++] = f;
+    }
+    for (int j = 0; j < 3; ++j) {
+      const Index w = t[j];
+      if (w != r && w != k && mark_[w] == s1) {
+        mark_[w] = s2;
+        ++common;
+      }
+    }
+  }
+  if (removed_count == 0) return false;
+  const bool rb = flags_[r] & kBoundary, kb = flags_[k] & kBoundary;
+  const int expected = removed_count + (removed_count == 1 ? 1 : 0);
+  if (common + (rb && kb ? 1 : 0) != expected) return false;
+  const std::size_t valence_r = slot_[r].size + (rb ? 2 : 0), valence_k = slot_[k].size + (kb ? 2 : 0);
+  return !(valence_r == 3 && valence_k == 3);
+}
+
+// The faces of `moving` that do not contain `skip_vertex`, with `moving` moved to p and renamed `replacement`:
+// none may turn against its current normal or against the input's normals at its corners, nor become a sliver.
+bool Engine::check_faces(Index moving, Index replacement, const Vec3& p, Index skip_vertex,
+                         RejectReason& why) const {
+  const double min_quality = settings_.min_triangle_quality;
+  for (const Index f : faces_of(moving)) {
+    const Index* t = &tri_[3 * f];
+    if (t[0] == skip_vertex || t[1] == skip_vertex || t[2] == skip_vertex) continue;
+    const int c = t[0] == moving ? 0 : (t[1] == moving ? 1 : 2);
+    const Index i1 = t[(c + 1) % 3], i2 = t[(c + 2) % 3];
+    const Vec3& p0 = pos_[moving];
+    const Vec3& p1 = pos_[i1];
+    const Vec3& p2 = pos_[i2];
+    const Vec3 n_old = triangle_normal(p0, p1, p2);
+    const Vec3 n_new = triangle_normal(p, p1, p2);
+    if (n_new.dot(n_old) <= 0) {
+      why = RejectReason::flip;
+      return false;
+    }
+    const Vec3 ref = reference_normal_[replacement] + reference_normal_[i1] + reference_normal_[i2];
+    const double len_new = n_new.norm();
+    if (n_new.dot(ref) <= kNormalMargin * len_new * ref.norm()) {
+      why = RejectReason::flip;
+      return false;
+    }
+    const double q_new = triangle_quality(p, p1, p2, len_new);
+    if (len_new == 0 || (q_new < min_quality && q_new < triangle_quality(p0, p1, p2, n_old.norm()))) {
+      why = RejectReason::degenerate;
+      return false;
+    }
+  }
+  return true;
+}
+
+void Engine::erase_face(Index v, Index f) {
+  Slot& s = slot_[v];
+  Index* begin = pool_.data() + s.begin;
+  Index* end = begin + s.size;
+  Index* it = std::find(begin, end, f);
+  if (it == end) return;
+  std::copy(it + 1, end, it);
+  --s.size;
+}
+
+void Engine::compact_pool(std::size_t extra) {
+  std::size_t total = extra;
+  for (Index v = 0; v < vertex_count_; ++v) {
+    if (!(flags_[v] & kDead)) total += slot_[v].size + 2;
+  }
+  std::vector<Index> fresh;
+  fresh.reserve(total * 3 / 2 + 16);
+  for (Index v = 0; v < vertex_count_; ++v) {
+    Slot& s = slot_[v];
+    if (flags_[v] & kDead) {
+      s = Slot{};
+      continue;
+    }
+    const Index begin = static_cast<Index>(fresh.size());
+    fresh.insert(fresh.end(), pool_.begin() + s.begin, pool_.begin() + s.begin + s.size);
+    fresh.resize(fresh.size() + 2);
+    s.begin = begin;
+    s.capacity = s.size + 2;
+  }
+  pool_.swap(fresh);
+}
+
+void Engine::apply(const Choice& c, const std::array<Index, 2>& removed_faces, int removed_count) {
+  const Index r = c.removed, k = c.kept;
+  for (int i = 0; i < removed_count; ++i) {
+    const Index f = removed_faces[i];
+    for (int j = 0; j < 3; ++j) {
+      const Index w = tri_[3 * f + j];
+      if (w != r) erase_face(w, f);  // k and the opposite vertex
+    }
+  }
+  if (observer_) {
+    CollapseRecord record;
+    record.kept = k;
+    record.removed = r;
+    record.kept_position_before = pos_[k];
+    record.removed_position = pos_[r];
+    record.new_position = c.position;
+    record.error = std::sqrt(c.cost) / stop_.diagonal;
+    record.removed_faces = std::span<const Index>(removed_faces.data(), static_cast<std::size_t>(removed_count));
+    observer_->on_collapse(record);
+  }
+  for (int i = 0; i < removed_count; ++i) {
+    const Index f = removed_faces[i];
+    tri_[3 * f] = tri_[3 * f + 1] = tri_[3 * f + 2] = kInvalidIndex;
+  }
+  // Merge r's surviving faces into k's slot, renaming r to k.
+  std::uint32_t extra = 0;
+  for (const Index f : faces_of(r)) {
+    Index* t = &tri_[3 * f];
+    if (t[0] == kInvalidIndex) continue;
+    (t[0] == r ? t[0] : (t[1] == r ? t[1] : t[2])) = k;
+    ++extra;
+  }
+  const std::uint32_t merged = slot_[k].size + extra;
+  if (merged > slot_[k].capacity) {
+    const std::size_t capacity = merged + 4;
+    if (pool_.size() + capacity > pool_.capacity()) compact_pool(capacity);
+    Slot& s = slot_[k];
+    const Index begin = static_cast<Index>(pool_.size());
+    pool_.resize(pool_.size() + capacity);
+    std::copy(pool_.begin() + s.begin, pool_.begin() + s.begin + s.size, pool_.begin() + begin);
+    s.begin = begin;
+    s.capacity = static_cast<std::uint32_t>(capacity);
+  }
+  Slot& sk = slot_[k];
+  const Slot& sr = slot_[r];
+  for (std::uint32_t i = 0; i < sr.size; ++i) {
+    const Index f = pool_[sr.begin + i];
+    if (tri_[3 * f] != kInvalidIndex) pool_[sk.begin + sk.size++] = f;
+  }
+  slot_[r] = Slot{sr.begin, 0, 0};
+
+  flags_[k] |= flags_[r] & kBoundary;
+  flags_[r] |= kDead;
+  quadric_[k] += quadric_[r];
+  pos_[k] = c.position;
+  ++version_[k];
+  face_count_ -= static_cast<std::size_t>(removed_count);
+}
+
+void Engine::push_edges_of(Index v, Index skip) {
+  collect_ring(v, ring2_);
+  for (const Index w : ring2_) {
+    if (w != v && w != skip) push_candidate(v, w);
+  }
+}
+
+void Engine::run() {
+  build_adjacency();
+  classify_and_build_quadrics();
+  build_queue();
+  result_.collapses = 0;
+
+  const std::size_t initial_faces = face_count_;
+  const std::size_t target = stop_.target_faces;
+  const std::size_t work = initial_faces > target ? initial_faces - target : 0;
+  const std::size_t progress_step = std::max<std::size_t>(1, work / 100);
+  std::size_t next_progress = initial_faces > progress_step ? initial_faces - progress_step : 0;
+  const double max_cost = stop_.max_error_absolute * stop_.max_error_absolute;
+  double max_applied = 0;
+
+  StopReason reason = StopReason::no_legal_collapse;
+  std::array<Index, 2> removed_faces{};
+  while (true) {
+    if (face_count_ <= target) {
+      reason = stop_.target_reason;
+      break;
+    }
+    if (heap_.empty()) {
+      reason = StopReason::no_legal_collapse;
+      break;
+    }
+    const Candidate top = heap_.front();
+    std::pop_heap(heap_.begin(), heap_.end(), CandidateGreater{});
+    heap_.pop_back();
+    if ((flags_[top.removed] | flags_[top.kept]) & kDead) continue;
+    if (version_[top.removed] != top.removed_version || version_[top.kept] != top.kept_version) continue;
+
+    Choice c;
+    RejectReason why;
+    if (!choose(top.removed, top.kept, c, why)) continue;
+    if (c.cost > max_cost) {
+      reason = StopReason::max_error;
+      break;
+    }
+    int removed_count = 0;
+    if (!check_link(c.removed, c.kept, removed_faces, removed_count)) {
+      refuse(c.removed, c.kept, RejectReason::link_condition);
+      continue;
+    }
+    if (face_count_ - static_cast<std::size_t>(removed_count) < target) {
+      reason = stop_.target_reason;  // a two-face collapse would overshoot a target one face away
+      break;
+    }
+    if (!check_faces(c.removed, c.kept, c.position, c.kept, why) ||
+        (c.position != pos_[c.kept] && !check_faces(c.kept, c.kept, c.position, c.removed, why))) {
+      refuse(c.removed, c.kept, why);
+      continue;
+    }
+    if (observer_ && !observer_->allow_collapse(c.kept, c.removed, c.position)) {
+      refuse(c.removed, c.kept, RejectReason::observer);
+      continue;
+    }
+
+    apply(c, removed_faces, removed_count);
+    ++result_.collapses;
+    max_applied = std::max(max_applied, c.cost);
+
+    // Re-examine refused candidates whose neighbourhood just changed, then the edges of the kept vertex.
+    collect_ring(c.kept, ring_);
+    for (const Index w : ring_) {
+      if (w == c.kept || !(flags_[w] & kRefused)) continue;
+      flags_[w] &= static_cast<std::uint8_t>(~kRefused);
+      ++version_[w];
+      push_edges_of(w, c.kept);
+    }
+    flags_[c.kept] &= static_cast<std::uint8_t>(~kRefused);
+    for (const Index w : ring_) {
+      if (w != c.kept) push_candidate(c.kept, w);
+    }
+
+    if (settings_.progress && face_count_ <= next_progress) {
+      next_progress = face_count_ > progress_step ? face_count_ - progress_step : 0;
+      const double done = work > 0 ? static_cast<double>(initial_faces - face_count_) / static_cast<double>(work) : 1;
+      if (!settings_.progress(std::min(1.0, done))) {
+        reason = StopReason::cancelled;
+        break;
+      }
+    }
+  }
+  result_.stop_reason = reason;
+  result_.error_absolute = std::sqrt(max_applied);
+  result_.error = result_.error_absolute / stop_.diagonal;
+}
+
+}  // namespace
+
+void collapse_edges(IndexedMesh& mesh, const SimplifySettings& settings, const StopRule& stop, Placement placement,
+                    SimplifyObserver* observer, SimplifyResult& result) {
+  Engine engine(mesh, settings, stop, placement, observer, result);
+  engine.run();
+}
+
+}  // namespace meshlod::detail
