@@ -70,6 +70,8 @@ struct ChunkStats {
   double sum = 0;
   double sum2 = 0;
   std::size_t count = 0;
+  Index max_face = kInvalidIndex;  ///< area chunks: where the chunk's largest distance was sampled
+  double max_r1 = 0, max_r2 = 0;   ///< ... at a + r1·(b - a) + r2·(c - a)
 
   void add(double d) {
     max = std::max(max, d);
@@ -78,6 +80,50 @@ struct ChunkStats {
     ++count;
   }
 };
+
+constexpr int kRefineCandidates = 64;
+constexpr int kRefineIterations = 48;
+
+/// Local maximum of the distance to `to` over triangle `face` of `mesh`, by a compass search in (r1, r2) started at
+/// a sample: sampling finds the neighbourhood of the peak, the search climbs it, so the max no longer depends on
+/// how close the luckiest sample fell to the peak (its error shrinks from the sample spacing to 2^-48 of a face).
+double refine_local_max(const IndexedMesh& mesh, const TriangleBvh& to, Index face, double r1, double r2,
+                        double start) {
+  const auto [ia, ib, ic] = mesh.triangle(face);
+  const Vec3& a = mesh.positions[ia];
+  const Vec3 ab = mesh.positions[ib] - a;
+  const Vec3 ac = mesh.positions[ic] - a;
+  Index hint = kInvalidIndex;
+  auto eval = [&](double x, double y) {
+    const ClosestPoint cp = to.closest_point(a + x * ab + y * ac, std::numeric_limits<double>::infinity(), hint);
+    hint = cp.face;
+    return cp.distance;
+  };
+  double best = std::max(start, eval(r1, r2));
+  double step = 1.0 / 16;
+  static constexpr double kDirs[6][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, -1}, {-1, 1}};
+  for (int it = 0; it < kRefineIterations; ++it) {
+    bool moved = false;
+    for (const auto& d : kDirs) {
+      double x = std::clamp(r1 + step * d[0], 0.0, 1.0);
+      double y = std::clamp(r2 + step * d[1], 0.0, 1.0);
+      if (x + y > 1) {  // back onto the edge bc, keeping x - y
+        const double excess = (x + y - 1) / 2;
+        x = std::clamp(x - excess, 0.0, 1.0);
+        y = 1 - x;
+      }
+      const double v = eval(x, y);
+      if (v > best) {
+        best = v;
+        r1 = x;
+        r2 = y;
+        moved = true;
+      }
+    }
+    if (!moved) step /= 2;
+  }
+  return best;
+}
 
 ChunkStats run_task(const Task& task, const Direction& dir, std::uint64_t seed, bool include_vertices) {
   ChunkStats stats;
@@ -88,6 +134,11 @@ ChunkStats run_task(const Task& task, const Direction& dir, std::uint64_t seed, 
     for (const SurfaceSample& s : samples) {
       const ClosestPoint cp = dir.to->closest_point(s.position, std::numeric_limits<double>::infinity(), hint);
       hint = cp.face;
+      if (cp.distance > stats.max || stats.max_face == kInvalidIndex) {
+        stats.max_face = s.face;
+        stats.max_r1 = s.barycentric[1];
+        stats.max_r2 = s.barycentric[2];
+      }
       stats.add(cp.distance);
     }
     return stats;
@@ -187,6 +238,36 @@ CompareResult compare(const IndexedMesh& a, const IndexedMesh& b, const CompareS
     out[d]->mean = total[d].sum / count;
     out[d]->rms = std::sqrt(total[d].sum2 / count);
     out[d]->samples = total[d].count;
+  }
+  if (settings.refine_max) {
+    // The best chunks of each direction, in a fixed order (distance, then chunk index), refined in parallel.
+    std::vector<std::size_t> order;
+    for (std::size_t t = 0; t < tasks.size(); ++t)
+      if (stats[t].max_face != kInvalidIndex) order.push_back(t);
+    std::vector<std::size_t> picked;
+    for (int d = 0; d < 2; ++d) {
+      std::vector<std::size_t> mine;
+      for (std::size_t t : order)
+        if (tasks[t].direction == d) mine.push_back(t);
+      const std::size_t k = std::min<std::size_t>(kRefineCandidates, mine.size());
+      std::partial_sort(mine.begin(), mine.begin() + static_cast<std::ptrdiff_t>(k), mine.end(),
+                        [&](std::size_t x, std::size_t y) {
+                          return stats[x].max != stats[y].max ? stats[x].max > stats[y].max : x < y;
+                        });
+      picked.insert(picked.end(), mine.begin(), mine.begin() + static_cast<std::ptrdiff_t>(k));
+    }
+    std::vector<double> refined(picked.size());
+    arena.execute([&] {
+      tbb::parallel_for(std::size_t{0}, picked.size(), [&](std::size_t i) {
+        const ChunkStats& c = stats[picked[i]];
+        const Direction& dir = dirs[tasks[picked[i]].direction];
+        refined[i] = refine_local_max(*dir.from->mesh, *dir.to, c.max_face, c.max_r1, c.max_r2, c.max);
+      });
+    });
+    for (std::size_t i = 0; i < picked.size(); ++i) {
+      OneSidedDistance& o = *out[tasks[picked[i]].direction];
+      o.max = std::max(o.max, refined[i]);
+    }
   }
   result.hausdorff = std::max(result.a_to_b.max, result.b_to_a.max);
   return result;

@@ -8,6 +8,7 @@
 //     for each sample s, in chunks of 4096 samples, in parallel:
 //       d(s) <- distance from s to Y through a BVH over Y (triangle_bvh.hpp), hinted with the previous sample's face
 //     one-sided distance X->Y: max, mean and RMS of d over the samples
+//     if refine_max: climb from the 64 largest chunk maxima to the local peak of d on their face
 //   hausdorff <- max(max A->B, max B->A)
 //
 // Units: every distance in CompareResult is absolute, in the meshes' coordinate units. For figures relative to the
@@ -37,6 +38,11 @@ struct CompareSettings {
   /// Called with the fraction done in [0, 1] (non-decreasing, never concurrently, possibly from a worker thread);
   /// return false to cancel, and compare() throws Cancelled. May be empty.
   std::function<bool(double)> progress = {};
+  /// Climb from the largest samples to the local peak of the distance on their face (a compass search over the
+  /// face's barycentric coordinates, from the 64 best sample chunks): max then converges to the true peak instead
+  /// of depending on the luckiest sample. false: the plain sampled max, as Metro and MeshLab report it.
+  /// Affects only max and hausdorff, never mean or rms.
+  bool refine_max = true;
 };
 
 /// Distance from the samples of one surface to the other surface, absolute (mesh units).
