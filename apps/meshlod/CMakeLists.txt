@@ -1,3 +1,13 @@
-add_executable(meshlod_cli main.cpp)
+add_executable(meshlod_cli
+  main.cpp
+  cli_support.cpp
+  cmd_compare.cpp
+  cmd_convert.cpp
+  cmd_generate.cpp
+  cmd_info.cpp
+  cmd_repair.cpp
+  cmd_simplify.cpp)
 set_target_properties(meshlod_cli PROPERTIES OUTPUT_NAME meshlod)
-target_link_libraries(meshlod_cli PRIVATE meshlod::meshlod CLI11::CLI11 meshlod_warnings meshlod_sanitizers)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(meshlod_cli PRIVATE meshlod::meshlod CLI11::CLI11 nlohmann_json::nlohmann_json meshlod_warnings
+                                          meshlod_sanitizers)

@@ -1,0 +1,97 @@
+#include <fmt/format.h>
+
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "meshlod/metrics/compare.hpp"
+
+namespace meshlod::cli {
+namespace {
+
+Json distance_json(const OneSidedDistance& d, double diagonal) {
+  Json j;
+  j["max"] = d.max;
+  j["mean"] = d.mean;
+  j["rms"] = d.rms;
+  j["max_relative"] = diagonal > 0 ? d.max / diagonal : 0.0;
+  j["mean_relative"] = diagonal > 0 ? d.mean / diagonal : 0.0;
+  j["rms_relative"] = diagonal > 0 ? d.rms / diagonal : 0.0;
+  j["samples"] = d.samples;
+  return j;
+}
+
+std::string distance_line(const char* label, const OneSidedDistance& d, double diagonal) {
+  const double scale = diagonal > 0 ? 100.0 / diagonal : 0.0;
+  return fmt::format("  {}: max {:.6g} ({:.4f}%)  mean {:.6g} ({:.4f}%)  rms {:.6g} ({:.4f}%)  [{} samples]", label,
+                     d.max, d.max * scale, d.mean, d.mean * scale, d.rms, d.rms * scale, d.samples);
+}
+
+/// Writes `mesh` with its per-vertex distances as a PLY scalar property named "distance".
+void write_distance_mesh(IndexedMesh mesh, std::vector<float> distance, const std::string& path) {
+  mesh.channels.push_back({"distance", std::move(distance)});
+  write_mesh(mesh, path);
+}
+
+}  // namespace
+
+Action add_compare_command(CLI::App& app) {
+  struct Options {
+    CommonOptions common;
+    std::string a, b;
+    CompareSettings settings;
+    std::string a_errors, b_errors;
+    double max_hausdorff = -1;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* command =
+      app.add_subcommand("compare", "Hausdorff, mean and RMS distance between two surfaces, both ways (Metro)");
+  command->add_option("A", options->a, "First mesh (its bounding-box diagonal is the unit of relative figures)")
+      ->required();
+  command->add_option("B", options->b, "Second mesh")->required();
+  command->add_option("--samples", options->settings.samples,
+                      "Area samples per surface (0: automatic, max(1e6, 2 x triangles))");
+  command->add_option("--seed", options->settings.seed, "Seed of the sample positions");
+  command->add_option("--threads", options->settings.threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  command->add_flag_function(
+      "--no-vertices", [&s = options->settings](std::int64_t) { s.include_vertices = false; },
+      "Do not add the vertices to the samples");
+  command->add_option("--a-errors", options->a_errors, "Write A with a per-vertex 'distance' property (PLY)");
+  command->add_option("--b-errors", options->b_errors, "Write B with a per-vertex 'distance' property (PLY)");
+  command->add_option("--max-hausdorff", options->max_hausdorff,
+                      "Exit with status 1 if the Hausdorff distance relative to A's diagonal exceeds this");
+  add_common_flags(*command, options->common);
+  return [options] {
+    const IndexedMesh a = read_input(options->a, options->common);
+    const IndexedMesh b = read_input(options->b, options->common);
+    CompareSettings settings = options->settings;
+    settings.per_vertex_error = !options->a_errors.empty() || !options->b_errors.empty();
+    ProgressBar bar(options->common, "compare");
+    settings.progress = bar.callback();
+    CompareResult result = compare(a, b, settings);
+    if (!options->a_errors.empty()) write_distance_mesh(a, std::move(result.a_vertex_distance), options->a_errors);
+    if (!options->b_errors.empty()) write_distance_mesh(b, std::move(result.b_vertex_distance), options->b_errors);
+    const double relative = result.diagonal > 0 ? result.hausdorff / result.diagonal : 0.0;
+    if (options->common.json) {
+      Json j;
+      j["a"] = options->a;
+      j["b"] = options->b;
+      j["a_to_b"] = distance_json(result.a_to_b, result.diagonal);
+      j["b_to_a"] = distance_json(result.b_to_a, result.diagonal);
+      j["hausdorff"] = result.hausdorff;
+      j["hausdorff_relative"] = relative;
+      j["diagonal"] = result.diagonal;
+      j["samples"] = result.samples;
+      j["seed"] = settings.seed;
+      print_json(j);
+    }
+    print_line(options->common, fmt::format("{} vs {} (diagonal of A {:.6g}, {} area samples per surface)",
+                                            options->a, options->b, result.diagonal, result.samples));
+    print_line(options->common, distance_line("A->B", result.a_to_b, result.diagonal));
+    print_line(options->common, distance_line("B->A", result.b_to_a, result.diagonal));
+    print_line(options->common, fmt::format("  Hausdorff: {:.6g} ({:.4f}% of the diagonal)", result.hausdorff,
+                                            100 * relative));
+    if (options->max_hausdorff >= 0 && relative > options->max_hausdorff) return static_cast<int>(kFailure);
+    return static_cast<int>(kSuccess);
+  };
+}
+
+}  // namespace meshlod::cli

@@ -1,0 +1,137 @@
+#include <fmt/format.h>
+
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "meshlod/metrics/compare.hpp"
+#include "meshlod/metrics/mesh_info.hpp"
+#include "meshlod/simplify/simplify.hpp"
+
+namespace meshlod::cli {
+namespace {
+
+const char* stop_reason_name(StopReason reason) {
+  switch (reason) {
+    case StopReason::target_faces: return "target_faces";
+    case StopReason::target_ratio: return "target_ratio";
+    case StopReason::max_error: return "max_error";
+    case StopReason::no_legal_collapse: return "no_legal_collapse";
+    case StopReason::cancelled: return "cancelled";
+  }
+  return "unknown";
+}
+
+const char* reject_reason_name(RejectReason reason) {
+  switch (reason) {
+    case RejectReason::flip: return "flip";
+    case RejectReason::degenerate: return "degenerate";
+    case RejectReason::link_condition: return "link_condition";
+    case RejectReason::boundary: return "boundary";
+    case RejectReason::locked: return "locked";
+    case RejectReason::observer: return "observer";
+    case RejectReason::count_: break;
+  }
+  return "unknown";
+}
+
+}  // namespace
+
+Action add_simplify_command(CLI::App& app) {
+  struct Options {
+    CommonOptions common;
+    std::string input, output;
+    std::string method = "qem";
+    SimplifySettings settings;
+    bool measure = false;
+    WriteOptions write;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* command = app.add_subcommand("simplify", "Reduce a triangle mesh to a target size or error");
+  command->add_option("IN", options->input, "Input mesh file")->required();
+  command->add_option("OUT", options->output, "Output mesh file")->required();
+  auto* ratio = command->add_option("--ratio", options->settings.target_ratio, "Target fraction of the input faces")
+                    ->check(CLI::Range(0.0, 1.0));
+  auto* faces = command->add_option("--faces", options->settings.target_faces, "Target face count");
+  auto* error = command->add_option("--max-error", options->settings.max_error,
+                                    "Stop before a collapse whose error exceeds this (relative to the bounding-box "
+                                    "diagonal unless --absolute-error)")
+                    ->check(CLI::NonNegativeNumber);
+  ratio->excludes(faces);
+  (void)error;
+  command->add_flag("--absolute-error", options->settings.error_is_absolute, "--max-error is in mesh units");
+  command->add_option("--method", options->method, "Simplification method")
+      ->check(CLI::IsMember({"qem", "halfedge"}));
+  command->add_flag("--preserve-boundary", options->settings.preserve_boundary,
+                    "Never move or remove boundary vertices");
+  command->add_option("--boundary-weight", options->settings.boundary_weight,
+                      "Weight of the boundary-preserving quadrics (0: borders erode freely)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--threads", options->settings.threads, "Worker threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_flag("--measure", options->measure,
+                    "Measure the result against the input with compare (Hausdorff, mean, RMS) and check validity");
+  add_write_flags(*command, options->write);
+  add_common_flags(*command, options->common);
+  return [options] {
+    IndexedMesh mesh = read_input(options->input, options->common);
+    SimplifySettings settings = options->settings;
+    settings.method = options->method == "halfedge" ? SimplifyMethod::halfedge : SimplifyMethod::qem;
+    const IndexedMesh original = options->measure ? mesh : IndexedMesh{};
+    ProgressBar bar(options->common, "simplify");
+    settings.progress = bar.callback();
+    const SimplifyResult result = simplify(mesh, settings);
+    write_mesh(mesh, options->output, options->write);
+
+    Json j;
+    j["input"] = options->input;
+    j["output"] = options->output;
+    j["method"] = options->method;
+    j["input_vertices"] = result.input_vertices;
+    j["input_faces"] = result.input_faces;
+    j["output_vertices"] = result.output_vertices;
+    j["output_faces"] = result.output_faces;
+    j["collapses"] = result.collapses;
+    Json rejected = Json::object();
+    for (std::size_t r = 0; r < result.rejected.size(); ++r) {
+      rejected[reject_reason_name(static_cast<RejectReason>(r))] = result.rejected[r];
+    }
+    j["rejected"] = rejected;
+    j["stop_reason"] = stop_reason_name(result.stop_reason);
+    j["error"] = result.error;
+    j["error_absolute"] = result.error_absolute;
+    j["time_ms"] = result.time_ms;
+    j["threads"] = settings.threads;
+    print_line(options->common,
+               fmt::format("{} -> {}: {} -> {} faces, {} -> {} vertices in {:.1f} ms ({}; stopped: {})",
+                           options->input, options->output, result.input_faces, result.output_faces,
+                           result.input_vertices, result.output_vertices, result.time_ms, options->method,
+                           stop_reason_name(result.stop_reason)));
+    print_line(options->common, fmt::format("  quadric error reached: {:.3e} of the diagonal ({:.6g} units)",
+                                            result.error, result.error_absolute));
+    if (options->measure) {
+      const CompareResult distance = compare(original, mesh);
+      const MeshInfo info = mesh_info(mesh, &original);
+      const double d = distance.diagonal > 0 ? distance.diagonal : 1.0;
+      j["measured"] = {{"hausdorff", distance.hausdorff / d},
+                       {"mean", std::max(distance.a_to_b.mean, distance.b_to_a.mean) / d},
+                       {"rms", std::max(distance.a_to_b.rms, distance.b_to_a.rms) / d},
+                       {"samples", distance.samples},
+                       {"manifold", info.manifold},
+                       {"genus", info.genus ? Json(*info.genus) : Json(nullptr)},
+                       {"degenerate_faces", info.degenerate_faces},
+                       {"flipped_faces", *info.flipped_faces}};
+      print_line(options->common,
+                 fmt::format("  measured (relative to the diagonal): Hausdorff {:.3e}, mean {:.3e}, RMS {:.3e}",
+                             distance.hausdorff / d, std::max(distance.a_to_b.mean, distance.b_to_a.mean) / d,
+                             std::max(distance.a_to_b.rms, distance.b_to_a.rms) / d));
+      print_line(options->common,
+                 fmt::format("  validity: {}, genus {}, {} degenerate faces, {} flipped faces",
+                             info.manifold ? "manifold" : "NOT manifold",
+                             info.genus ? std::to_string(*info.genus) : "n/a", info.degenerate_faces,
+                             *info.flipped_faces));
+    }
+    if (options->common.json) print_json(j);
+    return static_cast<int>(kSuccess);
+  };
+}
+
+}  // namespace meshlod::cli
