@@ -117,7 +117,10 @@ IndexedMesh read_off(std::span<const std::byte> data, const std::string& name, c
       if (color_count < 3 || color_count > 4) {
         in.fail(fmt::format("expected 3 or 4 color components on a vertex line, found {}", color_count));
       }
-      const float scale = integer_color ? 1.0f / 255.0f : 1.0f;
+      // Geomview: integer components are 0..255. Files that write 0/1 integers mean 0..1, so only integers above
+      // 1 switch to the 0..255 scale.
+      const bool bytes = integer_color && std::any_of(tail, tail + color_count, [](double c) { return c > 1.0; });
+      const float scale = bytes ? 1.0f / 255.0f : 1.0f;
       for (int k = 0; k < color_count; ++k) mesh.colors[v][k] = static_cast<float>(tail[k]) * scale;
     }
     in.next_line();
@@ -129,7 +132,9 @@ IndexedMesh read_off(std::span<const std::byte> data, const std::string& name, c
   for (std::uint64_t f = 0; f < nf; ++f) {
     in.skip_space('#');
     const auto n = in.number<std::uint64_t>("a face's corner count");
-    if (n > in.remaining() / 2) in.fail(fmt::format("face with {} corners exceeds the file", n));
+    if (n > (in.remaining() + 1) / 2) {
+      in.fail(fmt::format("face with {} corners is truncated: only {} bytes remain", n, in.remaining()));
+    }
     const std::size_t first = mesh.indices.size();
     for (std::uint64_t k = 0; k < n; ++k) {
       const auto i = in.number<std::int64_t>("a vertex index");

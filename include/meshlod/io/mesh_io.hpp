@@ -32,7 +32,7 @@ struct ReadOptions {
   /// meshlod::triangulate().
   bool keep_polygons = false;
   /// Receives non-fatal remarks (ignored mtllib, skipped faces of fewer than 3 corners, trailing bytes). May be empty.
-  std::function<void(const std::string&)> warn;
+  std::function<void(const std::string&)> warn = {};
   /// Upper bound on any element count (vertices, faces, corners) a file may declare or contain; larger counts are
   /// rejected with IoError before anything is allocated. The default allows ~250 M vertices.
   std::uint64_t max_elements = std::uint64_t{1} << 28;

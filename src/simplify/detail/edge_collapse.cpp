@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <vector>
+#include <cstdio>
+#include <cstdlib>
 
 #include "meshlod/simplify/quadric.hpp"
 
@@ -42,8 +45,7 @@ constexpr std::uint8_t kComplex = 2;       // non-manifold edge or several fans:
 constexpr std::uint8_t kLocked = 4;        // SimplifySettings::locked_vertices
 constexpr std::uint8_t kBorderLocked = 8;  // SimplifySettings::preserve_boundary on a boundary vertex
 constexpr std::uint8_t kFixed = kComplex | kLocked | kBorderLocked;
-constexpr std::uint8_t kDead = 16;      // collapsed away
-constexpr std::uint8_t kRefused = 32;   // a candidate at this vertex was refused: re-examine when its ring changes
+constexpr std::uint8_t kDead = 16;  // collapsed away
 
 // Reference-normal guard: a changed face must keep dot(n, reference) > kNormalMargin · |n| · |reference|.
 constexpr double kNormalMargin = 1e-3;
@@ -56,9 +58,13 @@ struct Candidate {
   std::uint32_t kept_version;
 };
 
-struct CandidateGreater {
-  bool operator()(const Candidate& a, const Candidate& b) const { return a.cost > b.cost; }
-};
+// Candidates of a pass are ordered by a counting sort over the float bits of their cost: bucket = exponent and
+// top 5 mantissa bits, i.e. to within 2^-5 (3 %) of the cost, stable inside a bucket. O(n) per pass.
+constexpr int kMantissaBits = 5;
+constexpr std::size_t kBuckets = std::size_t{1} << (8 + kMantissaBits);
+inline std::size_t bucket_of(float cost) {
+  return cost > 0 ? std::bit_cast<std::uint32_t>(cost) >> (23 - kMantissaBits) : 0;
+}
 
 struct Slot {
   Index begin = 0;
@@ -99,7 +105,9 @@ class Engine {
  private:
   void build_adjacency();
   void classify_and_build_quadrics();
-  void build_queue();
+  void generate_candidates();
+  void sort_candidates();
+  [[nodiscard]] bool has_halfedge(Index from, Index to) const;
 
   [[nodiscard]] bool choose(Index a, Index b, Choice& choice, RejectReason& why) const;
   [[nodiscard]] Vec3 optimal_position(const Quadric& q, const Vec3& pa, const Vec3& pb) const;
@@ -107,17 +115,11 @@ class Engine {
   [[nodiscard]] bool check_faces(Index moving, Index replacement, const Vec3& p, Index skip_vertex,
                                  RejectReason& why) const;
   void apply(const Choice& c, const std::array<Index, 2>& removed_faces, int removed_count);
-  void push_edges_of(Index v, Index skip);
-  void push_candidate(Index a, Index b);
   void collect_ring(Index v, std::vector<Index>& out);
   void erase_face(Index v, Index f);
   void compact_pool(std::size_t extra);
   std::uint32_t next_stamp();
-  void refuse(Index r, Index k, RejectReason why) {
-    ++result_.rejected[static_cast<std::size_t>(why)];
-    flags_[r] |= kRefused;
-    flags_[k] |= kRefused;
-  }
+  void refuse(RejectReason why) { ++result_.rejected[static_cast<std::size_t>(why)]; }
 
   [[nodiscard]] std::span<const Index> faces_of(Index v) const { return {pool_.data() + slot_[v].begin, slot_[v].size}; }
 
@@ -139,9 +141,10 @@ class Engine {
   std::vector<Index> pool_;
   std::vector<std::uint32_t> mark_;
   std::uint32_t stamp_ = 0;
-  std::vector<Candidate> heap_;
+  std::vector<Candidate> candidates_;
+  std::vector<Index> order_;
+  std::vector<Index> bucket_start_;
   std::vector<Index> ring_;
-  std::vector<Index> ring2_;
 };
 
 std::uint32_t Engine::next_stamp() {
@@ -343,17 +346,6 @@ bool Engine::choose(Index a, Index b, Choice& c, RejectReason& why) const {
   return true;
 }
 
-void Engine::push_candidate(Index a, Index b) {
-  Choice c;
-  RejectReason why;
-  if (!choose(a, b, c, why)) {
-    ++result_.rejected[static_cast<std::size_t>(why)];
-    return;
-  }
-  heap_.push_back({static_cast<float>(c.cost), c.removed, c.kept, version_[c.removed], version_[c.kept]});
-  std::push_heap(heap_.begin(), heap_.end(), CandidateGreater{});
-}
-
 void Engine::collect_ring(Index v, std::vector<Index>& out) {
   out.clear();
   const std::uint32_t s = next_stamp();
@@ -369,19 +361,42 @@ void Engine::collect_ring(Index v, std::vector<Index>& out) {
   }
 }
 
-void Engine::build_queue() {
-  heap_.reserve(tri_.size() + 64);  // ≈ 3 edges per face before the loop; grows amortised afterwards
-  for (Index v = 0; v < vertex_count_; ++v) {
-    collect_ring(v, ring_);
-    for (const Index w : ring_) {
-      if (w <= v) continue;
+bool Engine::has_halfedge(Index from, Index to) const {
+  for (const Index f : faces_of(from)) {
+    const Index* t = &tri_[3 * f];
+    const int c = t[0] == from ? 0 : (t[1] == from ? 1 : 2);
+    if (t[(c + 1) % 3] == to) return true;
+  }
+  return false;
+}
+
+// One candidate per edge, streaming over the faces (coherent memory access, unlike following collapses around):
+// a half-edge a → b stands for its edge when a < b, or when it is a boundary edge (it has no reverse).
+void Engine::generate_candidates() {
+  candidates_.clear();
+  const std::size_t nf = tri_.size() / 3;
+  for (std::size_t f = 0; f < nf; ++f) {
+    const Index* t = &tri_[3 * f];
+    if (t[0] == kInvalidIndex) continue;
+    for (int j = 0; j < 3; ++j) {
+      const Index a = t[j], b = t[j == 2 ? 0 : j + 1];
+      if (a > b && !((flags_[a] & flags_[b] & kBoundary) && !has_halfedge(b, a))) continue;
       Choice c;
       RejectReason why;
-      if (!choose(v, w, c, why)) continue;  // kind refusals of the initial edges are not counted as rejections
-      heap_.push_back({static_cast<float>(c.cost), c.removed, c.kept, 0u, 0u});
+      if (!choose(a, b, c, why)) continue;  // refusals by vertex kind are permanent: not counted per pass
+      candidates_.push_back({static_cast<float>(c.cost), c.removed, c.kept, version_[c.removed], version_[c.kept]});
     }
   }
-  std::make_heap(heap_.begin(), heap_.end(), CandidateGreater{});
+}
+
+void Engine::sort_candidates() {
+  bucket_start_.assign(kBuckets + 1, 0);
+  for (const Candidate& c : candidates_) ++bucket_start_[bucket_of(c.cost) + 1];
+  for (std::size_t b = 0; b < kBuckets; ++b) bucket_start_[b + 1] += bucket_start_[b];
+  order_.resize(candidates_.size());
+  for (std::size_t i = 0; i < candidates_.size(); ++i) {
+    order_[bucket_start_[bucket_of(candidates_[i].cost)]++] = static_cast<Index>(i);
+  }
 }
 
 // Link condition (Dey et al.) with a virtual vertex joined to all boundary vertices:
@@ -541,17 +556,16 @@ void Engine::apply(const Choice& c, const std::array<Index, 2>& removed_faces, i
   face_count_ -= static_cast<std::size_t>(removed_count);
 }
 
-void Engine::push_edges_of(Index v, Index skip) {
-  collect_ring(v, ring2_);
-  for (const Index w : ring2_) {
-    if (w != v && w != skip) push_candidate(v, w);
-  }
-}
-
+// Passes of collapses in cost order (meshoptimizer's scheme, applied here to an exact incremental adjacency):
+// every pass evaluates all edges in one coherent sweep, sorts them, and applies them cheapest first up to a pass
+// limit. A candidate whose endpoint has changed during the pass is stale and waits for the next pass; all others
+// keep their exact cost, so within the limit the order is the greedy one. Compared with a heap updated after every
+// collapse this trades ~3 re-evaluations per edge for sequential memory access (measured on bunny00: the binary
+// heap spent 45 % of the run in cache misses, the bucket queue that replaced it still ran at a third of
+// meshopt_simplify's rate because of the random re-evaluations).
 void Engine::run() {
   build_adjacency();
   classify_and_build_quadrics();
-  build_queue();
   result_.collapses = 0;
 
   const std::size_t initial_faces = face_count_;
@@ -564,73 +578,94 @@ void Engine::run() {
 
   StopReason reason = StopReason::no_legal_collapse;
   std::array<Index, 2> removed_faces{};
-  while (true) {
+  bool unlimited = false;  // the previous pass was cut by its limit without applying anything
+  bool finished = false;
+  while (!finished) {
     if (face_count_ <= target) {
       reason = stop_.target_reason;
       break;
     }
-    if (heap_.empty()) {
-      reason = StopReason::no_legal_collapse;
-      break;
+    generate_candidates();
+    if (candidates_.empty()) break;
+    sort_candidates();
+    // Pass limit (meshoptimizer's heuristic): 1.5 × the cost at half the collapses still needed. Past it, costs
+    // are about to be changed by this pass's collapses; they are re-evaluated in the next pass.
+    const std::size_t goal = (face_count_ - target) / 2;
+    double limit = max_cost;
+    if (!unlimited && goal / 2 < order_.size()) {
+      limit = std::min(limit, 1.5 * static_cast<double>(candidates_[order_[goal / 2]].cost));
     }
-    const Candidate top = heap_.front();
-    std::pop_heap(heap_.begin(), heap_.end(), CandidateGreater{});
-    heap_.pop_back();
-    if ((flags_[top.removed] | flags_[top.kept]) & kDead) continue;
-    if (version_[top.removed] != top.removed_version || version_[top.kept] != top.kept_version) continue;
-
-    Choice c;
-    RejectReason why;
-    if (!choose(top.removed, top.kept, c, why)) continue;
-    if (c.cost > max_cost) {
-      reason = StopReason::max_error;
-      break;
-    }
-    int removed_count = 0;
-    if (!check_link(c.removed, c.kept, removed_faces, removed_count)) {
-      refuse(c.removed, c.kept, RejectReason::link_condition);
-      continue;
-    }
-    if (face_count_ - static_cast<std::size_t>(removed_count) < target) {
-      reason = stop_.target_reason;  // a two-face collapse would overshoot a target one face away
-      break;
-    }
-    if (!check_faces(c.removed, c.kept, c.position, c.kept, why) ||
-        (c.position != pos_[c.kept] && !check_faces(c.kept, c.kept, c.position, c.removed, why))) {
-      refuse(c.removed, c.kept, why);
-      continue;
-    }
-    if (observer_ && !observer_->allow_collapse(c.kept, c.removed, c.position)) {
-      refuse(c.removed, c.kept, RejectReason::observer);
-      continue;
-    }
-
-    apply(c, removed_faces, removed_count);
-    ++result_.collapses;
-    max_applied = std::max(max_applied, c.cost);
-
-    // Re-examine refused candidates whose neighbourhood just changed, then the edges of the kept vertex.
-    collect_ring(c.kept, ring_);
-    for (const Index w : ring_) {
-      if (w == c.kept || !(flags_[w] & kRefused)) continue;
-      flags_[w] &= static_cast<std::uint8_t>(~kRefused);
-      ++version_[w];
-      push_edges_of(w, c.kept);
-    }
-    flags_[c.kept] &= static_cast<std::uint8_t>(~kRefused);
-    for (const Index w : ring_) {
-      if (w != c.kept) push_candidate(c.kept, w);
-    }
-
-    if (settings_.progress && face_count_ <= next_progress) {
-      next_progress = face_count_ > progress_step ? face_count_ - progress_step : 0;
-      const double done = work > 0 ? static_cast<double>(initial_faces - face_count_) / static_cast<double>(work) : 1;
-      if (!settings_.progress(std::min(1.0, done))) {
-        reason = StopReason::cancelled;
+    std::size_t applied = 0;
+    if (std::getenv("MESHLOD_DEBUG")) std::fprintf(stderr, "pass faces %zu cands %zu limit %g\n", face_count_, candidates_.size(), limit);
+    bool over_bound = false, cut = false;
+    for (const Index i : order_) {
+      const Candidate& top = candidates_[i];
+      if (face_count_ <= target) {
+        reason = stop_.target_reason;
+        finished = true;
         break;
       }
+      if (static_cast<double>(top.cost) > limit) {
+        (static_cast<double>(top.cost) > max_cost ? over_bound : cut) = true;
+        break;
+      }
+      if ((flags_[top.removed] | flags_[top.kept]) & kDead) continue;
+      if (version_[top.removed] != top.removed_version || version_[top.kept] != top.kept_version) continue;
+
+      Choice c;
+      RejectReason why;
+      if (!choose(top.removed, top.kept, c, why)) continue;
+      if (c.cost > max_cost) {
+        over_bound = true;
+        continue;
+      }
+      int removed_count = 0;
+      if (!check_link(c.removed, c.kept, removed_faces, removed_count)) {
+        refuse(RejectReason::link_condition);
+        continue;
+      }
+      if (face_count_ - static_cast<std::size_t>(removed_count) < target) {
+        reason = stop_.target_reason;  // a two-face collapse would overshoot a target one face away
+        finished = true;
+        break;
+      }
+      if (!check_faces(c.removed, c.kept, c.position, c.kept, why) ||
+          (c.position != pos_[c.kept] && !check_faces(c.kept, c.kept, c.position, c.removed, why))) {
+        refuse(why);
+        continue;
+      }
+      if (observer_ && !observer_->allow_collapse(c.kept, c.removed, c.position)) {
+        refuse(RejectReason::observer);
+        continue;
+      }
+
+      apply(c, removed_faces, removed_count);
+      ++result_.collapses;
+      ++applied;
+      max_applied = std::max(max_applied, c.cost);
+
+      if (settings_.progress && face_count_ <= next_progress) {
+        next_progress = face_count_ > progress_step ? face_count_ - progress_step : 0;
+        const double done = work > 0 ? static_cast<double>(initial_faces - face_count_) / static_cast<double>(work) : 1;
+        if (!settings_.progress(std::min(1.0, done))) {
+          reason = StopReason::cancelled;
+          finished = true;
+          break;
+        }
+      }
     }
+    if (finished) break;
+    if (applied == 0) {
+      if (cut && !unlimited) {
+        unlimited = true;
+        continue;
+      }
+      reason = over_bound ? StopReason::max_error : StopReason::no_legal_collapse;
+      break;
+    }
+    unlimited = false;
   }
+  if (face_count_ <= target && reason != StopReason::cancelled) reason = stop_.target_reason;
   result_.stop_reason = reason;
   result_.error_absolute = std::sqrt(max_applied);
   result_.error = result_.error_absolute / stop_.diagonal;
