@@ -24,7 +24,10 @@ namespace {
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
   std::filesystem::path dir = target_.parent_path();
   if (dir.empty()) dir = ".";
-  std::string pattern = (dir / ("." + target_.filename().string() + ".tmp-XXXXXX")).string();
+  // Built with append(): GCC 12 gives a false -Wrestrict on `"." + std::string`.
+  std::string leaf(".");
+  leaf.append(target_.filename().string()).append(".tmp-XXXXXX");
+  std::string pattern = (dir / leaf).string();
   fd_ = ::mkstemp(pattern.data());
   if (fd_ < 0) fail(target_, "cannot create a temporary file in " + dir.string(), errno);
   temp_ = pattern;
