@@ -6,8 +6,6 @@
 #include <cmath>
 #include <cstdint>
 #include <vector>
-#include <cstdio>
-#include <cstdlib>
 
 #include "meshlod/simplify/quadric.hpp"
 
@@ -15,8 +13,8 @@
 // vertex, which a static half-edge structure cannot follow, and the collapse loop only ever needs "faces around a
 // vertex". So it keeps its own flat vertex → face lists (CSR-like slots in one pool, each slot with spare capacity;
 // a slot that overflows moves to the pool's end, and the pool is compacted when it would grow), the triangle
-// corners of the input (rewritten in place), and a binary min-heap of candidate collapses with lazy invalidation
-// by per-vertex version stamps. There is no per-collapse heap allocation.
+// corners of the input (rewritten in place), and per pass one flat array of candidate collapses, counting-sorted
+// by cost and invalidated lazily by per-vertex version stamps (see run()). There is no per-collapse allocation.
 //
 /* Collapse of `removed` (r) into `kept` (k), interior edge:
 
@@ -115,7 +113,6 @@ class Engine {
   [[nodiscard]] bool check_faces(Index moving, Index replacement, const Vec3& p, Index skip_vertex,
                                  RejectReason& why) const;
   void apply(const Choice& c, const std::array<Index, 2>& removed_faces, int removed_count);
-  void collect_ring(Index v, std::vector<Index>& out);
   void erase_face(Index v, Index f);
   void compact_pool(std::size_t extra);
   std::uint32_t next_stamp();
@@ -344,21 +341,6 @@ bool Engine::choose(Index a, Index b, Choice& c, RejectReason& why) const {
   c.position = pos_[c.kept];  // the kept vertex is fixed
   c.cost = q.mean_squared_distance(c.position);
   return true;
-}
-
-void Engine::collect_ring(Index v, std::vector<Index>& out) {
-  out.clear();
-  const std::uint32_t s = next_stamp();
-  mark_[v] = s;
-  for (const Index f : faces_of(v)) {
-    for (int k = 0; k < 3; ++k) {
-      const Index w = tri_[3 * f + k];
-      if (mark_[w] != s) {
-        mark_[w] = s;
-        out.push_back(w);
-      }
-    }
-  }
 }
 
 bool Engine::has_halfedge(Index from, Index to) const {
@@ -596,7 +578,6 @@ void Engine::run() {
       limit = std::min(limit, 1.5 * static_cast<double>(candidates_[order_[goal / 2]].cost));
     }
     std::size_t applied = 0;
-    if (std::getenv("MESHLOD_DEBUG")) std::fprintf(stderr, "pass faces %zu cands %zu limit %g\n", face_count_, candidates_.size(), limit);
     bool over_bound = false, cut = false;
     for (const Index i : order_) {
       const Candidate& top = candidates_[i];
