@@ -4,3 +4,8 @@ meshlod_add_test(test_io
   ${CMAKE_CURRENT_LIST_DIR}/io/test_formats.cpp
   ${CMAKE_CURRENT_LIST_DIR}/io/test_errors.cpp
   ${CMAKE_CURRENT_LIST_DIR}/io/test_atomic_file.cpp)
+
+# Real-world data (scripts/fetch-data.sh); skipped when the cache is absent. Slow: ctest label `integration`.
+add_executable(test_io_data ${CMAKE_CURRENT_LIST_DIR}/io/test_real_data.cpp)
+target_link_libraries(test_io_data PRIVATE meshlod_test_support GTest::gtest_main meshlod_warnings meshlod_sanitizers)
+gtest_discover_tests(test_io_data DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 900)

@@ -1,0 +1,13 @@
+# Benchmarks (MESHLOD_BUILD_BENCH=ON, Release). Each target: meshlod_add_bench(NAME SOURCES ... [LIBS ...]).
+find_package(benchmark REQUIRED)
+
+# meshlod_add_bench(name SOURCES a.cpp ... [LIBS peer::lib ...]): one Google Benchmark executable.
+function(meshlod_add_bench name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE meshlod::meshlod benchmark::benchmark ${ARG_LIBS} meshlod_warnings)
+endfunction()
+
+# io: meshlod's readers and writers against assimp on multi-million-triangle files.
+find_package(assimp REQUIRED)
+meshlod_add_bench(meshlod_bench_io SOURCES io_bench.cpp LIBS assimp::assimp)

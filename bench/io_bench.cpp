@@ -1,0 +1,115 @@
+// Load and save speed of meshlod's readers and writers against assimp, on the same files in the same process.
+//
+// Inputs are generated on first use into $MESHLOD_BENCH_DIR (default /tmp/meshlod_bench): an icosphere subdivided
+// $MESHLOD_BENCH_LEVEL times (default 9: 5.2 M triangles, 2.6 M vertices), written by meshlod's own writers as
+// binary little-endian PLY and as OBJ. Reported: bytes_per_second (file MB/s) and tris/s.
+//
+//   cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DMESHLOD_BUILD_BENCH=ON
+//   cmake --build build-bench --target meshlod_bench_io && build-bench/bench/meshlod_bench_io
+#include <benchmark/benchmark.h>
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "meshlod/core/generators.hpp"
+#include "meshlod/io/mesh_io.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Inputs {
+  fs::path dir;
+  fs::path ply;
+  fs::path obj;
+  meshlod::IndexedMesh mesh;
+  double triangles = 0;
+};
+
+const Inputs& inputs() {
+  static const Inputs in = [] {
+    Inputs r;
+    const char* dir = std::getenv("MESHLOD_BENCH_DIR");
+    const char* level = std::getenv("MESHLOD_BENCH_LEVEL");
+    r.dir = dir ? dir : "/tmp/meshlod_bench";
+    const int lvl = level ? std::atoi(level) : 9;
+    fs::create_directories(r.dir);
+    r.mesh = meshlod::generate::icosphere(lvl);
+    r.triangles = static_cast<double>(r.mesh.face_count());
+    r.ply = r.dir / ("icosphere" + std::to_string(lvl) + ".ply");
+    r.obj = r.dir / ("icosphere" + std::to_string(lvl) + ".obj");
+    if (!fs::exists(r.ply)) meshlod::write_mesh(r.mesh, r.ply);
+    if (!fs::exists(r.obj)) meshlod::write_mesh(r.mesh, r.obj);
+    return r;
+  }();
+  return in;
+}
+
+void report(benchmark::State& state, const fs::path& file) {
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(fs::file_size(file)));
+  state.counters["tris/s"] = benchmark::Counter(inputs().triangles, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void load_meshlod(benchmark::State& state, const fs::path& file) {
+  for (auto _ : state) {
+    meshlod::IndexedMesh mesh = meshlod::read_mesh(file);
+    if (mesh.face_count() != inputs().mesh.face_count()) state.SkipWithError("wrong triangle count");
+    benchmark::DoNotOptimize(mesh.positions.data());
+  }
+  report(state, file);
+}
+
+void load_assimp(benchmark::State& state, const fs::path& file) {
+  for (auto _ : state) {
+    Assimp::Importer importer;
+    // No post-processing: assimp's cheapest possible load.
+    const aiScene* scene = importer.ReadFile(file.string(), 0);
+    if (scene == nullptr || scene->mNumMeshes == 0) {
+      state.SkipWithError(importer.GetErrorString());
+      break;
+    }
+    std::size_t faces = 0;
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m) faces += scene->mMeshes[m]->mNumFaces;
+    if (faces != inputs().mesh.face_count()) state.SkipWithError("wrong triangle count");
+    benchmark::DoNotOptimize(scene);
+  }
+  report(state, file);
+}
+
+void BM_load_ply_meshlod(benchmark::State& state) { load_meshlod(state, inputs().ply); }
+void BM_load_ply_assimp(benchmark::State& state) { load_assimp(state, inputs().ply); }
+void BM_load_obj_meshlod(benchmark::State& state) { load_meshlod(state, inputs().obj); }
+void BM_load_obj_assimp(benchmark::State& state) { load_assimp(state, inputs().obj); }
+
+void save(benchmark::State& state, const char* extension, const meshlod::WriteOptions& options) {
+  const fs::path file = inputs().dir / (std::string("saved") + extension);
+  for (auto _ : state) meshlod::write_mesh(inputs().mesh, file, options);
+  report(state, file);
+  fs::remove(file);
+}
+
+void BM_save_ply_binary_meshlod(benchmark::State& state) { save(state, ".ply", {}); }
+void BM_save_ply_ascii_meshlod(benchmark::State& state) { save(state, ".ply", {.binary = false}); }
+void BM_save_obj_meshlod(benchmark::State& state) { save(state, ".obj", {}); }
+void BM_save_stl_binary_meshlod(benchmark::State& state) { save(state, ".stl", {}); }
+void BM_save_glb_meshlod(benchmark::State& state) { save(state, ".glb", {}); }
+
+}  // namespace
+
+BENCHMARK(BM_load_ply_meshlod)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_load_ply_assimp)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_load_obj_meshlod)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_load_obj_assimp)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_save_ply_binary_meshlod)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_save_ply_ascii_meshlod)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_save_obj_meshlod)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_save_stl_binary_meshlod)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_save_glb_meshlod)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+BENCHMARK_MAIN();
