@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite on a fresh Debian 12 machine: installs what it needs, then
 #   1. a Release build with warnings as errors, every unit and CLI test (ctest);
+#   1b. the CLI over every real mesh of Debian's libcgal-demo and assimp-testmodels (tests/integration/real_data.sh);
 #   2. cmake --install into a temporary prefix and a consumer project built against the installed package;
 #   3. an AddressSanitizer + UndefinedBehaviorSanitizer build running the unit tests;
 #   4. the libFuzzer targets, each for MESHLOD_FUZZ_SECONDS (default 20) from its seed corpus.
@@ -15,6 +16,9 @@ echo "== 1. release build and tests"
 cmake --preset ci >/dev/null
 cmake --build --preset ci -j"$jobs"
 ctest --preset ci -j"$jobs"
+
+echo "== 1b. real meshes through the CLI"
+tests/integration/real_data.sh build/ci/apps/meshlod/meshlod "$(scripts/fetch-data.sh)"
 
 echo "== 2. install and consumer project"
 prefix=$(mktemp -d)
