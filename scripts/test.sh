@@ -11,6 +11,8 @@ cd "$(dirname "$0")/.."
 jobs=$(nproc)
 
 scripts/install-deps.sh test
+data_cache=$(scripts/fetch-data.sh)
+export MESHLOD_DATA_CACHE=$data_cache
 
 echo "== 1. release build and tests"
 cmake --preset ci >/dev/null
@@ -18,7 +20,7 @@ cmake --build --preset ci -j"$jobs"
 ctest --preset ci -j"$jobs"
 
 echo "== 1b. real meshes through the CLI"
-tests/integration/real_data.sh build/ci/apps/meshlod/meshlod "$(scripts/fetch-data.sh)"
+tests/integration/real_data.sh build/ci/apps/meshlod/meshlod "$data_cache"
 
 echo "== 2. install and consumer project"
 prefix=$(mktemp -d)
