@@ -1,0 +1,156 @@
+#!/usr/bin/env bash
+# Agreement of meshlod's compare() with MeshLab's "Hausdorff Distance" filter (MeshLab 2020.09, meshlabserver).
+#
+#   bench/compare_vs_meshlab.sh [SAMPLES]        (default 1000000 area samples per direction)
+#
+# For each real mesh of libcgal-demo (bunny00, fandisk, elephant, armadillo) and two simplifications of it made by
+# MeshLab's own Quadric Edge Collapse filter (10% and 2% of the faces), runs MeshLab's Hausdorff filter both ways
+# and meshlod's compare (bench/compare_tool.cpp) with the same sampling: SampleNum area samples + every vertex
+# (MeshLab: SampleFace + SampleVert, SampleEdge off; meshlod: samples = SampleNum, include_vertices), then prints a
+# markdown table (also written to $CACHE/metro_table.md). Needs meshlabserver, xvfb-run, g++, and the library built
+# in build-metrics (the script builds the `meshlod` target there).
+set -euo pipefail
+
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+CACHE=${MESHLOD_DATA_CACHE:-$HOME/.cache/meshlod}
+SAMPLES=${1:-1000000}
+BUILD=$ROOT/build-metrics
+MESHES=(bunny00 fandisk elephant armadillo)
+LEVELS=(10 2)  # percent of the faces kept
+mkdir -p "$CACHE/metro"
+W=$CACHE/metro
+
+# 1. Data: the .off meshes of libcgal-demo's data.tar.gz, uniformly scaled by a power of ten so that the
+# diagonal is at least 1000: MeshLab prints distances with 6 decimals (%f), which would leave a mean of 4e-5 with
+# two significant digits. Distances scale with the mesh, so this changes nothing but the printed precision.
+DATA_TGZ=$(dpkg -L libcgal-demo 2>/dev/null | grep 'data.tar.gz$' | head -1 || true)
+for m in "${MESHES[@]}"; do
+  if [[ ! -f $CACHE/$m.off ]]; then
+    [[ -n $DATA_TGZ ]] || { echo "libcgal-demo's data.tar.gz not found" >&2; exit 1; }
+    tar -xzf "$DATA_TGZ" -C "$W" "data/meshes/$m.off"
+    mv "$W/data/meshes/$m.off" "$CACHE/$m.off"
+  fi
+  if [[ ! -f $W/$m.off ]]; then
+    python3 - "$CACHE/$m.off" "$W/$m.off" <<'PY'
+import math, sys
+tok = [l.split("#")[0].split() for l in open(sys.argv[1])]
+tok = [t for t in tok if t]
+nv, nf = int(tok[1][0]), int(tok[1][1])
+vs = [[float(x) for x in t[:3]] for t in tok[2:2 + nv]]
+lo = [min(v[k] for v in vs) for k in range(3)]
+hi = [max(v[k] for v in vs) for k in range(3)]
+diag = math.dist(lo, hi)
+scale = 10 ** max(0, math.ceil(math.log10(1000 / diag)))
+with open(sys.argv[2], "w") as out:
+    out.write(f"OFF\n{nv} {nf} 0\n")
+    out.writelines(f"{v[0] * scale:.9g} {v[1] * scale:.9g} {v[2] * scale:.9g}\n" for v in vs)
+    out.writelines(" ".join(t) + "\n" for t in tok[2 + nv:2 + nv + nf])
+print(f"{sys.argv[1]}: diagonal {diag:.6g}, scaled by {scale}", file=sys.stderr)
+PY
+  fi
+done
+
+# 2. meshlod: the library and the small comparison tool (no bench/CMakeLists.txt target for it: built directly).
+cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$BUILD" --target meshlod -j2 >/dev/null
+g++ -std=c++20 -O2 -DNDEBUG -I"$ROOT/include" -I/usr/include/eigen3 "$ROOT/bench/compare_tool.cpp" \
+    "$BUILD/src/libmeshlod.a" -ltbb -lfmt -lpthread -o "$BUILD/compare_tool"
+
+meshlab() { xvfb-run -a meshlabserver "$@" >"$W/meshlab_stdout.txt" 2>&1; }
+
+simplify_mlx() {  # $1 = target face count
+  cat <<XML
+<!DOCTYPE FilterScript>
+<FilterScript>
+ <filter name="Simplification: Quadric Edge Collapse Decimation">
+  <Param type="RichInt" value="$1" name="TargetFaceNum"/>
+  <Param type="RichFloat" value="0" name="TargetPerc"/>
+  <Param type="RichFloat" value="0.3" name="QualityThr"/>
+  <Param type="RichBool" value="false" name="PreserveBoundary"/>
+  <Param type="RichFloat" value="1" name="BoundaryWeight"/>
+  <Param type="RichBool" value="false" name="PreserveNormal"/>
+  <Param type="RichBool" value="true" name="PreserveTopology"/>
+  <Param type="RichBool" value="true" name="OptimalPlacement"/>
+  <Param type="RichBool" value="false" name="PlanarQuadric"/>
+  <Param type="RichFloat" value="0.001" name="PlanarWeight"/>
+  <Param type="RichBool" value="false" name="QualityWeight"/>
+  <Param type="RichBool" value="true" name="AutoClean"/>
+  <Param type="RichBool" value="false" name="Selected"/>
+ </filter>
+</FilterScript>
+XML
+}
+
+# Hausdorff both ways: layer 0 = original A, layer 1 = simplified B. MaxDist is set far beyond any distance
+# (its default, 5% of the diagonal, would drop the samples farther than that from the statistics).
+hausdorff_filter() {  # $1 sampled layer, $2 target layer
+  cat <<XML
+ <filter name="Hausdorff Distance">
+  <Param type="RichMesh" value="$1" name="SampledMesh"/>
+  <Param type="RichMesh" value="$2" name="TargetMesh"/>
+  <Param type="RichBool" value="false" name="SaveSample"/>
+  <Param type="RichBool" value="true" name="SampleVert"/>
+  <Param type="RichBool" value="false" name="SampleEdge"/>
+  <Param type="RichBool" value="false" name="SampleFauxEdge"/>
+  <Param type="RichBool" value="true" name="SampleFace"/>
+  <Param type="RichInt" value="$SAMPLES" name="SampleNum"/>
+  <Param type="RichAbsPerc" value="1000000" min="0" max="1000000" name="MaxDist"/>
+ </filter>
+XML
+}
+{ echo '<!DOCTYPE FilterScript>'; echo '<FilterScript>'; hausdorff_filter 0 1; hausdorff_filter 1 0
+  echo '</FilterScript>'; } >"$W/hausdorff.mlx"
+
+RESULTS=$W/results.txt
+: >"$RESULTS"
+for m in "${MESHES[@]}"; do
+  faces=$(awk 'NR>1 && !/^#/ && NF>0 {print $2; exit}' "$W/$m.off")
+  for pct in "${LEVELS[@]}"; do
+    target=$((faces * pct / 100))
+    simp=$W/${m}_${pct}.off
+    if [[ ! -f $simp ]]; then
+      simplify_mlx "$target" >"$W/simplify.mlx"
+      meshlab -i "$W/$m.off" -o "$simp" -s "$W/simplify.mlx"
+    fi
+    log=$W/${m}_${pct}.meshlab.log
+    rm -f "$log"
+    meshlab -i "$W/$m.off" -i "$simp" -s "$W/hausdorff.mlx" -l "$log"
+    ours=$("$BUILD/compare_tool" "$W/$m.off" "$simp" --samples "$SAMPLES" --threads 0)
+    echo "mesh=$m pct=$pct log=$log $ours" >>"$RESULTS"
+  done
+done
+
+python3 - "$RESULTS" "$SAMPLES" <<'PY' | tee "$CACHE/metro_table.md"
+import shlex, sys
+import re
+rows = [dict(kv.split("=", 1) for kv in shlex.split(line)) for line in open(sys.argv[1])]
+# MeshLab's log: "Sampled N pts (rng: 0) on X searched closest on Y" then "min : .. max .. mean : .. RMS : .."
+# (absolute), then the same relative to the diagonal. Blocks repeat in the log; key them by the sampled file.
+pattern = re.compile(r"Sampled (\d+) pts \(rng: \d+\) on (\S+) searched closest on \S+\s*\n\s*"
+                     r"min : \S+\s+max (\S+)\s+mean : (\S+)\s+RMS : (\S+)")
+for r in rows:
+    found = {m.group(2): m.groups() for m in pattern.finditer(open(r["log"]).read())}
+    a_name = r["mesh"] + ".off"
+    b_name = [k for k in found if k != a_name][0]
+    for d, name in (("ab", a_name), ("ba", b_name)):
+        r[d + "_ml_samples"] = found[name][0]
+        r[d + "_ml"] = [float(x) for x in found[name][2:5]]
+print(f"Area samples per direction: {int(sys.argv[2]):,} (+ all vertices). Absolute distances, in units of the "
+      "scaled mesh; d% = (meshlod - MeshLab) / MeshLab.\n")
+print("| mesh | faces A → B | dir | samples ML / ml | MeshLab max | meshlod max | d% | MeshLab mean | meshlod mean | d% "
+      "| MeshLab RMS | meshlod RMS | d% | meshlod refined max |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+worst = 0.0
+for r in rows:
+    for d in ("ab", "ba"):
+        cells = []
+        for j, f in enumerate(("max", "mean", "rms")):
+            a, b = r[d + "_ml"][j], float(r[f"{d}_{f}"])
+            pct = 100 * (b - a) / a
+            worst = max(worst, abs(pct))
+            cells += [f"{a:.6g}", f"{b:.6g}", f"{pct:+.2f}"]
+        arrow = "A→B" if d == "ab" else "B→A"
+        print(f"| {r['mesh']} {r['pct']}% | {r['faces_a']} → {r['faces_b']} | {arrow} | {r[d + '_ml_samples']} / {r[d + '_samples']} | "
+              + " | ".join(cells) + f" | {float(r[d + '_max_refined']):.6g} |")
+print(f"\nLargest |difference|: {worst:.2f}%")
+PY
