@@ -11,3 +11,8 @@ endfunction()
 # io: meshlod's readers and writers against assimp on multi-million-triangle files.
 find_package(assimp REQUIRED)
 meshlod_add_bench(meshlod_bench_io SOURCES io_bench.cpp LIBS assimp::assimp)
+
+# metrics: BVH closest-point queries and compare() throughput; compare_tool drives bench/compare_vs_meshlab.sh.
+meshlod_add_bench(meshlod_bench_metrics SOURCES metrics_bench.cpp)
+add_executable(meshlod_compare_tool compare_tool.cpp)
+target_link_libraries(meshlod_compare_tool PRIVATE meshlod::meshlod meshlod_warnings)
