@@ -1,1 +1,4 @@
-list(APPEND MESHLOD_SOURCES)
+list(APPEND MESHLOD_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/predicates.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/delaunay_2d.cpp
+)
