@@ -91,7 +91,7 @@ class Engine {
   Engine(IndexedMesh& mesh, const SimplifySettings& settings, const StopRule& stop, Placement placement,
          SimplifyObserver* observer, SimplifyResult& result)
       : pos_(mesh.positions),
-        tri_(mesh.indices),
+        indices_(mesh.indices),
         settings_(settings),
         stop_(stop),
         placement_(placement),
@@ -101,6 +101,8 @@ class Engine {
   void run();
 
  private:
+  void reorder();
+  void write_back();
   void build_adjacency();
   void classify_and_build_quadrics();
   void generate_candidates();
@@ -120,8 +122,14 @@ class Engine {
 
   [[nodiscard]] std::span<const Index> faces_of(Index v) const { return {pool_.data() + slot_[v].begin, slot_[v].size}; }
 
-  std::vector<Vec3>& pos_;
-  std::vector<Index>& tri_;
+  std::vector<Vec3>& pos_;        // the caller's, written back at the end
+  std::vector<Index>& indices_;   // the caller's, written back at the end
+  // The engine works on its own copy, vertices in Morton order and faces by their first vertex: scanned meshes
+  // often come with shuffled indices (bunny00), and every pass then missed the cache on nearly every access
+  // (measured: 4x slower on shuffled than on sorted bunny00).
+  std::vector<Index> tri_;
+  std::vector<Index> vertex_old_;  // input index of each internal vertex
+  std::vector<Index> face_old_;    // input index of each internal face
   const SimplifySettings& settings_;
   const StopRule& stop_;
   Placement placement_;
@@ -130,13 +138,19 @@ class Engine {
 
   std::size_t vertex_count_ = 0;
   std::size_t face_count_ = 0;  // faces alive
-  std::vector<Quadric> quadric_;
+  // Everything a candidate's evaluation reads about a vertex, in two cache lines: the loop is bound by cache
+  // misses on these (separate arrays cost about twice as many misses).
+  struct alignas(64) VertexState {
+    Quadric q;
+    Vec3 p;
+    std::uint32_t version = 0;
+    std::uint32_t mark = 0;
+    std::uint8_t flags = 0;
+  };
+  std::vector<VertexState> vx_;
   std::vector<Vec3> reference_normal_;  // unit area-weighted normal of the input at each vertex
-  std::vector<std::uint8_t> flags_;
-  std::vector<std::uint32_t> version_;
   std::vector<Slot> slot_;
   std::vector<Index> pool_;
-  std::vector<std::uint32_t> mark_;
   std::uint32_t stamp_ = 0;
   std::vector<Candidate> candidates_;
   std::vector<Index> order_;
@@ -146,14 +160,76 @@ class Engine {
 
 std::uint32_t Engine::next_stamp() {
   if (++stamp_ == 0) {
-    std::fill(mark_.begin(), mark_.end(), 0u);
+    for (VertexState& v : vx_) v.mark = 0;
     stamp_ = 1;
   }
   return stamp_;
 }
 
-void Engine::build_adjacency() {
+std::uint32_t spread_bits(std::uint32_t x) {  // 10 bits → every third bit
+  x &= 0x3ffu;
+  x = (x | (x << 16)) & 0x030000ffu;
+  x = (x | (x << 8)) & 0x0300f00fu;
+  x = (x | (x << 4)) & 0x030c30c3u;
+  x = (x | (x << 2)) & 0x09249249u;
+  return x;
+}
+
+void Engine::reorder() {
   vertex_count_ = pos_.size();
+  BoundingBox box;
+  for (const Vec3& p : pos_) box.add(p);
+  const double extent = box.is_empty() ? 0.0 : (box.max - box.min).maxCoeff();
+  const double scale = extent > 0 ? 1023.0 / extent : 0.0;
+  std::vector<std::uint64_t> keys(vertex_count_);
+  for (std::size_t v = 0; v < vertex_count_; ++v) {
+    const Vec3 q = (pos_[v] - box.min) * scale;
+    const std::uint32_t code = spread_bits(static_cast<std::uint32_t>(q.x())) |
+                               (spread_bits(static_cast<std::uint32_t>(q.y())) << 1) |
+                               (spread_bits(static_cast<std::uint32_t>(q.z())) << 2);
+    keys[v] = (std::uint64_t{code} << 32) | v;
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<Index> new_of_old(vertex_count_);
+  vertex_old_.resize(vertex_count_);
+  vx_.assign(vertex_count_, VertexState{});
+  for (std::size_t n = 0; n < vertex_count_; ++n) {
+    const auto old = static_cast<Index>(keys[n] & 0xffffffffu);
+    vertex_old_[n] = old;
+    new_of_old[old] = static_cast<Index>(n);
+    vx_[n].p = pos_[old];
+  }
+  // Faces by their smallest new vertex index (a stable counting sort).
+  const std::size_t nf = indices_.size() / 3;
+  std::vector<Index> start(vertex_count_ + 1, 0);
+  const auto first_vertex = [&](std::size_t f) {
+    return std::min({new_of_old[indices_[3 * f]], new_of_old[indices_[3 * f + 1]], new_of_old[indices_[3 * f + 2]]});
+  };
+  for (std::size_t f = 0; f < nf; ++f) ++start[first_vertex(f) + 1];
+  for (std::size_t v = 0; v < vertex_count_; ++v) start[v + 1] += start[v];
+  face_old_.resize(nf);
+  tri_.resize(3 * nf);
+  for (std::size_t f = 0; f < nf; ++f) {
+    const Index n = start[first_vertex(f)]++;
+    face_old_[n] = static_cast<Index>(f);
+    for (int k = 0; k < 3; ++k) tri_[3 * n + k] = new_of_old[indices_[3 * f + k]];
+  }
+}
+
+void Engine::write_back() {
+  for (std::size_t n = 0; n < vertex_count_; ++n) pos_[vertex_old_[n]] = vx_[n].p;
+  const std::size_t nf = tri_.size() / 3;
+  for (std::size_t n = 0; n < nf; ++n) {
+    const Index f = face_old_[n];
+    for (int k = 0; k < 3; ++k) {
+      const Index v = tri_[3 * n + k];
+      indices_[3 * f + k] = v == kInvalidIndex ? kInvalidIndex : vertex_old_[v];
+    }
+  }
+}
+
+void Engine::build_adjacency() {
+  reorder();
   const std::size_t nf = tri_.size() / 3;
   slot_.assign(vertex_count_, Slot{});
   // Faces that repeat a vertex carry no surface: drop them up front.
@@ -197,18 +273,14 @@ void Engine::classify_and_build_quadrics() {
   std::vector<Vec3> face_cross(nf, Vec3::Zero());
   for (std::size_t f = 0; f < nf; ++f) {
     if (tri_[3 * f] == kInvalidIndex) continue;
-    const Vec3 n = triangle_normal(pos_[tri_[3 * f]], pos_[tri_[3 * f + 1]], pos_[tri_[3 * f + 2]]);
+    const Vec3 n = triangle_normal(vx_[tri_[3 * f]].p, vx_[tri_[3 * f + 1]].p, vx_[tri_[3 * f + 2]].p);
     const double len = n.norm();
     face_cross[f] = n;
     face_area[f] = 0.5 * len;
     if (len > 0) face_normal[f] = n / len;
   }
 
-  quadric_.assign(vertex_count_, Quadric{});
   reference_normal_.assign(vertex_count_, Vec3::Zero());
-  flags_.assign(vertex_count_, 0);
-  version_.assign(vertex_count_, 0);
-  mark_.assign(vertex_count_, 0);
 
   std::vector<Index> nxt, prv, face;
   for (Index v = 0; v < vertex_count_; ++v) {
@@ -225,7 +297,7 @@ void Engine::classify_and_build_quadrics() {
       prv[i] = tri_[3 * f + (c + 2) % 3];
       face[i] = f;
       const Vec3& n = face_normal[f];
-      q += Quadric::plane(n, -n.dot(pos_[v]), face_area[f], face_area[f]);
+      q += Quadric::plane(n, -n.dot(vx_[v].p), face_area[f], face_area[f]);
       ref += face_cross[f];
     }
     const auto count = [&](const std::vector<Index>& side, Index w) {
@@ -240,12 +312,12 @@ void Engine::classify_and_build_quadrics() {
       if (out_n != 1 || in_n > 1) complex = true;
       if (in_n == 0) {
         ++boundary_out;
-        const Vec3 e = pos_[nxt[i]] - pos_[v];
+        const Vec3 e = vx_[nxt[i]].p - vx_[v].p;
         const Vec3 nb = e.cross(face_normal[face[i]]);
         const double len = nb.norm();
         if (len > 0) {
           const Vec3 u = nb / len;
-          q += Quadric::plane(u, -u.dot(pos_[v]), settings_.boundary_weight * e.squaredNorm(), 0.0);
+          q += Quadric::plane(u, -u.dot(vx_[v].p), settings_.boundary_weight * e.squaredNorm(), 0.0);
         }
       }
       // Edge prv[i] → v.
@@ -254,12 +326,12 @@ void Engine::classify_and_build_quadrics() {
       if (out_p == 0) {
         ++boundary_in;
         start = i;  // the open fan starts at the face whose incoming edge is a boundary
-        const Vec3 e = pos_[v] - pos_[prv[i]];
+        const Vec3 e = vx_[v].p - vx_[prv[i]].p;
         const Vec3 nb = e.cross(face_normal[face[i]]);
         const double len = nb.norm();
         if (len > 0) {
           const Vec3 u = nb / len;
-          q += Quadric::plane(u, -u.dot(pos_[v]), settings_.boundary_weight * e.squaredNorm(), 0.0);
+          q += Quadric::plane(u, -u.dot(vx_[v].p), settings_.boundary_weight * e.squaredNorm(), 0.0);
         }
       }
     }
@@ -278,13 +350,13 @@ void Engine::classify_and_build_quadrics() {
       if (visited != d) complex = true;
     }
     if (complex) {
-      flags_[v] |= kComplex;
+      vx_[v].flags |= kComplex;
     } else if (boundary_out == 1) {
-      flags_[v] |= kBoundary;
-      if (settings_.preserve_boundary) flags_[v] |= kBorderLocked;
+      vx_[v].flags |= kBoundary;
+      if (settings_.preserve_boundary) vx_[v].flags |= kBorderLocked;
     }
-    if (!settings_.locked_vertices.empty() && settings_.locked_vertices[v]) flags_[v] |= kLocked;
-    quadric_[v] = q;
+    if (!settings_.locked_vertices.empty() && settings_.locked_vertices[vertex_old_[v]]) vx_[v].flags |= kLocked;
+    vx_[v].q = q;
     const double len = ref.norm();
     reference_normal_[v] = len > 0 ? Vec3(ref / len) : Vec3::Zero();
   }
@@ -301,7 +373,7 @@ Vec3 Engine::optimal_position(const Quadric& q, const Vec3& pa, const Vec3& pb) 
 }
 
 bool Engine::choose(Index a, Index b, Choice& c, RejectReason& why) const {
-  const std::uint8_t fa = flags_[a], fb = flags_[b];
+  const std::uint8_t fa = vx_[a].flags, fb = vx_[b].flags;
   // a may go into b if a is free, and b is not complex unless a is interior.
   const bool a_into_b = !(fa & kFixed) && (!(fb & kComplex) || !(fa & kBoundary));
   const bool b_into_a = !(fb & kFixed) && (!(fa & kComplex) || !(fb & kBoundary));
@@ -309,19 +381,19 @@ bool Engine::choose(Index a, Index b, Choice& c, RejectReason& why) const {
     why = ((fa | fb) & (kLocked | kComplex)) ? RejectReason::locked : RejectReason::boundary;
     return false;
   }
-  const Quadric q = quadric_[a] + quadric_[b];
+  const Quadric q = vx_[a].q + vx_[b].q;
   if (a_into_b && b_into_a) {
     if (placement_ == Placement::endpoint) {
-      const double cost_keep_b = q.mean_squared_distance(pos_[b]);
-      const double cost_keep_a = q.mean_squared_distance(pos_[a]);
+      const double cost_keep_b = q.mean_squared_distance(vx_[b].p);
+      const double cost_keep_a = q.mean_squared_distance(vx_[a].p);
       const bool keep_b = cost_keep_b < cost_keep_a || (cost_keep_b == cost_keep_a && b < a);
       c.removed = keep_b ? a : b;
       c.kept = keep_b ? b : a;
-      c.position = pos_[c.kept];
+      c.position = vx_[c.kept].p;
       c.cost = keep_b ? cost_keep_b : cost_keep_a;
       return true;
     }
-    c.position = optimal_position(q, pos_[a], pos_[b]);
+    c.position = optimal_position(q, vx_[a].p, vx_[b].p);
     c.cost = q.mean_squared_distance(c.position);
     // Keep the boundary vertex (its kind survives), else the one nearer the new position (its birth index
     // describes the output vertex best).
@@ -329,7 +401,7 @@ bool Engine::choose(Index a, Index b, Choice& c, RejectReason& why) const {
     if ((fa & kBoundary) != (fb & kBoundary)) {
       keep_b = (fb & kBoundary) != 0;
     } else {
-      const double da = (pos_[a] - c.position).squaredNorm(), db = (pos_[b] - c.position).squaredNorm();
+      const double da = (vx_[a].p - c.position).squaredNorm(), db = (vx_[b].p - c.position).squaredNorm();
       keep_b = db < da || (db == da && b < a);
     }
     c.removed = keep_b ? a : b;
@@ -338,7 +410,7 @@ bool Engine::choose(Index a, Index b, Choice& c, RejectReason& why) const {
   }
   c.removed = a_into_b ? a : b;
   c.kept = a_into_b ? b : a;
-  c.position = pos_[c.kept];  // the kept vertex is fixed
+  c.position = vx_[c.kept].p;  // the kept vertex is fixed
   c.cost = q.mean_squared_distance(c.position);
   return true;
 }
@@ -362,11 +434,11 @@ void Engine::generate_candidates() {
     if (t[0] == kInvalidIndex) continue;
     for (int j = 0; j < 3; ++j) {
       const Index a = t[j], b = t[j == 2 ? 0 : j + 1];
-      if (a > b && !((flags_[a] & flags_[b] & kBoundary) && !has_halfedge(b, a))) continue;
+      if (a > b && !((vx_[a].flags & vx_[b].flags & kBoundary) && !has_halfedge(b, a))) continue;
       Choice c;
       RejectReason why;
       if (!choose(a, b, c, why)) continue;  // refusals by vertex kind are permanent: not counted per pass
-      candidates_.push_back({static_cast<float>(c.cost), c.removed, c.kept, version_[c.removed], version_[c.kept]});
+      candidates_.push_back({static_cast<float>(c.cost), c.removed, c.kept, vx_[c.removed].version, vx_[c.kept].version});
     }
   }
 }
@@ -387,7 +459,7 @@ bool Engine::check_link(Index r, Index k, std::array<Index, 2>& removed_faces, i
   const std::uint32_t s1 = next_stamp();
   const std::uint32_t s2 = next_stamp();
   for (const Index f : faces_of(k)) {
-    mark_[tri_[3 * f]] = s1, mark_[tri_[3 * f + 1]] = s1, mark_[tri_[3 * f + 2]] = s1;
+    vx_[tri_[3 * f]].mark = s1, vx_[tri_[3 * f + 1]].mark = s1, vx_[tri_[3 * f + 2]].mark = s1;
   }
   removed_count = 0;
   int common = 0;
@@ -399,14 +471,14 @@ bool Engine::check_link(Index r, Index k, std::array<Index, 2>& removed_faces, i
     }
     for (int j = 0; j < 3; ++j) {
       const Index w = t[j];
-      if (w != r && w != k && mark_[w] == s1) {
-        mark_[w] = s2;
+      if (w != r && w != k && vx_[w].mark == s1) {
+        vx_[w].mark = s2;
         ++common;
       }
     }
   }
   if (removed_count == 0) return false;
-  const bool rb = flags_[r] & kBoundary, kb = flags_[k] & kBoundary;
+  const bool rb = vx_[r].flags & kBoundary, kb = vx_[k].flags & kBoundary;
   const int expected = removed_count + (removed_count == 1 ? 1 : 0);
   if (common + (rb && kb ? 1 : 0) != expected) return false;
   const std::size_t valence_r = slot_[r].size + (rb ? 2 : 0), valence_k = slot_[k].size + (kb ? 2 : 0);
@@ -423,9 +495,9 @@ bool Engine::check_faces(Index moving, Index replacement, const Vec3& p, Index s
     if (t[0] == skip_vertex || t[1] == skip_vertex || t[2] == skip_vertex) continue;
     const int c = t[0] == moving ? 0 : (t[1] == moving ? 1 : 2);
     const Index i1 = t[(c + 1) % 3], i2 = t[(c + 2) % 3];
-    const Vec3& p0 = pos_[moving];
-    const Vec3& p1 = pos_[i1];
-    const Vec3& p2 = pos_[i2];
+    const Vec3& p0 = vx_[moving].p;
+    const Vec3& p1 = vx_[i1].p;
+    const Vec3& p2 = vx_[i2].p;
     const Vec3 n_old = triangle_normal(p0, p1, p2);
     const Vec3 n_new = triangle_normal(p, p1, p2);
     if (n_new.dot(n_old) <= 0) {
@@ -460,13 +532,13 @@ void Engine::erase_face(Index v, Index f) {
 void Engine::compact_pool(std::size_t extra) {
   std::size_t total = extra;
   for (Index v = 0; v < vertex_count_; ++v) {
-    if (!(flags_[v] & kDead)) total += slot_[v].size + 2;
+    if (!(vx_[v].flags & kDead)) total += slot_[v].size + 2;
   }
   std::vector<Index> fresh;
   fresh.reserve(total * 3 / 2 + 16);
   for (Index v = 0; v < vertex_count_; ++v) {
     Slot& s = slot_[v];
-    if (flags_[v] & kDead) {
+    if (vx_[v].flags & kDead) {
       s = Slot{};
       continue;
     }
@@ -490,13 +562,15 @@ void Engine::apply(const Choice& c, const std::array<Index, 2>& removed_faces, i
   }
   if (observer_) {
     CollapseRecord record;
-    record.kept = k;
-    record.removed = r;
-    record.kept_position_before = pos_[k];
-    record.removed_position = pos_[r];
+    record.kept = vertex_old_[k];
+    record.removed = vertex_old_[r];
+    record.kept_position_before = vx_[k].p;
+    record.removed_position = vx_[r].p;
     record.new_position = c.position;
     record.error = std::sqrt(c.cost) / stop_.diagonal;
-    record.removed_faces = std::span<const Index>(removed_faces.data(), static_cast<std::size_t>(removed_count));
+    std::array<Index, 2> input_faces{};
+    for (int i = 0; i < removed_count; ++i) input_faces[i] = face_old_[removed_faces[i]];
+    record.removed_faces = std::span<const Index>(input_faces.data(), static_cast<std::size_t>(removed_count));
     observer_->on_collapse(record);
   }
   for (int i = 0; i < removed_count; ++i) {
@@ -530,11 +604,11 @@ void Engine::apply(const Choice& c, const std::array<Index, 2>& removed_faces, i
   }
   slot_[r] = Slot{sr.begin, 0, 0};
 
-  flags_[k] |= flags_[r] & kBoundary;
-  flags_[r] |= kDead;
-  quadric_[k] += quadric_[r];
-  pos_[k] = c.position;
-  ++version_[k];
+  vx_[k].flags |= vx_[r].flags & kBoundary;
+  vx_[r].flags |= kDead;
+  vx_[k].q += vx_[r].q;
+  vx_[k].p = c.position;
+  ++vx_[k].version;
   face_count_ -= static_cast<std::size_t>(removed_count);
 }
 
@@ -590,8 +664,8 @@ void Engine::run() {
         (static_cast<double>(top.cost) > max_cost ? over_bound : cut) = true;
         break;
       }
-      if ((flags_[top.removed] | flags_[top.kept]) & kDead) continue;
-      if (version_[top.removed] != top.removed_version || version_[top.kept] != top.kept_version) continue;
+      if ((vx_[top.removed].flags | vx_[top.kept].flags) & kDead) continue;
+      if (vx_[top.removed].version != top.removed_version || vx_[top.kept].version != top.kept_version) continue;
 
       Choice c;
       RejectReason why;
@@ -611,11 +685,11 @@ void Engine::run() {
         break;
       }
       if (!check_faces(c.removed, c.kept, c.position, c.kept, why) ||
-          (c.position != pos_[c.kept] && !check_faces(c.kept, c.kept, c.position, c.removed, why))) {
+          (c.position != vx_[c.kept].p && !check_faces(c.kept, c.kept, c.position, c.removed, why))) {
         refuse(why);
         continue;
       }
-      if (observer_ && !observer_->allow_collapse(c.kept, c.removed, c.position)) {
+      if (observer_ && !observer_->allow_collapse(vertex_old_[c.kept], vertex_old_[c.removed], c.position)) {
         refuse(RejectReason::observer);
         continue;
       }
@@ -647,6 +721,7 @@ void Engine::run() {
     unlimited = false;
   }
   if (face_count_ <= target && reason != StopReason::cancelled) reason = stop_.target_reason;
+  write_back();
   result_.stop_reason = reason;
   result_.error_absolute = std::sqrt(max_applied);
   result_.error = result_.error_absolute / stop_.diagonal;
