@@ -7,6 +7,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
+#include <cstring>
 #include <string_view>
 #include <unordered_map>
 
@@ -53,11 +56,13 @@ struct Resolver {
 struct LazyCornerIndices {
   std::vector<Index> indices;
   bool active = false;
+  std::size_t expected = 0;  ///< corners expected in the file: reserved when the attribute first appears
 
   void push(Index value, std::size_t corner) {
     if (!active) {
       if (value == kInvalidIndex) return;
       active = true;
+      indices.reserve(std::max(expected, corner + 1));
       indices.assign(corner, kInvalidIndex);
     }
     indices.push_back(value);
@@ -83,6 +88,43 @@ void finish_corner_attribute(CornerAttribute<T>& out, std::vector<T>& values, La
 
 bool keyword_is(std::string_view word, std::string_view key) { return word == key; }
 
+long long integer(TextCursor& in, const char* what) {
+  long long value = 0;
+  if (!in.try_integer(value)) in.fail_expected(what);
+  return value;
+}
+
+/// Line counts by kind, from one memchr pass: lets the reader reserve its arrays once instead of growing them
+/// (a multi-million-line file otherwise spends a tenth of its time in reallocation copies).
+struct LineCounts {
+  std::size_t v = 0, vt = 0, vn = 0, f = 0;
+};
+
+LineCounts count_lines(std::span<const std::byte> data) {
+  LineCounts c;
+  const char* p = reinterpret_cast<const char*>(data.data());
+  const char* end = p + data.size();
+  while (p < end) {
+    if (end - p >= 2) {
+      if (p[0] == 'v') {
+        if (p[1] == ' ') {
+          ++c.v;
+        } else if (p[1] == 't') {
+          ++c.vt;
+        } else if (p[1] == 'n') {
+          ++c.vn;
+        }
+      } else if (p[0] == 'f' && p[1] == ' ') {
+        ++c.f;
+      }
+    }
+    const void* nl = std::memchr(p, '\n', static_cast<std::size_t>(end - p));
+    if (nl == nullptr) break;
+    p = static_cast<const char*>(nl) + 1;
+  }
+  return c;
+}
+
 }  // namespace
 
 IndexedMesh read_obj(std::span<const std::byte> data, const std::string& name, const ReadOptions& options) {
@@ -101,6 +143,13 @@ IndexedMesh read_obj(std::span<const std::byte> data, const std::string& name, c
   bool has_polygons = false;
   std::uint64_t short_faces = 0;
   bool warned_mtllib = false;
+
+  const LineCounts counts = count_lines(data);
+  mesh.positions.reserve(counts.v);
+  uv_values.reserve(counts.vt);
+  normal_values.reserve(counts.vn);
+  mesh.indices.reserve(3 * counts.f);
+  uv_corners.expected = normal_corners.expected = 3 * counts.f;
 
   const auto check_limit = [&](std::size_t count, const char* what) {
     if (count >= options.max_elements) {
@@ -162,18 +211,18 @@ IndexedMesh read_obj(std::span<const std::byte> data, const std::string& name, c
       const std::size_t first_corner = mesh.indices.size();
       check_limit(first_corner, "face corners");
       while (!in.at_eol('#')) {
-        const auto v = in.number<long long>("a vertex index");
+        const auto v = integer(in, "a vertex index");
         mesh.indices.push_back(v_res.resolve(v, mesh.positions.size(), in, "vertex"));
         Index vt = kInvalidIndex, vn = kInvalidIndex;
         if (in.peek() == '/') {
           in.advance();
           if (in.peek() != '/') {
-            const auto raw = in.number<long long>("a texture coordinate index");
+            const auto raw = integer(in, "a texture coordinate index");
             vt = vt_res.resolve(raw, uv_values.size(), in, "texture coordinate");
           }
           if (in.peek() == '/') {
             in.advance();
-            const auto raw = in.number<long long>("a normal index");
+            const auto raw = integer(in, "a normal index");
             vn = vn_res.resolve(raw, normal_values.size(), in, "normal");
           }
         }

@@ -230,7 +230,8 @@ class PlyReader {
         body_offset_ = in.offset();
         return;
       } else {
-        in.fail(fmt::format("unknown header keyword '{}'", key));
+        // Some exporters write free text without "comment" (Blender 2.4: "Created by Blender3D ...").
+        io_detail::warn(options_, name_, fmt::format("line {}: unknown header line '{}' ignored", in.line(), key));
       }
       in.next_line();
     }
@@ -460,6 +461,112 @@ class PlyReader {
 
   // ---- binary body -------------------------------------------------------------------------------------------
 
+  /// Destination of one vertex property: every `stride`-th double or float from `d` or `f`.
+  struct Column {
+    double* d = nullptr;
+    float* f = nullptr;
+    std::size_t stride = 1;
+    float scale = 1.0f;
+  };
+
+  Column column_for(const Property& p) {
+    IndexedMesh& m = b_.mesh;
+    switch (p.role) {
+      case Role::x:
+      case Role::y:
+      case Role::z: return {m.positions.data()->data() + (static_cast<int>(p.role) - static_cast<int>(Role::x)), nullptr, 3};
+      case Role::nx:
+      case Role::ny:
+      case Role::nz: return {m.normals.data()->data() + (static_cast<int>(p.role) - static_cast<int>(Role::nx)), nullptr, 3};
+      case Role::red:
+      case Role::green:
+      case Role::blue:
+      case Role::alpha:
+        return {nullptr, m.colors.data()->data() + (static_cast<int>(p.role) - static_cast<int>(Role::red)), 4,
+                color_scale(p.type)};
+      case Role::u:
+      case Role::v: return {m.uvs.data()->data() + (p.role == Role::v ? 1 : 0), nullptr, 2};
+      case Role::channel: return {nullptr, m.channels[p.channel].values.data(), 1};
+      default: return {};
+    }
+  }
+
+  template <typename T>
+  static void decode_typed(const unsigned char* src, std::size_t src_stride, std::size_t n, bool swap, Column c) {
+    if (c.d != nullptr) {
+      for (std::size_t i = 0; i < n; ++i) c.d[i * c.stride] = static_cast<double>(load<T>(src + i * src_stride, swap));
+    } else if (c.f != nullptr) {
+      for (std::size_t i = 0; i < n; ++i) {
+        c.f[i * c.stride] = static_cast<float>(load<T>(src + i * src_stride, swap)) * c.scale;
+      }
+    }
+  }
+
+  void decode_column(const Property& p, const unsigned char* src, std::size_t stride, std::size_t n, bool swap) {
+    const Column c = column_for(p);
+    switch (p.type) {
+      case PlyType::int8: decode_typed<std::int8_t>(src, stride, n, swap, c); break;
+      case PlyType::uint8: decode_typed<std::uint8_t>(src, stride, n, swap, c); break;
+      case PlyType::int16: decode_typed<std::int16_t>(src, stride, n, swap, c); break;
+      case PlyType::uint16: decode_typed<std::uint16_t>(src, stride, n, swap, c); break;
+      case PlyType::int32: decode_typed<std::int32_t>(src, stride, n, swap, c); break;
+      case PlyType::uint32: decode_typed<std::uint32_t>(src, stride, n, swap, c); break;
+      case PlyType::float32: decode_typed<float>(src, stride, n, swap, c); break;
+      case PlyType::float64: decode_typed<double>(src, stride, n, swap, c); break;
+    }
+  }
+
+  /// The common face layout (one `list uchar int|uint vertex_indices`): decoded without the generic machinery.
+  /// Returns false when the element has another layout.
+  bool read_simple_faces(const Element& e, std::size_t& pos, bool swap) {
+    if (e.name != "face" || e.properties.size() != 1) return false;
+    const Property& p = e.properties[0];
+    if (p.role != Role::indices || type_size(p.count_type) != 1 ||
+        (p.type != PlyType::int32 && p.type != PlyType::uint32)) {
+      return false;
+    }
+    const auto* bytes = reinterpret_cast<const unsigned char*>(data_.data());
+    const std::size_t size = data_.size();
+    const std::uint64_t nv = vertex_element_ ? vertex_element_->count : 0;
+    std::vector<Index>& indices = b_.mesh.indices;
+    std::vector<std::int64_t> list;
+    for (std::uint64_t i = 0; i < e.count; ++i) {
+      const std::size_t start = pos;
+      if (pos >= size) {
+        fail_at_byte(pos, fmt::format("truncated file: face element {} of {} is missing", i, e.count));
+      }
+      if (p.count_type == PlyType::int8 && bytes[pos] >= 128) fail_at_byte(pos, "negative list count");
+      const std::size_t n = bytes[pos];
+      ++pos;
+      if (4 * n > size - pos) {
+        fail_at_byte(start, fmt::format("truncated file: face element {} of {} needs {} more bytes, {} remain", i,
+                                        e.count, 4 * n + 1, size - start));
+      }
+      if (n == 3 && !b_.has_polygons && !b_.has_corner_uvs) {
+        for (int k = 0; k < 3; ++k) {
+          const auto raw = load<std::uint32_t>(bytes + pos + 4 * static_cast<std::size_t>(k), swap);
+          // int32 indices are negative exactly when their uint32 image is >= 2^31 > any vertex count here.
+          if (raw >= nv) {
+            const std::int64_t shown = p.type == PlyType::int32 ? static_cast<std::int32_t>(raw) : std::int64_t{raw};
+            fail_at_byte(start, fmt::format("vertex index {} is out of range: the file has {} vertices", shown, nv));
+          }
+          indices.push_back(static_cast<Index>(raw));
+        }
+      } else {
+        list.resize(n);
+        for (std::size_t k = 0; k < n; ++k) {
+          const auto raw = load<std::uint32_t>(bytes + pos + 4 * k, swap);
+          list[k] = p.type == PlyType::int32 ? std::int64_t{static_cast<std::int32_t>(raw)} : std::int64_t{raw};
+        }
+        add_index_list(e, list, [&](const std::string& reason) { fail_at_byte(start, reason); });
+      }
+      pos += 4 * n;
+      if (indices.size() > options_.max_elements) fail_at_byte(start, "too many face corners (ReadOptions::max_elements)");
+    }
+    return true;
+  }
+
+
   void read_binary(const Element& e) {
     const bool swap = (encoding_ == Encoding::big) != (std::endian::native == std::endian::big);
     const auto* bytes = reinterpret_cast<const unsigned char*>(data_.data());
@@ -475,25 +582,25 @@ class PlyReader {
     if (e.is_fixed_size()) {
       const std::size_t stride = e.min_binary_size();
       need(stride * e.count, 0);  // cannot overflow: prepare() bounded count by the file size
-      if (is_vertex) {
-        std::vector<std::size_t> offsets;
-        std::size_t off = 0;
+      if (is_vertex && e.count != 0) {
+        // Column by column: the type switch is outside the loops, which then compile to tight conversions.
+        std::size_t offset = 0;
         for (const Property& p : e.properties) {
-          offsets.push_back(off);
-          off += type_size(p.type);
+          if (p.role != Role::skip) decode_column(p, bytes + pos + offset, stride, static_cast<std::size_t>(e.count), swap);
+          offset += type_size(p.type);
         }
-        for (std::uint64_t v = 0; v < e.count; ++v) {
-          const unsigned char* base = bytes + pos + v * stride;
-          for (std::size_t k = 0; k < e.properties.size(); ++k) {
-            const Property& p = e.properties[k];
-            if (p.role != Role::skip) store_vertex_value(p, static_cast<std::size_t>(v), load_double(base + offsets[k], p.type, swap));
+        const std::vector<Vec3>& positions = b_.mesh.positions;
+        for (std::size_t v = 0; v < positions.size(); ++v) {
+          if (!positions[v].allFinite()) {
+            fail_at_byte(pos + v * stride, fmt::format("vertex {} has a non-finite coordinate", v));
           }
-          check_vertex(static_cast<std::size_t>(v), [&](const std::string& reason) {
-            fail_at_byte(pos + v * stride, reason);
-          });
         }
       }
       pos += stride * e.count;
+      binary_pos_ = pos - body_offset_;
+      return;
+    }
+    if (read_simple_faces(e, pos, swap)) {
       binary_pos_ = pos - body_offset_;
       return;
     }

@@ -115,7 +115,7 @@ IndexedMesh read_binary(std::span<const std::byte> data, const std::string& name
     io_detail::warn(options, name, fmt::format("{} bytes after the last triangle ignored", available - count * 50));
   }
   IndexedMesh mesh;
-  mesh.indices.resize(static_cast<std::size_t>(count) * 3);
+  mesh.indices.assign(static_cast<std::size_t>(count) * 3, 0);
   mesh.positions.reserve(static_cast<std::size_t>(count) / 2 + 3);
   Welder welder(static_cast<std::size_t>(count) / 2 + 3);
   for (std::size_t t = 0; t < count; ++t) {

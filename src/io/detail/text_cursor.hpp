@@ -93,6 +93,28 @@ class TextCursor {
     p_ = ptr;
     return true;
   }
+  /// Parses a decimal integer (optional sign, at most 18 digits) faster than from_chars' generic path: the hot
+  /// loop of OBJ faces. Returns false, cursor unchanged, if there is none.
+  bool try_integer(long long& value) {
+    skip_blanks();
+    const char* s = p_;
+    bool negative = false;
+    if (s < end_ && (*s == '-' || *s == '+')) {
+      negative = *s == '-';
+      ++s;
+    }
+    const char* digits = s;
+    long long v = 0;
+    while (s < end_ && static_cast<unsigned char>(*s - '0') < 10 && s - digits < 18) {
+      v = v * 10 + (*s - '0');
+      ++s;
+    }
+    if (s == digits || (s < end_ && !is_space(*s) && !is_terminator(*s))) return false;
+    value = negative ? -v : v;
+    p_ = s;
+    return true;
+  }
+
   /// Parses a number or throws "expected WHAT".
   template <typename T>
   T number(const char* what) {
