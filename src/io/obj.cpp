@@ -149,6 +149,8 @@ IndexedMesh read_obj(std::span<const std::byte> data, const std::string& name, c
   uv_values.reserve(counts.vt);
   normal_values.reserve(counts.vn);
   mesh.indices.reserve(3 * counts.f);
+  io_detail::advise_huge_pages(mesh.positions);
+  io_detail::advise_huge_pages(mesh.indices);
   uv_corners.expected = normal_corners.expected = 3 * counts.f;
 
   const auto check_limit = [&](std::size_t count, const char* what) {

@@ -280,7 +280,10 @@ class PlyReader {
       }
       if (!(xyz[0] && xyz[1] && xyz[2])) fail_at_line(e.line, "the vertex element lacks an x, y or z property");
       const auto n = static_cast<std::size_t>(e.count);
-      b_.mesh.positions.resize(n, Vec3::Zero());
+      // x, y and z are required, so every position is written: no fill (Eigen leaves them uninitialised).
+      b_.mesh.positions.reserve(n);
+      io_detail::advise_huge_pages(b_.mesh.positions);
+      b_.mesh.positions.resize(n);
       if (b_.has_normals) b_.mesh.normals.resize(n, Vec3::Zero());
       if (b_.has_colors) b_.mesh.colors.resize(n, Color::Ones());
       if (b_.has_uvs) b_.mesh.uvs.resize(n, Vec2::Zero());
@@ -300,7 +303,10 @@ class PlyReader {
       if (!found && e.count != 0) {
         fail_at_line(e.line, fmt::format("the {} element has no vertex_indices list", e.name));
       }
-      if (e.name == "face") b_.mesh.indices.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(e.count, available / 4) * 3));
+      if (e.name == "face") {
+        b_.mesh.indices.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(e.count, available / 4) * 3));
+        io_detail::advise_huge_pages(b_.mesh.indices);
+      }
     }
   }
 

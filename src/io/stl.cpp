@@ -115,8 +115,11 @@ IndexedMesh read_binary(std::span<const std::byte> data, const std::string& name
     io_detail::warn(options, name, fmt::format("{} bytes after the last triangle ignored", available - count * 50));
   }
   IndexedMesh mesh;
+  mesh.indices.reserve(static_cast<std::size_t>(count) * 3);
+  io_detail::advise_huge_pages(mesh.indices);
   mesh.indices.assign(static_cast<std::size_t>(count) * 3, 0);
   mesh.positions.reserve(static_cast<std::size_t>(count) / 2 + 3);
+  io_detail::advise_huge_pages(mesh.positions);
   Welder welder(static_cast<std::size_t>(count) / 2 + 3);
   for (std::size_t t = 0; t < count; ++t) {
     const unsigned char* facet = bytes + 84 + 50 * t + 12;  // skip the normal

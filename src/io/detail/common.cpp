@@ -1,6 +1,9 @@
 #include "io/detail/common.hpp"
 
 #include <fmt/format.h>
+#include <sys/mman.h>
+
+#include <cstdint>
 
 namespace meshlod::io_detail {
 
@@ -15,6 +18,14 @@ void check_count(std::uint64_t count, std::uint64_t min_bytes, std::uint64_t ava
                   fmt::format("{} {} need at least {} bytes each, but only {} bytes remain in the file", count, what,
                               min_bytes, available));
   }
+}
+
+void advise_huge_pages(const void* data, std::size_t bytes) {
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  if (data == nullptr || bytes < 2 * kHuge) return;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
 
 void warn(const ReadOptions& options, const std::string& name, const std::string& message) {

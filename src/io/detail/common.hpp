@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cstring>
 #include <utility>
+#include <vector>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -18,6 +19,16 @@ namespace meshlod::io_detail {
 /// reserved. min_bytes may be 0 (then only max_elements applies).
 void check_count(std::uint64_t count, std::uint64_t min_bytes, std::uint64_t available, std::uint64_t max_elements,
                  const char* what, const std::string& name, const FileLocation& where);
+
+/// Asks the kernel to back the untouched pages of a freshly reserved vector with transparent huge pages
+/// (madvise(MADV_HUGEPAGE) on the 2 MiB-aligned part of its capacity). Filling a multi-million-element output array
+/// then takes hundreds of page faults instead of tens of thousands; on a virtual machine, where a fault is
+/// expensive, that is a third of a binary PLY's load time. Harmless when it fails or the vector is small.
+void advise_huge_pages(const void* data, std::size_t bytes);
+template <typename T>
+void advise_huge_pages(const std::vector<T>& v) {
+  advise_huge_pages(static_cast<const void*>(v.data()), v.capacity() * sizeof(T));
+}
 
 /// Sends a warning to options.warn when set.
 void warn(const ReadOptions& options, const std::string& name, const std::string& message);
