@@ -1,5 +1,6 @@
 # Tests of the simplify module: meshlod_add_test(test_name file.cpp ...)
 meshlod_add_test(test_simplify
   ${CMAKE_CURRENT_LIST_DIR}/simplify/test_simplify.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/simplify/test_quadric.cpp
 )
 target_include_directories(test_simplify PRIVATE ${CMAKE_CURRENT_LIST_DIR})

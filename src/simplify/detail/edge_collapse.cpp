@@ -270,12 +270,10 @@ void Engine::classify_and_build_quadrics() {
   const std::size_t nf = tri_.size() / 3;
   std::vector<Vec3> face_normal(nf, Vec3::Zero());  // unit
   std::vector<double> face_area(nf, 0.0);
-  std::vector<Vec3> face_cross(nf, Vec3::Zero());
   for (std::size_t f = 0; f < nf; ++f) {
     if (tri_[3 * f] == kInvalidIndex) continue;
     const Vec3 n = triangle_normal(vx_[tri_[3 * f]].p, vx_[tri_[3 * f + 1]].p, vx_[tri_[3 * f + 2]].p);
     const double len = n.norm();
-    face_cross[f] = n;
     face_area[f] = 0.5 * len;
     if (len > 0) face_normal[f] = n / len;
   }
@@ -298,7 +296,7 @@ void Engine::classify_and_build_quadrics() {
       face[i] = f;
       const Vec3& n = face_normal[f];
       q += Quadric::plane(n, -n.dot(vx_[v].p), face_area[f], face_area[f]);
-      ref += face_cross[f];
+      ref += (2.0 * face_area[f]) * n;  // the face's cross product
     }
     const auto count = [&](const std::vector<Index>& side, Index w) {
       return static_cast<int>(std::count(side.begin(), side.end(), w));

@@ -306,17 +306,14 @@ TEST(Simplify, GoldenCollapseSequenceOnIcosphere) {
   IndexedMesh mesh = generate::icosphere(1);  // 80 faces, 42 vertices
   Recorder rec;
   simplify(mesh, {.target_faces = 60}, &rec);
-  ASSERT_EQ(rec.records.size(), 10u);
-  // The first collapses of a perfectly symmetric sphere are fixed by the heap order and the tie rules;
-  // this checks they stay the same from build to build.
-  std::vector<std::pair<Index, Index>> seq;
-  for (const CollapseRecord& c : rec.records) seq.emplace_back(c.kept, c.removed);
-  IndexedMesh again = generate::icosphere(1);
-  Recorder rec2;
-  simplify(again, {.target_faces = 60}, &rec2);
-  for (std::size_t i = 0; i < seq.size(); ++i) {
-    EXPECT_EQ(rec2.records[i].kept, seq[i].first);
-    EXPECT_EQ(rec2.records[i].removed, seq[i].second);
+  // (kept, removed) of the 10 collapses, recorded from this implementation: a change means the order, the
+  // placement or the tie rules changed. Update deliberately, never to silence a failure.
+  const std::vector<std::pair<Index, Index>> golden = {{29, 6},  {37, 2},  {19, 10}, {31, 7}, {34, 3},
+                                                       {12, 11}, {40, 8}, {41, 9},  {16, 0}, {17, 1}};
+  ASSERT_EQ(rec.records.size(), golden.size());
+  for (std::size_t i = 0; i < golden.size(); ++i) {
+    EXPECT_EQ(rec.records[i].kept, golden[i].first) << i;
+    EXPECT_EQ(rec.records[i].removed, golden[i].second) << i;
   }
 }
 
