@@ -16,3 +16,10 @@ meshlod_add_bench(meshlod_bench_io SOURCES io_bench.cpp LIBS assimp::assimp)
 meshlod_add_bench(meshlod_bench_metrics SOURCES metrics_bench.cpp)
 add_executable(meshlod_compare_tool compare_tool.cpp)
 target_link_libraries(meshlod_compare_tool PRIVATE meshlod::meshlod meshlod_warnings)
+
+# simplify: meshlod qem/halfedge against meshopt_simplify and CGAL edge_collapse (GH, LT), time beside error.
+find_package(meshoptimizer REQUIRED)
+find_package(CGAL REQUIRED)
+add_executable(meshlod_bench_simplify simplify_bench.cpp)
+target_link_libraries(meshlod_bench_simplify PRIVATE meshlod::meshlod meshoptimizer::meshoptimizer CGAL::CGAL
+                                                     meshlod_warnings)
