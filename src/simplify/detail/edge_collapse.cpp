@@ -7,6 +7,10 @@
 #include <cstdint>
 #include <vector>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include "meshlod/simplify/quadric.hpp"
 
 // Data layout. The engine does not use core's Connectivity: a collapse rewrites the faces around the removed
@@ -153,6 +157,8 @@ class Engine {
   std::vector<Index> pool_;
   std::uint32_t stamp_ = 0;
   std::vector<Candidate> candidates_;
+  std::vector<Candidate> slots_;          // parallel generation only
+  std::vector<std::uint8_t> slot_used_;   // parallel generation only
   std::vector<Index> order_;
   std::vector<Index> bucket_start_;
   std::vector<Index> ring_;
@@ -427,17 +433,44 @@ bool Engine::has_halfedge(Index from, Index to) const {
 void Engine::generate_candidates() {
   candidates_.clear();
   const std::size_t nf = tri_.size() / 3;
-  for (std::size_t f = 0; f < nf; ++f) {
+  // The candidate of half-edge j of face f, or false. Read-only on the engine: safe to run in parallel.
+  const auto evaluate = [this](std::size_t f, int j, Candidate& out) {
     const Index* t = &tri_[3 * f];
-    if (t[0] == kInvalidIndex) continue;
-    for (int j = 0; j < 3; ++j) {
-      const Index a = t[j], b = t[j == 2 ? 0 : j + 1];
-      if (a > b && !((vx_[a].flags & vx_[b].flags & kBoundary) && !has_halfedge(b, a))) continue;
-      Choice c;
-      RejectReason why;
-      if (!choose(a, b, c, why)) continue;  // refusals by vertex kind are permanent: not counted per pass
-      candidates_.push_back({static_cast<float>(c.cost), c.removed, c.kept, vx_[c.removed].version, vx_[c.kept].version});
+    const Index a = t[j], b = t[j == 2 ? 0 : j + 1];
+    if (a > b && !((vx_[a].flags & vx_[b].flags & kBoundary) && !has_halfedge(b, a))) return false;
+    Choice c;
+    RejectReason why;
+    if (!choose(a, b, c, why)) return false;  // refusals by vertex kind are permanent: not counted per pass
+    out = {static_cast<float>(c.cost), c.removed, c.kept, vx_[c.removed].version, vx_[c.kept].version};
+    return true;
+  };
+  constexpr std::size_t kParallelFaces = 16384;
+  if (settings_.threads == 1 || face_count_ < kParallelFaces) {
+    for (std::size_t f = 0; f < nf; ++f) {
+      if (tri_[3 * f] == kInvalidIndex) continue;
+      for (int j = 0; j < 3; ++j) {
+        Candidate c;
+        if (evaluate(f, j, c)) candidates_.push_back(c);
+      }
     }
+    return;
+  }
+  // Parallel: one slot per half-edge, then a serial compaction in face order, so the candidate list (and so the
+  // output) is the same for every thread count.
+  slots_.resize(3 * nf);
+  slot_used_.resize(3 * nf);
+  tbb::task_arena arena(settings_.threads > 0 ? settings_.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 2048), [&](const tbb::blocked_range<std::size_t>& range) {
+      for (std::size_t f = range.begin(); f < range.end(); ++f) {
+        for (int j = 0; j < 3; ++j) {
+          slot_used_[3 * f + j] = tri_[3 * f] != kInvalidIndex && evaluate(f, j, slots_[3 * f + j]);
+        }
+      }
+    });
+  });
+  for (std::size_t h = 0; h < 3 * nf; ++h) {
+    if (slot_used_[h]) candidates_.push_back(slots_[h]);
   }
 }
 

@@ -223,7 +223,7 @@ bool same_bytes(const IndexedMesh& a, const IndexedMesh& b) {
 
 TEST(Simplify, DeterministicAcrossRunsAndThreadCounts) {
   for (const SimplifyMethod method : {SimplifyMethod::qem, SimplifyMethod::halfedge}) {
-    IndexedMesh a = generate::trefoil(128, 16), b = a, c = a;
+    IndexedMesh a = generate::trefoil(256, 40), b = a, c = a;  // > 16384 faces: parallel candidate passes
     const SimplifyResult ra = simplify(a, {.method = method, .target_ratio = 0.05});
     const SimplifyResult rb = simplify(b, {.method = method, .target_ratio = 0.05});
     const SimplifyResult rc = simplify(c, {.method = method, .target_ratio = 0.05, .threads = 2});
