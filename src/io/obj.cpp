@@ -302,6 +302,7 @@ std::string write_obj(const IndexedMesh& mesh, const WriteOptions& options) {
   const int precision = options.precision;
   std::string out;
   out.reserve(mesh.positions.size() * 40 + mesh.indices.size() * 12 + 64);
+  io_detail::advise_huge_pages(out.data(), out.capacity());
   out += "# written by meshlod\n";
   const bool colors = !mesh.colors.empty();
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {

@@ -167,6 +167,7 @@ std::string write_off(const IndexedMesh& mesh, const WriteOptions& options) {
   using io_detail::append_number;
   std::string out;
   out.reserve(mesh.positions.size() * 40 + mesh.indices.size() * 10 + 64);
+  io_detail::advise_huge_pages(out.data(), out.capacity());
   const bool colors = !mesh.colors.empty();
   out += colors ? "COFF\n" : "OFF\n";
   out += fmt::format("{} {} 0\n", mesh.positions.size(), mesh.face_count());

@@ -747,6 +747,7 @@ class PlyWriter {
     out_ += wide_count_ ? "property list uint int vertex_indices\n" : "property list uchar int vertex_indices\n";
     out_ += "end_header\n";
     out_.reserve(out_.size() + m_.positions.size() * (o_.binary ? 40 : 80) + m_.indices.size() * (o_.binary ? 5 : 10));
+    io_detail::advise_huge_pages(out_.data(), out_.capacity());
   }
 
   static std::string sanitize(const std::string& name) {

@@ -223,6 +223,7 @@ std::string write_stl(const IndexedMesh& input, const WriteOptions& options) {
   if (options.binary) {
     if (nt > 0xffffffffull) throw InvalidInput("binary STL holds at most 2^32-1 triangles");
     out.reserve(84 + 50 * nt);
+    io_detail::advise_huge_pages(out.data(), out.capacity());
     std::string header = "binary STL written by meshlod";
     header.resize(80, ' ');
     out += header;
