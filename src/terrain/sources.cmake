@@ -1,1 +1,8 @@
-list(APPEND MESHLOD_SOURCES)
+list(APPEND MESHLOD_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/height_field.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/raster_io.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/terrain_error.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/terrain_sequence.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/greedy_insertion.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/rtin.cpp
+)

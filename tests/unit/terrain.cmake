@@ -1,1 +1,8 @@
 # Tests of the terrain module: meshlod_add_test(test_name file.cpp ...)
+meshlod_add_test(test_terrain
+  ${CMAKE_CURRENT_LIST_DIR}/terrain/test_height_field.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/terrain/test_greedy_insertion.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/terrain/test_rtin.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/terrain/test_terrain_error.cpp)
+target_compile_definitions(test_terrain PRIVATE
+  MESHLOD_TERRAIN_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../shared/data/terrain")

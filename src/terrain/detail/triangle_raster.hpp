@@ -1,0 +1,100 @@
+#pragma once
+
+// Exact rasterisation of a triangle with integer grid vertices: the samples (x, y) inside or on the triangle,
+// row by row, with the span ends computed by exact integer floor/ceil division (no epsilon). Used by the
+// builders (greedy insertion, RTIN); the verifier (terrain_error.cpp) deliberately uses its own, different code.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace meshlod::terrain_detail {
+
+inline std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+  std::int64_t q = a / b;
+  if ((a % b != 0) && ((a < 0) != (b < 0))) --q;
+  return q;
+}
+inline std::int64_t ceil_div(std::int64_t a, std::int64_t b) {
+  std::int64_t q = a / b;
+  if ((a % b != 0) && ((a < 0) == (b < 0))) ++q;
+  return q;
+}
+
+/// The largest |h - plane| over the valid samples of a triangle and where it is. Vertices are integer grid
+/// points; heights come from a row-major array of `stride` columns.
+struct TriangleScan {
+  double error = 0.0;
+  std::int64_t x = -1, y = -1;  ///< sample of the largest error (-1: none above 0)
+};
+
+/// Scans triangle (x0,y0,z0), (x1,y1,z1), (x2,y2,z2) in either orientation. `valid` is null (all valid) or one
+/// byte per sample. Degenerate (zero-area) triangles scan nothing.
+template <typename Height>
+TriangleScan scan_triangle(const Height* heights, const std::uint8_t* valid, std::int64_t stride, std::int64_t x0,
+                           std::int64_t y0, double z0, std::int64_t x1, std::int64_t y1, double z1, std::int64_t x2,
+                           std::int64_t y2, double z2) {
+  TriangleScan best;
+  std::int64_t area = (x1 - x0) * (y2 - y0) - (y1 - y0) * (x2 - x0);
+  if (area == 0) return best;
+  if (area < 0) {  // make it counter-clockwise in (x, y)
+    std::swap(x1, x2);
+    std::swap(y1, y2);
+    std::swap(z1, z2);
+    area = -area;
+  }
+  // Plane z = z0 + (x - x0) * dzdx + (y - y0) * dzdy through the three vertices (Cramer's rule).
+  const double inv = 1.0 / static_cast<double>(area);
+  const double e1x = static_cast<double>(x1 - x0), e1y = static_cast<double>(y1 - y0), e1z = z1 - z0;
+  const double e2x = static_cast<double>(x2 - x0), e2y = static_cast<double>(y2 - y0), e2z = z2 - z0;
+  const double dzdx = (e1z * e2y - e2z * e1y) * inv;
+  const double dzdy = (e2z * e1x - e1z * e2x) * inv;
+
+  const std::int64_t ymin = std::min({y0, y1, y2}), ymax = std::max({y0, y1, y2});
+  const std::int64_t xs[3] = {x0, x1, x2}, ys[3] = {y0, y1, y2};
+  for (std::int64_t y = ymin; y <= ymax; ++y) {
+    std::int64_t lo = std::min({x0, x1, x2}), hi = std::max({x0, x1, x2});
+    for (int i = 0; i < 3; ++i) {
+      // Inside edge a->b: (bx - ax) * (y - ay) - (by - ay) * (x - ax) >= 0.
+      const std::int64_t ax = xs[i], ay = ys[i], bx = xs[(i + 1) % 3], by = ys[(i + 1) % 3];
+      const std::int64_t dx = bx - ax, dy = by - ay, rhs = dx * (y - ay);
+      if (dy > 0) {
+        hi = std::min(hi, ax + floor_div(rhs, dy));
+      } else if (dy < 0) {
+        lo = std::max(lo, ax + ceil_div(rhs, dy));
+      } else if (rhs < 0) {
+        lo = hi + 1;
+      }
+    }
+    if (lo > hi) continue;
+    const Height* row = heights + y * stride;
+    const double base = z0 + static_cast<double>(y - y0) * dzdy - static_cast<double>(x0) * dzdx;
+    if (valid == nullptr) {
+      for (std::int64_t x = lo; x <= hi; ++x) {
+        const double err = std::abs(static_cast<double>(row[x]) - (base + static_cast<double>(x) * dzdx));
+        if (err > best.error) {
+          best.error = err;
+          best.x = x;
+          best.y = y;
+        }
+      }
+    } else {
+      const std::uint8_t* vrow = valid + y * stride;
+      for (std::int64_t x = lo; x <= hi; ++x) {
+        if (!vrow[x]) continue;
+        const double err = std::abs(static_cast<double>(row[x]) - (base + static_cast<double>(x) * dzdx));
+        if (err > best.error) {
+          best.error = err;
+          best.x = x;
+          best.y = y;
+        }
+      }
+    }
+  }
+  // A vertex can only win through rounding (the plane passes through it): no candidate then.
+  for (int i = 0; i < 3; ++i) {
+    if (best.x == xs[i] && best.y == ys[i]) return TriangleScan{};
+  }
+  return best;
+}
+
+}  // namespace meshlod::terrain_detail

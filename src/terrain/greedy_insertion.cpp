@@ -1,0 +1,162 @@
+// Greedy insertion (Garland & Heckbert 1995). The Delaunay kernel works in grid coordinates (column, row), where
+// every vertex is an integer point: the predicates' filters almost never fail and the rasteriser is exact.
+// World coordinates are applied only when the mesh is written out.
+#include "meshlod/terrain/greedy_insertion.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "meshlod/core/error.hpp"
+#include "meshlod/geometry/delaunay_2d.hpp"
+#include "terrain/detail/triangle_heap.hpp"
+#include "terrain/detail/triangle_raster.hpp"
+
+namespace meshlod {
+
+const char* stop_reason_name(TerrainStopReason reason) {
+  switch (reason) {
+    case TerrainStopReason::max_error: return "max_error";
+    case TerrainStopReason::max_faces: return "max_faces";
+    case TerrainStopReason::exact: return "exact";
+  }
+  return "unknown";
+}
+
+namespace {
+
+class GreedyBuilder {
+ public:
+  GreedyBuilder(const HeightField& field, const GreedySettings& settings)
+      : field_(field), settings_(settings), heap_(errors_) {}
+
+  GreedyResult run() {
+    const auto start = std::chrono::steady_clock::now();
+    const std::size_t w = field_.width(), h = field_.height();
+    const bool flip = field_.geo.cell_x * field_.geo.cell_y < 0;  // grid CCW -> world CW
+    TerrainSequence& seq = result_.sequence;
+    seq.width = w;
+    seq.height = h;
+    seq.geo = field_.geo;
+    seq.base = 4;
+    dt_.reserve(1024);
+    const std::uint32_t xmax = static_cast<std::uint32_t>(w - 1), ymax = static_cast<std::uint32_t>(h - 1);
+    for (const auto& [x, y] : {std::pair{0u, 0u}, {xmax, 0u}, {xmax, ymax}, {0u, ymax}}) add_vertex(x, y);
+    for (Index t = 0; t < dt_.triangle_count(); ++t) refresh(t, 4);
+    seq.level_error.assign(4, 0.0);
+    seq.level_faces.assign(4, 0);
+
+    std::size_t level = 4;
+    TerrainStopReason reason = TerrainStopReason::max_error;
+    while (true) {
+      const Index top = heap_.top();
+      const double err = errors_[top];
+      seq.level_error.push_back(err);
+      seq.level_faces.push_back(static_cast<std::uint32_t>(dt_.triangle_count()));
+      if (err <= settings_.max_error || candidate_[top] == kInvalidIndex) {
+        reason = err == 0.0 ? TerrainStopReason::exact : TerrainStopReason::max_error;
+        break;
+      }
+      const Index sample = candidate_[top];
+      const auto x = static_cast<std::uint32_t>(sample % w), y = static_cast<std::uint32_t>(sample / w);
+      const bool on_border = x == 0 || y == 0 || x == xmax || y == ymax;
+      if (settings_.max_faces != 0 && dt_.triangle_count() + (on_border ? 1 : 2) > settings_.max_faces) {
+        reason = TerrainStopReason::max_faces;
+        break;
+      }
+      add_vertex(x, y, top);
+      ++level;
+      for (Index t : dt_.changed_triangles()) refresh(t, static_cast<std::uint32_t>(level));
+      ++result_.insertions;
+    }
+    result_.max_error = seq.level_error.back();
+    result_.level = level;
+    result_.stop_reason = reason;
+
+    // The mesh: the live triangles, in world coordinates.
+    IndexedMesh& mesh = result_.mesh;
+    mesh.positions.reserve(seq.vertices.size());
+    for (const auto& v : seq.vertices) {
+      mesh.positions.emplace_back(field_.geo.x(v.column), field_.geo.y(v.row), static_cast<double>(v.height));
+    }
+    mesh.indices.reserve(dt_.triangle_count() * 3);
+    for (Index t = 0; t < dt_.triangle_count(); ++t) {
+      auto tri = dt_.triangle(t);
+      if (!is_valid_vertex(tri[0]) || !is_valid_vertex(tri[1]) || !is_valid_vertex(tri[2])) continue;
+      if (flip) std::swap(tri[1], tri[2]);
+      mesh.add_triangle(tri[0], tri[1], tri[2]);
+    }
+    if (!settings_.keep_sequence) result_.sequence = TerrainSequence{};
+    result_.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return std::move(result_);
+  }
+
+ private:
+  [[nodiscard]] bool is_valid_vertex(Index v) const {
+    const auto& p = result_.sequence.vertices[v];
+    return field_.is_valid(p.column, p.row);
+  }
+
+  void add_vertex(std::uint32_t x, std::uint32_t y, Index hint = kInvalidIndex) {
+    const Index v = dt_.insert(Vec2(x, y), hint);
+    if (v != static_cast<Index>(result_.sequence.vertices.size())) {
+      throw InvalidInput("greedy_insertion: internal error (sample inserted twice)");
+    }
+    result_.sequence.vertices.push_back({x, y, field_.at(x, y)});
+  }
+
+  // Rescans triangle t (created or rewritten at `level`) and re-records its lifetime.
+  void refresh(Index t, std::uint32_t level) {
+    if (t >= errors_.size()) {
+      errors_.resize(static_cast<std::size_t>(t) + 1, 0.0);
+      candidate_.resize(static_cast<std::size_t>(t) + 1, kInvalidIndex);
+      record_.resize(static_cast<std::size_t>(t) + 1, kInvalidIndex);
+    }
+    const auto tri = dt_.triangle(t);
+    const auto& vs = result_.sequence.vertices;
+    const auto& a = vs[tri[0]];
+    const auto& b = vs[tri[1]];
+    const auto& c = vs[tri[2]];
+    const terrain_detail::TriangleScan scan = terrain_detail::scan_triangle(
+        field_.heights().data(), field_.is_complete() ? nullptr : field_.valid_mask().data(),
+        static_cast<std::int64_t>(field_.width()), a.column, a.row, a.height, b.column, b.row, b.height, c.column,
+        c.row, c.height);
+    errors_[t] = scan.error;
+    candidate_[t] = scan.x < 0 ? kInvalidIndex : static_cast<Index>(scan.y * static_cast<std::int64_t>(field_.width()) + scan.x);
+    heap_.update(t);
+
+    if (!settings_.keep_sequence) return;
+    auto& records = result_.sequence.triangles;
+    if (record_[t] != kInvalidIndex) records[record_[t]].died = level;
+    record_[t] = kInvalidIndex;
+    if (is_valid_vertex(tri[0]) && is_valid_vertex(tri[1]) && is_valid_vertex(tri[2])) {
+      TerrainSequence::Triangle rec;
+      rec.v = tri;
+      if (field_.geo.cell_x * field_.geo.cell_y < 0) std::swap(rec.v[1], rec.v[2]);
+      rec.born = level;
+      rec.died = TerrainSequence::kNever;
+      record_[t] = static_cast<Index>(records.size());
+      records.push_back(rec);
+    }
+  }
+
+  const HeightField& field_;
+  GreedySettings settings_;
+  Delaunay2D dt_;
+  std::vector<double> errors_;
+  std::vector<Index> candidate_;
+  std::vector<Index> record_;
+  terrain_detail::TriangleHeap heap_;
+  GreedyResult result_;
+};
+
+}  // namespace
+
+GreedyResult greedy_insertion(const HeightField& field, const GreedySettings& settings) {
+  if (field.width() < 2 || field.height() < 2) throw InvalidInput("greedy_insertion: the grid needs at least 2 x 2 samples");
+  if (!(settings.max_error >= 0.0)) throw InvalidInput("greedy_insertion: max_error must be >= 0");
+  if (field.size() >= kInvalidIndex) throw InvalidInput("greedy_insertion: more than 2^32 samples (tile the grid)");
+  GreedyBuilder builder(field, settings);
+  return builder.run();
+}
+
+}  // namespace meshlod

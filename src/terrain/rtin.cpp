@@ -1,0 +1,173 @@
+// RTIN with exact per-triangle errors. The traversal order and the triangle numbering follow martini
+// (github.com/mapbox/martini, ISC): triangle id i + 2 encodes the path from the two root triangles, one bit per
+// level, so iterating ids downwards visits every finer level before any coarser one.
+#include "meshlod/terrain/rtin.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "meshlod/core/error.hpp"
+#include "terrain/detail/triangle_raster.hpp"
+
+namespace meshlod {
+namespace {
+
+bool is_power_of_two(std::size_t n) { return n != 0 && (n & (n - 1)) == 0; }
+
+}  // namespace
+
+RtinModel::RtinModel(const HeightField& field) : field_(&field), size_(field.width()) {
+  if (field.width() != field.height() || field.width() < 3 || !is_power_of_two(field.width() - 1)) {
+    throw InvalidInput(fmt::format("RTIN needs a square (2^k + 1)^2 grid, this one is {} x {} (use the delaunay "
+                                   "method, or back-fill the grid)",
+                                   field.width(), field.height()));
+  }
+  const std::int64_t n = static_cast<std::int64_t>(size_);
+  const std::int64_t tile = n - 1;
+  errors_.assign(size_ * size_, 0.0f);
+  const float* h = field.heights().data();
+  const std::uint8_t* valid = field.is_complete() ? nullptr : field.valid_mask().data();
+  auto height = [&](std::int64_t x, std::int64_t y) { return static_cast<double>(h[y * n + x]); };
+  auto is_valid = [&](std::int64_t x, std::int64_t y) { return valid == nullptr || valid[y * n + x] != 0; };
+  // Error at the midpoint of segment p-q (the plane of any triangle with that edge is the edge's average there).
+  auto mid_error = [&](std::int64_t px, std::int64_t py, std::int64_t qx, std::int64_t qy) {
+    const std::int64_t mx = (px + qx) / 2, my = (py + qy) / 2;
+    if (!is_valid(mx, my)) return 0.0;
+    return std::abs(height(mx, my) - 0.5 * (height(px, py) + height(qx, qy)));
+  };
+
+  const std::int64_t smallest = tile * tile;
+  const std::int64_t count = smallest * 2 - 2;
+  const std::int64_t last_level = count - smallest;
+  (void)last_level;  // ids >= last_level are the smallest numbered triangles (unit-diagonal legs)
+  for (std::int64_t i = count - 1; i >= 0; --i) {
+    std::int64_t id = i + 2;
+    std::int64_t ax = 0, ay = 0, bx = 0, by = 0, cx = 0, cy = 0;
+    if (id & 1) {
+      bx = by = cx = tile;  // bottom-left root
+    } else {
+      ax = ay = cy = tile;  // top-right root
+    }
+    while ((id >>= 1) > 1) {
+      const std::int64_t mx = (ax + bx) >> 1, my = (ay + by) >> 1;
+      if (id & 1) {  // left child
+        bx = ax;
+        by = ay;
+        ax = cx;
+        ay = cy;
+      } else {  // right child
+        ax = bx;
+        ay = by;
+        bx = cx;
+        by = cy;
+      }
+      cx = mx;
+      cy = my;
+    }
+    const std::int64_t mx = (ax + bx) >> 1, my = (ay + by) >> 1;
+    const std::int64_t leg = std::abs(ax - cx) + std::abs(ay - cy);  // 1-norm of a leg
+    double exact;
+    if (leg == 2 && ax != cx && ay != cy) {
+      // Legs are unit diagonals, hypotenuse of length 2: samples a, b, c, m; only m is not a vertex.
+      exact = mid_error(ax, ay, bx, by);
+    } else if (leg == 2) {
+      // Legs of length 2 along the axes: samples are the vertices and the three edge midpoints.
+      exact = std::max({mid_error(ax, ay, bx, by), mid_error(ax, ay, cx, cy), mid_error(bx, by, cx, cy)});
+    } else {
+      exact = terrain_detail::scan_triangle(h, valid, n, ax, ay, height(ax, ay), bx, by, height(bx, by), cx, cy,
+                                            height(cx, cy))
+                  .error;
+    }
+    float e = std::max(errors_[my * n + mx], static_cast<float>(exact));
+    // Children (c, a, m) and (b, c, m) have their hypotenuse midpoints at (a + c) / 2 and (b + c) / 2, grid points
+    // unless the children are the finest (unsplittable) level.
+    if (((ax + cx) & 1) == 0 && ((ay + cy) & 1) == 0) {
+      e = std::max({e, errors_[((ay + cy) >> 1) * n + ((ax + cx) >> 1)], errors_[((by + cy) >> 1) * n + ((bx + cx) >> 1)]});
+    }
+    // float rounding must not make the bound optimistic: round the stored error up.
+    if (static_cast<double>(e) < exact) e = std::nextafter(e, std::numeric_limits<float>::infinity());
+    errors_[my * n + mx] = e;
+  }
+}
+
+namespace {
+
+template <typename Emit>
+void traverse(const std::vector<float>& errors, std::int64_t n, double max_error, std::int64_t ax, std::int64_t ay,
+              std::int64_t bx, std::int64_t by, std::int64_t cx, std::int64_t cy, Emit& emit) {
+  const std::int64_t mx = (ax + bx) >> 1, my = (ay + by) >> 1;
+  if (std::abs(ax - cx) + std::abs(ay - cy) > 1 && errors[my * n + mx] > max_error) {
+    traverse(errors, n, max_error, cx, cy, ax, ay, mx, my, emit);
+    traverse(errors, n, max_error, bx, by, cx, cy, mx, my, emit);
+  } else {
+    emit(ax, ay, bx, by, cx, cy);
+  }
+}
+
+}  // namespace
+
+std::size_t RtinModel::count_faces(double max_error) const {
+  std::size_t faces = 0;
+  auto emit = [&](std::int64_t, std::int64_t, std::int64_t, std::int64_t, std::int64_t, std::int64_t) { ++faces; };
+  const auto n = static_cast<std::int64_t>(size_), t = n - 1;
+  traverse(errors_, n, max_error, 0, 0, t, t, t, 0, emit);
+  traverse(errors_, n, max_error, t, t, 0, 0, 0, t, emit);
+  return faces;
+}
+
+IndexedMesh RtinModel::extract(double max_error, double* bound) const {
+  IndexedMesh mesh;
+  const auto n = static_cast<std::int64_t>(size_), t = n - 1;
+  const HeightField& field = *field_;
+  std::vector<Index> vertex_of(size_ * size_, kInvalidIndex);
+  const bool flip = field.geo.cell_x * field.geo.cell_y < 0;
+  double worst = 0.0;
+  auto vertex = [&](std::int64_t x, std::int64_t y) {
+    Index& v = vertex_of[static_cast<std::size_t>(y * n + x)];
+    if (v == kInvalidIndex) {
+      v = static_cast<Index>(mesh.positions.size());
+      mesh.positions.emplace_back(field.geo.x(static_cast<double>(x)), field.geo.y(static_cast<double>(y)),
+                                  static_cast<double>(field.at(static_cast<std::size_t>(x), static_cast<std::size_t>(y))));
+    }
+    return v;
+  };
+  auto emit = [&](std::int64_t ax, std::int64_t ay, std::int64_t bx, std::int64_t by, std::int64_t cx,
+                  std::int64_t cy) {
+    if (!field.is_complete() && (!field.is_valid(static_cast<std::size_t>(ax), static_cast<std::size_t>(ay)) ||
+                                 !field.is_valid(static_cast<std::size_t>(bx), static_cast<std::size_t>(by)) ||
+                                 !field.is_valid(static_cast<std::size_t>(cx), static_cast<std::size_t>(cy)))) {
+      return;
+    }
+    if (std::abs(ax - cx) + std::abs(ay - cy) > 1) {
+      worst = std::max(worst, static_cast<double>(errors_[((ay + by) >> 1) * n + ((ax + bx) >> 1)]));
+    }
+    const bool ccw_grid = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax) > 0;
+    const Index a = vertex(ax, ay), b = vertex(bx, by), c = vertex(cx, cy);
+    if (ccw_grid != flip) {
+      mesh.add_triangle(a, b, c);
+    } else {
+      mesh.add_triangle(a, c, b);
+    }
+  };
+  traverse(errors_, n, max_error, 0, 0, t, t, t, 0, emit);
+  traverse(errors_, n, max_error, t, t, 0, 0, 0, t, emit);
+  if (bound) *bound = worst;
+  return mesh;
+}
+
+RtinResult rtin_triangulate(const HeightField& field, const RtinSettings& settings) {
+  if (!(settings.max_error >= 0.0)) throw InvalidInput("rtin_triangulate: max_error must be >= 0");
+  const auto start = std::chrono::steady_clock::now();
+  RtinResult result;
+  const RtinModel model(field);
+  result.mesh = model.extract(settings.max_error, &result.error_bound);
+  result.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace meshlod
