@@ -2,3 +2,15 @@
 meshlod_add_test(test_geometry_2d
   ${CMAKE_CURRENT_LIST_DIR}/geometry/test_predicates.cpp
   ${CMAKE_CURRENT_LIST_DIR}/geometry/test_delaunay_2d.cpp)
+meshlod_add_test(test_geometry
+  ${CMAKE_CURRENT_LIST_DIR}/geometry/test_normals.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/geometry/test_curvature.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/geometry/test_smoothing.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/geometry/test_subdivision.cpp)
+# Cross-checks against CGAL and OpenMesh (one file: their headers are slow to compile), when both are installed.
+find_package(OpenMesh CONFIG QUIET)
+find_package(CGAL QUIET)
+if(TARGET OpenMeshCore AND TARGET CGAL::CGAL)
+  target_sources(test_geometry PRIVATE ${CMAKE_CURRENT_LIST_DIR}/geometry/test_subdivision_reference.cpp)
+  target_link_libraries(test_geometry PRIVATE OpenMeshCore OpenMeshTools CGAL::CGAL)
+endif()
