@@ -2,7 +2,8 @@
 // CGAL's Subdivision_method_3 (Loop, Catmull–Clark, Doo–Sabin, √3) and OpenMesh's uniform subdividers (Loop,
 // modified butterfly, Catmull–Clark, √3). The output vertex orders differ, so vertices are matched by position
 // (a bijection within 1e-9) and faces are then compared as vertex cycles through that matching, which checks the
-// connectivity and the orientation too. OpenMesh's subdividers run in double (their RealType defaults to float). All CGAL and OpenMesh code of the test suite lives in this one file.
+// connectivity and the orientation too. OpenMesh's subdividers run in double: RealType = double and a double Normal
+// type (LoopT accumulates in it). All CGAL and OpenMesh code of the test suite lives in this one file.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -28,6 +29,7 @@ using Kernel = CGAL::Simple_cartesian<double>;
 using CgalMesh = CGAL::Surface_mesh<Kernel::Point_3>;
 struct OpenMeshTraits : OpenMesh::DefaultTraits {
   using Point = OpenMesh::Vec3d;
+  using Normal = OpenMesh::Vec3d;  // LoopT accumulates in the Normal type
 };
 using OmTriMesh = OpenMesh::TriMesh_ArrayKernelT<OpenMeshTraits>;
 using OmPolyMesh = OpenMesh::PolyMesh_ArrayKernelT<OpenMeshTraits>;
