@@ -6,12 +6,13 @@
 ///
 ///     classify vertices: interior | boundary | complex (non-manifold) | locked
 ///     Q[v] = sum of area-weighted plane quadrics of v's faces (+ boundary_weight × perpendicular planes on borders)
-///     push every edge (a, b) into a min-heap keyed by its placement's error  E = Q(p) / weight(Q)   (squared length)
 ///     while no stop rule holds:                  // target_faces | target_ratio | max_error | cancelled
-///         pop the cheapest candidate; skip it if an endpoint died or changed since it was pushed (lazy invalidation)
-///         reject it if it breaks the link condition, flips or degenerates a face, or touches locked vertices
-///         collapse removed → kept at p;  Q[kept] += Q[removed];  report to the observer
-///         re-push the edges around kept (and edges refused earlier whose neighbourhood has just changed)
+///         evaluate every edge (a, b): placement p, error E = Q(p) / weight(Q)  (a mean squared distance)
+///         sort the edges by E; limit = 1.5 × E at half the collapses still needed
+///         for each edge, cheapest first, while E ≤ limit:
+///             skip it if an endpoint died or changed during this pass (it is re-evaluated in the next one)
+///             refuse it if it breaks the link condition, flips or degenerates a face, or touches locked vertices
+///             collapse removed → kept at p;  Q[kept] += Q[removed];  report to the observer
 ///     compact the mesh; vertex_origin / face_origin give each output element's input index
 ///
 /// References: M. Garland, P. Heckbert, "Surface simplification using quadric error metrics", SIGGRAPH 1997;
@@ -94,8 +95,8 @@ struct SimplifySettings {
   /// (StopReason::cancelled) with a valid, partly simplified mesh. May be empty.
   std::function<bool(double)> progress{};
 
-  /// Worker threads for the set-up phase (quadrics, initial costs); 0 = all hardware threads. The output does not
-  /// depend on this value.
+  /// Worker threads for the edge-evaluation sweeps (used on meshes above 16 384 faces; the collapses themselves
+  /// run on the calling thread); 0 = all hardware threads. The output does not depend on this value.
   int threads = 1;
 };
 
@@ -106,8 +107,9 @@ struct SimplifyResult {
   std::size_t output_vertices = 0;
   std::size_t output_faces = 0;
   std::size_t collapses = 0;  ///< collapses applied
-  /// Candidate collapses refused, by RejectReason. A candidate may be refused more than once (it is re-examined
-  /// when its neighbourhood changes).
+  /// Candidate collapses refused, by RejectReason. A candidate may be refused once per pass (it is re-examined in
+  /// the next pass, when its neighbourhood may have changed). Refusals by vertex kind
+  /// (locked, boundary: permanent) are counted once per edge.
   std::array<std::size_t, static_cast<std::size_t>(RejectReason::count_)> rejected{};
   /// Largest error of an applied collapse: relative to the input's bounding-box diagonal, and in mesh units.
   double error = 0.0;

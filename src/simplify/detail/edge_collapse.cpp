@@ -159,6 +159,7 @@ class Engine {
   std::vector<Candidate> candidates_;
   std::vector<Candidate> slots_;          // parallel generation only
   std::vector<std::uint8_t> slot_used_;   // parallel generation only
+  int candidates_passes_ = 0;
   std::vector<Index> order_;
   std::vector<Index> bucket_start_;
   std::vector<Index> ring_;
@@ -433,24 +434,34 @@ bool Engine::has_halfedge(Index from, Index to) const {
 void Engine::generate_candidates() {
   candidates_.clear();
   const std::size_t nf = tri_.size() / 3;
-  // The candidate of half-edge j of face f, or false. Read-only on the engine: safe to run in parallel.
-  const auto evaluate = [this](std::size_t f, int j, Candidate& out) {
+  // The candidate of half-edge j of face f: 0 = not this edge's representative, 1 = candidate in `out`,
+  // 2 + RejectReason = refused by vertex kind. Read-only on the engine: safe to run in parallel.
+  const auto evaluate = [this](std::size_t f, int j, Candidate& out) -> std::uint8_t {
     const Index* t = &tri_[3 * f];
     const Index a = t[j], b = t[j == 2 ? 0 : j + 1];
-    if (a > b && !((vx_[a].flags & vx_[b].flags & kBoundary) && !has_halfedge(b, a))) return false;
+    if (a > b && !((vx_[a].flags & vx_[b].flags & kBoundary) && !has_halfedge(b, a))) return 0;
     Choice c;
     RejectReason why;
-    if (!choose(a, b, c, why)) return false;  // refusals by vertex kind are permanent: not counted per pass
+    if (!choose(a, b, c, why)) return static_cast<std::uint8_t>(2 + static_cast<int>(why));
     out = {static_cast<float>(c.cost), c.removed, c.kept, vx_[c.removed].version, vx_[c.kept].version};
-    return true;
+    return 1;
+  };
+  // Refusals by vertex kind are permanent: counted in the first pass only.
+  const bool count_refusals = candidates_passes_++ == 0;
+  const auto take = [&](std::uint8_t code, const Candidate& c) {
+    if (code == 1) {
+      candidates_.push_back(c);
+    } else if (code >= 2 && count_refusals) {
+      ++result_.rejected[code - 2u];
+    }
   };
   constexpr std::size_t kParallelFaces = 16384;
   if (settings_.threads == 1 || face_count_ < kParallelFaces) {
     for (std::size_t f = 0; f < nf; ++f) {
       if (tri_[3 * f] == kInvalidIndex) continue;
       for (int j = 0; j < 3; ++j) {
-        Candidate c;
-        if (evaluate(f, j, c)) candidates_.push_back(c);
+        Candidate c{};
+        take(evaluate(f, j, c), c);
       }
     }
     return;
@@ -464,14 +475,12 @@ void Engine::generate_candidates() {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 2048), [&](const tbb::blocked_range<std::size_t>& range) {
       for (std::size_t f = range.begin(); f < range.end(); ++f) {
         for (int j = 0; j < 3; ++j) {
-          slot_used_[3 * f + j] = tri_[3 * f] != kInvalidIndex && evaluate(f, j, slots_[3 * f + j]);
+          slot_used_[3 * f + j] = tri_[3 * f] != kInvalidIndex ? evaluate(f, j, slots_[3 * f + j]) : 0;
         }
       }
     });
   });
-  for (std::size_t h = 0; h < 3 * nf; ++h) {
-    if (slot_used_[h]) candidates_.push_back(slots_[h]);
-  }
+  for (std::size_t h = 0; h < 3 * nf; ++h) take(slot_used_[h], slots_[h]);
 }
 
 void Engine::sort_candidates() {

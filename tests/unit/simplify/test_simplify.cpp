@@ -351,6 +351,7 @@ TEST(Simplify, AllLockedMeansNoCollapse) {
   EXPECT_EQ(r.collapses, 0u);
   EXPECT_EQ(r.stop_reason, StopReason::no_legal_collapse);
   EXPECT_EQ(r.output_faces, r.input_faces);
+  EXPECT_EQ(r.rejected_by(RejectReason::locked), r.input_faces * 3 / 2);  // every edge, once
 }
 
 TEST(Simplify, PreserveBoundaryKeepsBoundaryExactly) {
@@ -370,6 +371,7 @@ TEST(Simplify, PreserveBoundaryKeepsBoundaryExactly) {
     }
   }
   EXPECT_EQ(boundary_out, boundary_in);
+  EXPECT_GE(r.rejected_by(RejectReason::boundary), boundary_in);  // each edge between boundary vertices, once
   EXPECT_EQ(topology(mesh).boundary_edges, static_cast<long long>(boundary_in));
 }
 
