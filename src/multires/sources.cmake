@@ -1,0 +1,3 @@
+list(APPEND MESHLOD_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/progressive_mesh.cpp
+)
