@@ -1,5 +1,6 @@
 # Tests of the multires module: progressive meshes, the .pm format, LOD chains.
 meshlod_add_test(test_multires
   ${CMAKE_CURRENT_LIST_DIR}/multires/test_progressive_mesh.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/multires/test_pm_format.cpp
 )
 target_include_directories(test_multires PRIVATE ${CMAKE_CURRENT_LIST_DIR})
