@@ -8,6 +8,7 @@
 
 #include "meshlod/core/error.hpp"
 #include "simplify/detail/edge_collapse.hpp"
+#include "simplify/detail/vertex_clustering.hpp"
 
 namespace meshlod {
 namespace {
@@ -127,8 +128,11 @@ SimplifyResult simplify(IndexedMesh& mesh, const SimplifySettings& settings, Sim
     case SimplifyMethod::halfedge:
       detail::collapse_edges(mesh, settings, rule, detail::Placement::endpoint, observer, result);
       break;
+    case SimplifyMethod::cluster:
+      detail::cluster_vertices(mesh, settings, rule, result);  // compacts its own output
+      break;
   }
-  compact(mesh, result);
+  if (settings.method != SimplifyMethod::cluster) compact(mesh, result);
   result.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   if (observer) observer->on_finish(result);
   return result;

@@ -38,6 +38,26 @@ enum class SimplifyMethod {
   /// Half-edge collapse: the same engine, but the kept vertex stays at its input position (the better direction
   /// of each edge is chosen). The output's positions are a subset of the input's.
   halfedge,
+  /// Vertex clustering on a uniform grid of cubic cells (Rossignac–Borrel 1993; Lindstrom 2000): every cell's
+  /// vertices merge into one representative (see cluster_representative); faces over fewer than three cells are
+  /// dropped, and of duplicate faces (either orientation) the first in input order is kept. With a face target
+  /// the cell size is searched until the output is within 1 % of it (StopReason::no_legal_collapse if no grid
+  /// gets that close); with max_error the cell size is max_error / √3. `error` is the per-cell bound, the cell
+  /// diagonal. Topology is not preserved; locked vertices stay as cells of their own; per-vertex attributes are
+  /// averaged per cell; preserve_boundary and the observer's per-collapse callbacks are not used. O(V + F) per
+  /// search pass (usually fewer than 10 passes).
+  cluster,
+};
+
+/// How SimplifyMethod::cluster places each cell's representative vertex.
+enum class ClusterRepresentative {
+  /// Lindstrom's quadric-optimal point: the minimiser of the summed area-weighted plane quadrics of the faces
+  /// touching the cell (pseudo-inverse about the cell mean, so a singular system falls back to the mean), clamped
+  /// to the cell. The output vertex's birth index is the cell's input vertex nearest to it.
+  quadric,
+  /// Rossignac–Borrel grading: the cell's input vertex of highest grade, incident area × (1 + 10 × (1 − the
+  /// smallest cosine between an incident face normal and the vertex normal)). Positions stay input positions.
+  graded,
 };
 
 /// Why simplify() stopped.
@@ -94,6 +114,9 @@ struct SimplifySettings {
   /// Called about every 1 % of the work with the fraction done in [0, 1]; returning false stops the simplifier
   /// (StopReason::cancelled) with a valid, partly simplified mesh. May be empty.
   std::function<bool(double)> progress{};
+
+  /// SimplifyMethod::cluster only: how each cell's representative is chosen.
+  ClusterRepresentative cluster_representative = ClusterRepresentative::quadric;
 
   /// Worker threads for the edge-evaluation sweeps (used on meshes above 16 384 faces; the collapses themselves
   /// run on the calling thread); 0 = all hardware threads. The output does not depend on this value.
