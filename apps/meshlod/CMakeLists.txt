@@ -6,6 +6,9 @@ add_executable(meshlod_cli
   cmd_generate.cpp
   cmd_info.cpp
   cmd_repair.cpp
+  cmd_curvature.cpp cmd_smooth.cpp cmd_subdivide.cpp
+  cmd_terrain.cpp
+  cmd_pm.cpp
   cmd_simplify.cpp)
 set_target_properties(meshlod_cli PROPERTIES OUTPUT_NAME meshlod)
 find_package(nlohmann_json REQUIRED)

@@ -16,7 +16,11 @@
 #include <cmath>
 #include <numbers>
 
+#include <sys/mman.h>
+
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "meshlod/core/connectivity.hpp"
 #include "meshlod/core/error.hpp"
@@ -34,6 +38,24 @@ double loop_beta(std::size_t n) {
   if (n == 6) return 1.0 / 16;
   const double c = 3.0 / 8 + 0.25 * std::cos(2 * kPi / static_cast<double>(n));
   return (5.0 / 8 - c * c) / static_cast<double>(n);
+}
+
+/// Resizes a vector whose every element will be overwritten. A fresh buffer is asked to be backed by transparent
+/// huge pages: filling tens of megabytes then costs hundreds of page faults instead of tens of thousands, which on a
+/// virtual machine is most of the time of a Loop step (trefoil ×3, 2.46 M output triangles: 0.9 s without the
+/// advice and the in-place accumulation below, 0.2 s with them; docs/GEOMETRY.md).
+template <typename T>
+void resize_for_overwrite(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() < n) {
+    std::vector<T> fresh;
+    fresh.reserve(n);
+    constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+    const auto data = reinterpret_cast<std::uintptr_t>(fresh.data());
+    const std::uintptr_t begin = (data + kHuge - 1) & ~(kHuge - 1), end = (data + n * sizeof(T)) & ~(kHuge - 1);
+    if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+    v.swap(fresh);
+  }
+  v.resize(n);
 }
 
 /// One level of a triangle mesh with its edges, in flat arrays.
@@ -114,11 +136,11 @@ void split_faces(const TriLevel& level, TriLevel& next, bool with_edges) {
   const auto nv = static_cast<Index>(level.positions.size());
   const auto ne = static_cast<Index>(level.sharp.size());
   const std::size_t nf = level.tris.size() / 3;
-  next.tris.resize(12 * nf);
+  resize_for_overwrite(next.tris, 12 * nf);
   if (with_edges) {
-    next.face_edges.resize(12 * nf);
-    next.edge_vertices.resize(2 * (2 * std::size_t{ne} + 3 * nf));
-    next.sharp.resize(2 * std::size_t{ne} + 3 * nf);
+    resize_for_overwrite(next.face_edges, 12 * nf);
+    resize_for_overwrite(next.edge_vertices, 2 * (2 * std::size_t{ne} + 3 * nf));
+    resize_for_overwrite(next.sharp, 2 * std::size_t{ne} + 3 * nf);
     for (Index e = 0; e < ne; ++e) {
       const Index a = level.edge_vertices[2 * e], b = level.edge_vertices[2 * e + 1], m = nv + e;
       Index* ev = &next.edge_vertices[4 * std::size_t{e}];
@@ -128,7 +150,10 @@ void split_faces(const TriLevel& level, TriLevel& next, bool with_edges) {
     std::fill(next.sharp.begin() + 2 * std::size_t{ne}, next.sharp.end(), std::uint8_t{0});
   }
   const Index* ev = level.edge_vertices.data();
-  for (std::size_t f = 0; f < nf; ++f) {
+  // Every face writes only its own children, so the faces split in parallel (and fault in the fresh pages of the
+  // output in parallel); the result does not depend on the thread count.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 1 << 14), [&](const tbb::blocked_range<std::size_t>& range) {
+  for (std::size_t f = range.begin(); f < range.end(); ++f) {
     const Index a = level.tris[3 * f], b = level.tris[3 * f + 1], c = level.tris[3 * f + 2];
     const Index e0 = level.face_edges[3 * f], e1 = level.face_edges[3 * f + 1], e2 = level.face_edges[3 * f + 2];
     const Index m0 = nv + e0, m1 = nv + e1, m2 = nv + e2;
@@ -148,36 +173,64 @@ void split_faces(const TriLevel& level, TriLevel& next, bool with_edges) {
     Index* iv = &next.edge_vertices[2 * std::size_t{interior}];
     iv[0] = m0, iv[1] = m1, iv[2] = m1, iv[3] = m2, iv[4] = m2, iv[5] = m0;
   }
+  });
 }
 
-void loop_step(TriLevel& level, TriLevel& next, VertexSums& sums, std::vector<Vec3>& opposite_sum, bool with_edges) {
+/// Per-vertex counters reused from level to level.
+struct LoopScratch {
+  std::vector<Index> valence, sharp_count;
+  std::vector<Vec3> sharp_sum;
+};
+
+/// One Loop step. The vertex and edge points are accumulated in place in next.positions (the neighbour sums of the
+/// old vertices, then the rule; ⅜(a + b), then ⅛ of each opposite corner), so a step touches no other Vec3 array.
+void loop_step(const TriLevel& level, TriLevel& next, LoopScratch& scratch, bool with_edges) {
   const std::size_t nv = level.positions.size(), ne = level.sharp.size(), nf = level.tris.size() / 3;
   const Vec3* p = level.positions.data();
-  opposite_sum.assign(ne, Vec3::Zero());
+  resize_for_overwrite(next.positions, nv + ne);
+  Vec3* vertex_point = next.positions.data();
+  Vec3* edge_point = vertex_point + nv;
+  const bool has_sharp = std::find(level.sharp.begin(), level.sharp.end(), std::uint8_t{1}) != level.sharp.end();
+  scratch.valence.assign(nv, 0);
+  if (has_sharp) {
+    scratch.sharp_count.assign(nv, 0);
+    scratch.sharp_sum.assign(nv, Vec3::Zero());
+  }
+  std::fill(vertex_point, vertex_point + nv, Vec3::Zero());
+  const Index* ev = level.edge_vertices.data();
+  for (std::size_t e = 0; e < ne; ++e) {
+    const Index a = ev[2 * e], b = ev[2 * e + 1];
+    vertex_point[a] += p[b];
+    vertex_point[b] += p[a];
+    ++scratch.valence[a];
+    ++scratch.valence[b];
+    if (level.sharp[e]) {
+      edge_point[e] = 0.5 * (p[a] + p[b]);
+      scratch.sharp_sum[a] += p[b];
+      scratch.sharp_sum[b] += p[a];
+      ++scratch.sharp_count[a];
+      ++scratch.sharp_count[b];
+    } else {
+      edge_point[e] = 0.375 * (p[a] + p[b]);
+    }
+  }
   for (std::size_t f = 0; f < nf; ++f) {
     const Index* t = &level.tris[3 * f];
     const Index* fe = &level.face_edges[3 * f];
-    opposite_sum[fe[0]] += p[t[2]];
-    opposite_sum[fe[1]] += p[t[0]];
-    opposite_sum[fe[2]] += p[t[1]];
-  }
-  accumulate_vertex_sums(level, sums);
-  next.positions.resize(nv + ne);
-  for (std::size_t v = 0; v < nv; ++v) {
-    const Index sharp = sums.sharp_count[v], n = sums.valence[v];
-    if (sharp == 2) {
-      next.positions[v] = 0.75 * p[v] + 0.125 * sums.sharp_neighbours[v];
-    } else if (sharp > 2 || n == 0) {
-      next.positions[v] = p[v];
-    } else {
-      const double beta = loop_beta(n);
-      next.positions[v] = (1 - static_cast<double>(n) * beta) * p[v] + beta * sums.neighbours[v];
+    for (int k = 0; k < 3; ++k) {
+      if (!level.sharp[fe[k]]) edge_point[fe[k]] += 0.125 * p[t[(k + 2) % 3]];
     }
   }
-  for (std::size_t e = 0; e < ne; ++e) {
-    const Vec3& a = p[level.edge_vertices[2 * e]];
-    const Vec3& b = p[level.edge_vertices[2 * e + 1]];
-    next.positions[nv + e] = level.sharp[e] ? Vec3(0.5 * (a + b)) : Vec3(0.375 * (a + b) + 0.125 * opposite_sum[e]);
+  for (std::size_t v = 0; v < nv; ++v) {
+    const Index n = scratch.valence[v], sharp = has_sharp ? scratch.sharp_count[v] : 0;
+    if (sharp == 2) {
+      vertex_point[v] = 0.75 * p[v] + 0.125 * scratch.sharp_sum[v];
+    } else if (sharp > 2 || n == 0) {
+      vertex_point[v] = p[v];
+    } else {
+      const double beta = loop_beta(n);
+      vertex_point[v] = (1 - static_cast<double>(n) * beta) * p[v] + beta * vertex_point[v];
+    }
   }
   split_faces(level, next, with_edges);
 }
@@ -253,12 +306,11 @@ void loop_subdivide(IndexedMesh& mesh, const SubdivisionSettings& settings, Subd
     result.ignored_creases = creases.pairs.size() - std::min(found, creases.pairs.size());
   }
   TriLevel next;
-  VertexSums sums;
-  std::vector<Vec3> opposite_sum;
+  LoopScratch scratch;
   for (int i = 0; i < settings.iterations; ++i) {
     // The last level needs its edges only for the limit projection.
     const bool with_edges = i + 1 < settings.iterations || settings.limit_positions;
-    loop_step(level, next, sums, opposite_sum, with_edges);
+    loop_step(level, next, scratch, with_edges);
     std::swap(level, next);
     repeat_materials(mesh, 4);
   }

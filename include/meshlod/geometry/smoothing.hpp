@@ -37,7 +37,7 @@ struct SmoothingSettings {
   double mu = -0.53;    ///< Taubin's negative step; needs μ < −λ
   /// Implicit step. Cotangent weights: dt relative to the squared bounding-box diagonal (dt_abs = time_step·d²),
   /// so the flow is independent of the mesh's units. Uniform weights: dimensionless (umbrella steps; M = degrees).
-  double time_step = 1e-3;
+  double time_step = 1e-4;
   SparseSolver solver = SparseSolver::ldlt;
   /// Conjugate gradients only: relative residual tolerance and iteration limit per solve.
   double tolerance = 1e-10;

@@ -1,0 +1,130 @@
+// Loop subdivision throughput of meshlod beside OpenMesh's LoopT and CGAL's Loop_subdivision, in one process.
+// Each benchmark subdivides a copy of the input on its library's own mesh structure; the copy (and for the peers
+// the conversion from IndexedMesh) is made outside the timed region. The counter "tris/s" is output triangles per
+// second of wall time.
+//
+// Build and run: bench/geometry_bench.sh  (see that script for the exact commands)
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/subdivision_method_3.h>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Tools/Subdivider/Uniform/LoopT.hh>
+
+#include "meshlod/core/generators.hpp"
+#include "meshlod/geometry/subdivision.hpp"
+
+namespace {
+
+using meshlod::Index;
+using meshlod::IndexedMesh;
+using Kernel = CGAL::Simple_cartesian<double>;
+using CgalMesh = CGAL::Surface_mesh<Kernel::Point_3>;
+struct Traits : OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3d;
+  using Normal = OpenMesh::Vec3d;  // LoopT accumulates in the Normal type
+};
+using OmMesh = OpenMesh::TriMesh_ArrayKernelT<Traits>;
+
+const IndexedMesh& input(int which) {
+  static const IndexedMesh sphere = meshlod::generate::icosphere(4);       // 5 120 triangles, genus 0
+  static const IndexedMesh knot = meshlod::generate::trefoil(400, 48);     // 38 400 triangles, genus 1
+  return which == 0 ? sphere : knot;
+}
+
+CgalMesh to_cgal(const IndexedMesh& mesh) {
+  CgalMesh out;
+  for (const auto& p : mesh.positions) out.add_vertex(Kernel::Point_3(p.x(), p.y(), p.z()));
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    const auto t = mesh.triangle(f);
+    out.add_face(CgalMesh::Vertex_index(t[0]), CgalMesh::Vertex_index(t[1]), CgalMesh::Vertex_index(t[2]));
+  }
+  return out;
+}
+
+OmMesh to_openmesh(const IndexedMesh& mesh) {
+  OmMesh out;
+  std::vector<OmMesh::VertexHandle> v;
+  for (const auto& p : mesh.positions) v.push_back(out.add_vertex(OmMesh::Point(p.x(), p.y(), p.z())));
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    const auto t = mesh.triangle(f);
+    out.add_face(v[t[0]], v[t[1]], v[t[2]]);
+  }
+  return out;
+}
+
+void set_counters(benchmark::State& state, std::size_t output_triangles) {
+  state.counters["out_tris"] = static_cast<double>(output_triangles);
+  state.counters["tris/s"] = benchmark::Counter(static_cast<double>(output_triangles) *
+                                                    static_cast<double>(state.iterations()),
+                                                benchmark::Counter::kIsRate);
+}
+
+void BM_meshlod_loop(benchmark::State& state) {
+  const IndexedMesh& source = input(static_cast<int>(state.range(0)));
+  const int levels = static_cast<int>(state.range(1));
+  std::size_t triangles = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    IndexedMesh mesh = source;
+    state.ResumeTiming();
+    meshlod::geometry::subdivide(mesh, {.iterations = levels});
+    triangles = mesh.face_count();
+    benchmark::DoNotOptimize(mesh.positions.data());
+    state.PauseTiming();
+    mesh = {};  // freeing is not part of the work
+    state.ResumeTiming();
+  }
+  set_counters(state, triangles);
+}
+
+void BM_openmesh_loop(benchmark::State& state) {
+  const IndexedMesh& source = input(static_cast<int>(state.range(0)));
+  const int levels = static_cast<int>(state.range(1));
+  std::size_t triangles = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    OmMesh mesh = to_openmesh(source);
+    OpenMesh::Subdivider::Uniform::LoopT<OmMesh> loop;
+    state.ResumeTiming();
+    loop.attach(mesh);
+    loop(static_cast<std::size_t>(levels));
+    loop.detach();
+    triangles = mesh.n_faces();
+    state.PauseTiming();
+    mesh.clear();
+    state.ResumeTiming();
+  }
+  set_counters(state, triangles);
+}
+
+void BM_cgal_loop(benchmark::State& state) {
+  const IndexedMesh& source = input(static_cast<int>(state.range(0)));
+  const int levels = static_cast<int>(state.range(1));
+  std::size_t triangles = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    CgalMesh mesh = to_cgal(source);
+    state.ResumeTiming();
+    CGAL::Subdivision_method_3::Loop_subdivision(mesh, CGAL::parameters::number_of_iterations(levels));
+    triangles = mesh.number_of_faces();
+    state.PauseTiming();
+    mesh.clear();
+    state.ResumeTiming();
+  }
+  set_counters(state, triangles);
+}
+
+// Arguments: {input (0: icosphere(4), 1: trefoil(400, 48)), levels}.
+#define MESHLOD_LOOP_ARGS ->Args({0, 3})->Args({0, 4})->Args({1, 2})->Args({1, 3})->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_meshlod_loop) MESHLOD_LOOP_ARGS;
+BENCHMARK(BM_openmesh_loop) MESHLOD_LOOP_ARGS;
+BENCHMARK(BM_cgal_loop) MESHLOD_LOOP_ARGS;
+
+}  // namespace
+
+BENCHMARK_MAIN();
