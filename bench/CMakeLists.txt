@@ -23,3 +23,8 @@ find_package(CGAL REQUIRED)
 add_executable(meshlod_bench_simplify simplify_bench.cpp)
 target_link_libraries(meshlod_bench_simplify PRIVATE meshlod::meshlod meshoptimizer::meshoptimizer CGAL::CGAL
                                                      meshlod_warnings)
+
+# terrain: greedy Delaunay insertion and RTIN on the shared tile (peers: bench/terrain_peers.sh).
+meshlod_add_bench(meshlod_bench_terrain SOURCES terrain_bench.cpp)
+target_compile_definitions(meshlod_bench_terrain PRIVATE
+  MESHLOD_TERRAIN_TILE="${PROJECT_SOURCE_DIR}/../shared/data/terrain/bayhills-14-2625-6369.png")

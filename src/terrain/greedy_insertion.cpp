@@ -3,6 +3,8 @@
 // World coordinates are applied only when the mesh is written out.
 #include "meshlod/terrain/greedy_insertion.hpp"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -10,6 +12,7 @@
 #include "meshlod/geometry/delaunay_2d.hpp"
 #include "terrain/detail/triangle_heap.hpp"
 #include "terrain/detail/triangle_raster.hpp"
+#include "terrain/detail/vertex_removal.hpp"
 
 namespace meshlod {
 
@@ -72,18 +75,41 @@ class GreedyBuilder {
     result_.level = level;
     result_.stop_reason = reason;
 
-    // The mesh: the live triangles, in world coordinates.
-    IndexedMesh& mesh = result_.mesh;
-    mesh.positions.reserve(seq.vertices.size());
-    for (const auto& v : seq.vertices) {
-      mesh.positions.emplace_back(field_.geo.x(v.column), field_.geo.y(v.row), static_cast<double>(v.height));
-    }
-    mesh.indices.reserve(dt_.triangle_count() * 3);
+    // The mesh: the live triangles (grid counter-clockwise), optionally thinned, then in world coordinates.
+    std::vector<std::array<Index, 3>> triangles;
+    std::vector<double> errors;
+    triangles.reserve(dt_.triangle_count());
     for (Index t = 0; t < dt_.triangle_count(); ++t) {
-      auto tri = dt_.triangle(t);
+      triangles.push_back(dt_.triangle(t));
+      errors.push_back(errors_[t]);
+    }
+    if (settings_.remove_redundant_vertices && reason != TerrainStopReason::max_faces) {
+      std::vector<terrain_detail::GridVertex> grid;
+      grid.reserve(seq.vertices.size());
+      for (const auto& v : seq.vertices) grid.push_back({v.column, v.row, v.height});
+      std::vector<Index> order;
+      for (auto v = static_cast<Index>(seq.vertices.size()); v-- > 4;) order.push_back(v);
+      result_.removed_vertices =
+          terrain_detail::remove_redundant_vertices(field_, grid, triangles, errors, settings_.max_error, order);
+      result_.max_error = errors.empty() ? 0.0 : *std::max_element(errors.begin(), errors.end());
+    }
+    IndexedMesh& mesh = result_.mesh;
+    // Vertices keep their insertion order (mesh vertex i is sequence vertex i when nothing was removed).
+    std::vector<Index> remap(seq.vertices.size(), kInvalidIndex);
+    for (const auto& tri : triangles) {
+      for (Index v : tri) remap[v] = 0;
+    }
+    for (Index v = 0; v < seq.vertices.size(); ++v) {
+      if (remap[v] == kInvalidIndex) continue;
+      remap[v] = static_cast<Index>(mesh.positions.size());
+      const auto& p = seq.vertices[v];
+      mesh.positions.emplace_back(field_.geo.x(p.column), field_.geo.y(p.row), p.height);
+    }
+    mesh.indices.reserve(triangles.size() * 3);
+    for (auto tri : triangles) {
       if (!is_valid_vertex(tri[0]) || !is_valid_vertex(tri[1]) || !is_valid_vertex(tri[2])) continue;
       if (flip) std::swap(tri[1], tri[2]);
-      mesh.add_triangle(tri[0], tri[1], tri[2]);
+      mesh.add_triangle(remap[tri[0]], remap[tri[1]], remap[tri[2]]);
     }
     if (!settings_.keep_sequence) result_.sequence = TerrainSequence{};
     result_.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

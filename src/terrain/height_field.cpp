@@ -7,7 +7,7 @@
 
 namespace meshlod {
 
-HeightField::HeightField(std::size_t width, std::size_t height, float fill) : width_(width), height_(height) {
+HeightField::HeightField(std::size_t width, std::size_t height, double fill) : width_(width), height_(height) {
   if (width == 0 || height == 0) throw InvalidInput("HeightField: width and height must be positive");
   if (width > std::numeric_limits<std::size_t>::max() / height) throw InvalidInput("HeightField: size overflows");
   heights_.assign(width * height, fill);
@@ -19,22 +19,22 @@ void HeightField::set_valid(std::size_t x, std::size_t y, bool is_valid_sample) 
     valid_.assign(heights_.size(), 1);
   }
   valid_[y * width_ + x] = is_valid_sample ? 1 : 0;
-  if (!is_valid_sample) heights_[y * width_ + x] = 0.0f;
+  if (!is_valid_sample) heights_[y * width_ + x] = 0.0;
 }
 
 std::size_t HeightField::invalid_count() const {
   return static_cast<std::size_t>(std::count(valid_.begin(), valid_.end(), std::uint8_t{0}));
 }
 
-std::pair<float, float> HeightField::height_range() const {
-  float lo = std::numeric_limits<float>::infinity();
-  float hi = -lo;
+std::pair<HeightField::Height, HeightField::Height> HeightField::height_range() const {
+  Height lo = std::numeric_limits<Height>::infinity();
+  Height hi = -lo;
   for (std::size_t i = 0; i < heights_.size(); ++i) {
     if (!valid_.empty() && valid_[i] == 0) continue;
     lo = std::min(lo, heights_[i]);
     hi = std::max(hi, heights_[i]);
   }
-  if (lo > hi) return {0.0f, 0.0f};
+  if (lo > hi) return {0.0, 0.0};
   return {lo, hi};
 }
 

@@ -104,7 +104,7 @@ HeightField read_png(std::span<const std::byte> data, const std::string& name, c
     }
     for (std::size_t i = 0; i < n; ++i) {
       const stbi_us* p = pixels.get() + i * static_cast<std::size_t>(got_channels);
-      heights[i] = static_cast<float>(p[0] * scale + offset);
+      heights[i] = p[0] * scale + offset;
     }
     if (has_alpha) {
       for (std::size_t i = 0; i < n; ++i) {
@@ -129,7 +129,7 @@ HeightField read_png(std::span<const std::byte> data, const std::string& name, c
       case RasterEncoding::terrarium: value = p[0] * 256.0 + p[1] + p[2] / 256.0 - 32768.0; break;
       default: value = p[0]; break;
     }
-    heights[i] = static_cast<float>(value * scale + offset);
+    heights[i] = value * scale + offset;
   }
   if (has_alpha) {
     for (std::size_t i = 0; i < n; ++i) {
@@ -271,7 +271,7 @@ HeightField read_ascii_grid(std::span<const std::byte> data, const std::string& 
     if (nodata && v == *nodata) {
       field.set_valid(i % w, i / w, false);
     } else {
-      heights[i] = static_cast<float>(v * options.z_scale + options.z_offset);
+      heights[i] = v * options.z_scale + options.z_offset;
     }
   }
   if (in.skip_space()) in.fail(fmt::format("unexpected content after the {} samples", heights.size()));

@@ -29,8 +29,8 @@ RtinModel::RtinModel(const HeightField& field) : field_(&field), size_(field.wid
   }
   const std::int64_t n = static_cast<std::int64_t>(size_);
   const std::int64_t tile = n - 1;
-  errors_.assign(size_ * size_, 0.0f);
-  const float* h = field.heights().data();
+  errors_.assign(size_ * size_, 0.0);
+  const double* h = field.heights().data();
   const std::uint8_t* valid = field.is_complete() ? nullptr : field.valid_mask().data();
   auto height = [&](std::int64_t x, std::int64_t y) { return static_cast<double>(h[y * n + x]); };
   auto is_valid = [&](std::int64_t x, std::int64_t y) { return valid == nullptr || valid[y * n + x] != 0; };
@@ -83,14 +83,12 @@ RtinModel::RtinModel(const HeightField& field) : field_(&field), size_(field.wid
                                             height(cx, cy))
                   .error;
     }
-    float e = std::max(errors_[my * n + mx], static_cast<float>(exact));
+    double e = std::max(errors_[my * n + mx], exact);
     // Children (c, a, m) and (b, c, m) have their hypotenuse midpoints at (a + c) / 2 and (b + c) / 2, grid points
     // unless the children are the finest (unsplittable) level.
     if (((ax + cx) & 1) == 0 && ((ay + cy) & 1) == 0) {
       e = std::max({e, errors_[((ay + cy) >> 1) * n + ((ax + cx) >> 1)], errors_[((by + cy) >> 1) * n + ((bx + cx) >> 1)]});
     }
-    // float rounding must not make the bound optimistic: round the stored error up.
-    if (static_cast<double>(e) < exact) e = std::nextafter(e, std::numeric_limits<float>::infinity());
     errors_[my * n + mx] = e;
   }
 }
@@ -98,7 +96,7 @@ RtinModel::RtinModel(const HeightField& field) : field_(&field), size_(field.wid
 namespace {
 
 template <typename Emit>
-void traverse(const std::vector<float>& errors, std::int64_t n, double max_error, std::int64_t ax, std::int64_t ay,
+void traverse(const std::vector<double>& errors, std::int64_t n, double max_error, std::int64_t ax, std::int64_t ay,
               std::int64_t bx, std::int64_t by, std::int64_t cx, std::int64_t cy, Emit& emit) {
   const std::int64_t mx = (ax + bx) >> 1, my = (ay + by) >> 1;
   if (std::abs(ax - cx) + std::abs(ay - cy) > 1 && errors[my * n + mx] > max_error) {
@@ -144,7 +142,7 @@ IndexedMesh RtinModel::extract(double max_error, double* bound) const {
       return;
     }
     if (std::abs(ax - cx) + std::abs(ay - cy) > 1) {
-      worst = std::max(worst, static_cast<double>(errors_[((ay + by) >> 1) * n + ((ax + bx) >> 1)]));
+      worst = std::max(worst, errors_[((ay + by) >> 1) * n + ((ax + bx) >> 1)]);
     }
     const bool ccw_grid = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax) > 0;
     const Index a = vertex(ax, ay), b = vertex(bx, by), c = vertex(cx, cy);

@@ -4,5 +4,6 @@ list(APPEND MESHLOD_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/terrain_error.cpp
   ${CMAKE_CURRENT_LIST_DIR}/terrain_sequence.cpp
   ${CMAKE_CURRENT_LIST_DIR}/greedy_insertion.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/vertex_removal.cpp
   ${CMAKE_CURRENT_LIST_DIR}/rtin.cpp
 )

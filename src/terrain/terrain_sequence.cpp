@@ -127,7 +127,7 @@ TerrainSequence TerrainSequence::load(const std::filesystem::path& path) {
   const auto nt = in.get<std::uint64_t>();
   if (seq.width == 0 || seq.height == 0 || seq.width > 0xffffffffu || seq.height > 0xffffffffu) in.fail("bad grid size");
   // Sizes are checked against the bytes present before anything is allocated.
-  const std::uint64_t per_vertex = 12 + 8 + 4, per_triangle = 20;
+  const std::uint64_t per_vertex = 16 + 8 + 4, per_triangle = 20;
   if (nv > in.remaining() / per_vertex || nt > in.remaining() / per_triangle ||
       nv * per_vertex + 12 + nt * per_triangle != in.remaining()) {
     in.fail("vertex/triangle counts do not match the file size");
@@ -137,7 +137,7 @@ TerrainSequence TerrainSequence::load(const std::filesystem::path& path) {
   for (auto& v : seq.vertices) {
     v.column = in.get<std::uint32_t>();
     v.row = in.get<std::uint32_t>();
-    v.height = in.get<float>();
+    v.height = in.get<double>();
     if (v.column >= seq.width || v.row >= seq.height) in.fail("vertex outside the grid");
   }
   seq.level_error.resize(nv + 1);

@@ -38,6 +38,10 @@ struct GreedySettings {
   std::size_t max_faces = 0;
   /// Keep the insertion sequence (the multiresolution model) in the result.
   bool keep_sequence = true;
+  /// After the insertion stops at max_error: remove every interior vertex whose star, re-triangulated, stays
+  /// within max_error (greedy insertion never takes a vertex back; later insertions make some redundant).
+  /// The sequence is not affected: its finest level is the mesh before this pass. Ignored with max_faces.
+  bool remove_redundant_vertices = true;
 };
 
 /// What greedy_insertion() returns.
@@ -48,10 +52,11 @@ struct GreedyResult {
   std::size_t level = 0;     ///< vertices of the result = level of the sequence
   TerrainStopReason stop_reason = TerrainStopReason::max_error;
   std::size_t insertions = 0;
+  std::size_t removed_vertices = 0;  ///< by remove_redundant_vertices
   double time_ms = 0.0;
 };
 
-/// Builds a terrain mesh by greedy insertion. No-data samples are excluded from every error (never pulled
+/// Builds a terrain mesh by greedy insertion (then, by default, removes redundant vertices). No-data samples are excluded from every error (never pulled
 /// towards 0) and triangles with a no-data corner are left out of the mesh (holes at no-data grid corners).
 /// Throws InvalidInput if the field is smaller than 2 x 2 or max_error < 0.
 /// Complexity: O(samples * log(vertices)) typical, O(samples) memory plus the triangulation.

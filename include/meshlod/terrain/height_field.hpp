@@ -32,17 +32,21 @@ struct GeoReference {
   [[nodiscard]] double row(double y_world) const { return (y_world - origin_y) / cell_y; }
 };
 
-/// A W x H grid of heights. Heights are float: 24 bits hold any DEM's precision (centimetres over 100 km of
-/// relief) and a 16k x 16k grid then needs 1 GiB instead of 2.
+/// A W x H grid of heights. Heights are double (Height): float would hold any DEM's precision, but decoded
+/// decimal heights (terrain-RGB's 0.1 m steps) then carry float rounding into every error, and a tolerance of
+/// exactly 1 m is missed by 1e-6 m on samples whose true error is exactly 1 m (measured: 8 extra triangles of
+/// 5,259 on the shared tile). A 16k x 16k grid needs 2 GiB.
 ///
 /// The no-data mask is either empty (every sample valid) or holds one byte per sample, 1 for valid.
 /// No-data samples keep a finite placeholder height (0) so arithmetic on them never produces NaN, but every
 /// algorithm must consult is_valid(): they are holes, not height 0.
 class HeightField {
  public:
+  using Height = double;
+
   HeightField() = default;
   /// A width x height grid filled with `fill`. Throws InvalidInput if a dimension is 0 or the count overflows.
-  HeightField(std::size_t width, std::size_t height, float fill = 0.0f);
+  HeightField(std::size_t width, std::size_t height, double fill = 0.0);
 
   [[nodiscard]] std::size_t width() const { return width_; }
   [[nodiscard]] std::size_t height() const { return height_; }
@@ -50,11 +54,11 @@ class HeightField {
   [[nodiscard]] bool empty() const { return heights_.empty(); }
 
   /// Height of sample (column x, row y). Precondition: x < width(), y < height().
-  [[nodiscard]] float at(std::size_t x, std::size_t y) const { return heights_[y * width_ + x]; }
-  [[nodiscard]] float& at(std::size_t x, std::size_t y) { return heights_[y * width_ + x]; }
+  [[nodiscard]] Height at(std::size_t x, std::size_t y) const { return heights_[y * width_ + x]; }
+  [[nodiscard]] Height& at(std::size_t x, std::size_t y) { return heights_[y * width_ + x]; }
   /// Row-major heights, width() * height() of them.
-  [[nodiscard]] std::span<const float> heights() const { return heights_; }
-  [[nodiscard]] std::span<float> heights() { return heights_; }
+  [[nodiscard]] std::span<const Height> heights() const { return heights_; }
+  [[nodiscard]] std::span<Height> heights() { return heights_; }
 
   /// True if every sample is valid (no mask).
   [[nodiscard]] bool is_complete() const { return valid_.empty(); }
@@ -72,7 +76,7 @@ class HeightField {
   GeoReference geo;  ///< sample (column, row) -> raster units
 
   /// Smallest and largest valid height; {0, 0} if there is none. O(size()).
-  [[nodiscard]] std::pair<float, float> height_range() const;
+  [[nodiscard]] std::pair<Height, Height> height_range() const;
 
   /// A copy extended to new_width x new_height (each >= the current size) by repeating the last column and row
   /// (martini's test helper "back-fills" 512x512 tiles to 513x513 this way).
@@ -81,7 +85,7 @@ class HeightField {
  private:
   std::size_t width_ = 0;
   std::size_t height_ = 0;
-  std::vector<float> heights_;
+  std::vector<Height> heights_;
   std::vector<std::uint8_t> valid_;
 };
 
@@ -105,7 +109,7 @@ struct RasterReadOptions {
   double z_scale = 1.0;
   double z_offset = 0.0;
   /// Upper bound on width * height; a larger raster is rejected with IoError before its samples are allocated.
-  /// The default, 2^29 samples, allows 16k x 16k grids (1 GiB of floats) with room to spare.
+  /// The default, 2^29 samples, allows 16k x 16k grids (2 GiB of heights) with room to spare.
   std::uint64_t max_samples = std::uint64_t{1} << 29;
 };
 

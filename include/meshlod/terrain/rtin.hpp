@@ -26,7 +26,7 @@ class RtinModel {
  public:
   /// Precomputes the per-midpoint errors. Precondition: a square grid of (2^k + 1)^2 samples, k >= 1, else
   /// InvalidInput (other sizes: use greedy_insertion, or HeightField::extended() to back-fill). No-data samples
-  /// are excluded from the errors. O(samples * log(samples)) time, one float per sample.
+  /// are excluded from the errors. O(samples * log(samples)) time, one double per sample.
   explicit RtinModel(const HeightField& field);
 
   /// The mesh whose every triangle has an exact max vertical error <= max_error (height units), crack-free.
@@ -38,12 +38,12 @@ class RtinModel {
 
   [[nodiscard]] std::size_t size() const { return size_; }
   /// err[] for a grid point (0 for the corners).
-  [[nodiscard]] float error_at(std::size_t x, std::size_t y) const { return errors_[y * size_ + x]; }
+  [[nodiscard]] double error_at(std::size_t x, std::size_t y) const { return errors_[y * size_ + x]; }
 
  private:
   const HeightField* field_;
   std::size_t size_ = 0;  // samples per side, 2^k + 1
-  std::vector<float> errors_;
+  std::vector<double> errors_;
 };
 
 /// Settings of rtin_triangulate().

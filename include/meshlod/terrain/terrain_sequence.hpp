@@ -24,7 +24,7 @@ class TerrainSequence {
   struct Vertex {
     std::uint32_t column = 0;
     std::uint32_t row = 0;
-    float height = 0.0f;
+    double height = 0.0;
   };
   /// A triangle of some level: vertex ids (counter-clockwise in world x, y), and its lifetime in levels.
   struct Triangle {

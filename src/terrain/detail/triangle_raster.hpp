@@ -10,13 +10,13 @@
 namespace meshlod::terrain_detail {
 
 inline std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+  // Fast paths for the axis-aligned and 45-degree edges of RTIN triangles (b is positive here).
+  if (b == 1) return a;
+  if (a == 0) return 0;
+  if (a == b) return 1;
+  if (a == -b) return -1;
   std::int64_t q = a / b;
   if ((a % b != 0) && ((a < 0) != (b < 0))) --q;
-  return q;
-}
-inline std::int64_t ceil_div(std::int64_t a, std::int64_t b) {
-  std::int64_t q = a / b;
-  if ((a % b != 0) && ((a < 0) == (b < 0))) ++q;
   return q;
 }
 
@@ -50,31 +50,87 @@ TriangleScan scan_triangle(const Height* heights, const std::uint8_t* valid, std
   const double dzdy = (e2z * e1x - e1z * e2x) * inv;
 
   const std::int64_t ymin = std::min({y0, y1, y2}), ymax = std::max({y0, y1, y2});
+  const std::int64_t xmin = std::min({x0, x1, x2}), xmax = std::max({x0, x1, x2});
   const std::int64_t xs[3] = {x0, x1, x2}, ys[3] = {y0, y1, y2};
+  // Inside edge a->b: (bx - ax) * (y - ay) - (by - ay) * (x - ax) >= 0, i.e. dy * (x - ax) <= dx * (y - ay).
+  // With rhs = dx * (y - ay) and D = |dy| > 0 the bound is x <= ax + floor(rhs / D) when dy > 0 and
+  // x >= ax - floor(rhs / D) when dy < 0 (ceil(-t) = -floor(t)). f = floor(rhs / D) is stepped from row to row
+  // like Bresenham's line (quotient and remainder), so no division happens inside the row loop.
+  struct Edge {
+    std::int64_t ax, d, f, r, step_f, step_r;
+    int side;  // +1: upper bound on x, -1: lower bound, 0: horizontal edge (f holds rhs itself)
+  };
+  Edge edges[3];
+  for (int i = 0; i < 3; ++i) {
+    const std::int64_t ax = xs[i], ay = ys[i], bx = xs[(i + 1) % 3], by = ys[(i + 1) % 3];
+    const std::int64_t dx = bx - ax, dy = by - ay;
+    Edge& e = edges[i];
+    e.ax = ax;
+    if (dy == 0) {
+      e.side = 0;
+      e.d = 1;
+      e.r = e.step_r = 0;
+      // The condition is rhs >= 0, checked per row below.
+      e.step_f = dx;
+      e.f = dx * (ymin - ay);
+      continue;
+    }
+    e.side = dy > 0 ? 1 : -1;
+    e.d = dy > 0 ? dy : -dy;
+    const std::int64_t rhs = dx * (ymin - ay);
+    if (dx == 0 || dx == e.d || dx == -e.d) {
+      e.f = dx == 0 ? 0 : (dx > 0 ? ymin - ay : ay - ymin);  // rhs / D exactly
+    } else {
+      e.f = floor_div(rhs, e.d);
+    }
+    e.r = rhs - e.f * e.d;
+    e.step_f = floor_div(dx, e.d);
+    e.step_r = dx - e.step_f * e.d;
+  }
   for (std::int64_t y = ymin; y <= ymax; ++y) {
-    std::int64_t lo = std::min({x0, x1, x2}), hi = std::max({x0, x1, x2});
-    for (int i = 0; i < 3; ++i) {
-      // Inside edge a->b: (bx - ax) * (y - ay) - (by - ay) * (x - ax) >= 0.
-      const std::int64_t ax = xs[i], ay = ys[i], bx = xs[(i + 1) % 3], by = ys[(i + 1) % 3];
-      const std::int64_t dx = bx - ax, dy = by - ay, rhs = dx * (y - ay);
-      if (dy > 0) {
-        hi = std::min(hi, ax + floor_div(rhs, dy));
-      } else if (dy < 0) {
-        lo = std::max(lo, ax + ceil_div(rhs, dy));
-      } else if (rhs < 0) {
-        lo = hi + 1;
+    std::int64_t lo = xmin, hi = xmax;
+    for (Edge& e : edges) {
+      if (e.side == 0) {
+        if (e.f < 0) lo = hi + 1;
+        e.f += e.step_f;
+        continue;
+      }
+      if (e.side > 0) {
+        hi = std::min(hi, e.ax + e.f);
+      } else {
+        lo = std::max(lo, e.ax - e.f);
+      }
+      e.f += e.step_f;
+      e.r += e.step_r;
+      if (e.r >= e.d) {
+        ++e.f;
+        e.r -= e.d;
       }
     }
     if (lo > hi) continue;
     const Height* row = heights + y * stride;
     const double base = z0 + static_cast<double>(y - y0) * dzdy - static_cast<double>(x0) * dzdx;
     if (valid == nullptr) {
-      for (std::int64_t x = lo; x <= hi; ++x) {
-        const double err = std::abs(static_cast<double>(row[x]) - (base + static_cast<double>(x) * dzdx));
-        if (err > best.error) {
-          best.error = err;
-          best.x = x;
-          best.y = y;
+      // Pass 1: the row's largest error with four independent running maxima (no loop-carried compare-and-
+      // branch, so the samples pipeline). Pass 2, only when the row beats the triangle's best so far: locate it.
+      double m0 = 0.0, m1 = 0.0, m2 = 0.0, m3 = 0.0;
+      std::int64_t x = lo;
+      for (; x + 3 <= hi; x += 4) {
+        const double xd = static_cast<double>(x);
+        m0 = std::max(m0, std::abs(static_cast<double>(row[x]) - (base + xd * dzdx)));
+        m1 = std::max(m1, std::abs(static_cast<double>(row[x + 1]) - (base + (xd + 1.0) * dzdx)));
+        m2 = std::max(m2, std::abs(static_cast<double>(row[x + 2]) - (base + (xd + 2.0) * dzdx)));
+        m3 = std::max(m3, std::abs(static_cast<double>(row[x + 3]) - (base + (xd + 3.0) * dzdx)));
+      }
+      for (; x <= hi; ++x) m0 = std::max(m0, std::abs(static_cast<double>(row[x]) - (base + static_cast<double>(x) * dzdx)));
+      if (std::max(std::max(m0, m1), std::max(m2, m3)) > best.error) {
+        for (x = lo; x <= hi; ++x) {
+          const double err = std::abs(static_cast<double>(row[x]) - (base + static_cast<double>(x) * dzdx));
+          if (err > best.error) {
+            best.error = err;
+            best.x = x;
+            best.y = y;
+          }
         }
       }
     } else {

@@ -26,7 +26,7 @@ inline HeightField random_field(std::size_t w, std::size_t h, unsigned seed, dou
     for (std::size_t x = 0; x < w; ++x) {
       double z = 50;
       for (int k = 0; k < 4; ++k) z += am[k] * std::sin(fx[k] * static_cast<double>(x) + fy[k] * static_cast<double>(y) + ph[k]);
-      f.at(x, y) = static_cast<float>(z + noise * (u(rng) - 0.5));
+      f.at(x, y) = z + noise * (u(rng) - 0.5);
     }
   }
   return f;

@@ -79,7 +79,7 @@ TEST(GreedyInsertion, FaceBudgetIsNeverExceeded) {
 
 TEST(GreedyInsertion, SequenceExtractsEveryLevelWithItsError) {
   const HeightField f = terrain_test::random_field(80, 60, 13, 3.0);
-  const GreedyResult r = greedy_insertion(f, {.max_error = 0.25});
+  const GreedyResult r = greedy_insertion(f, {.max_error = 0.25, .remove_redundant_vertices = false});
   const TerrainSequence& seq = r.sequence;
   ASSERT_EQ(seq.finest_level(), r.mesh.vertex_count());
   // The finest level is the result itself.

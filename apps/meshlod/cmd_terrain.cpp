@@ -1,0 +1,176 @@
+// meshlod terrain: raster height field -> triangle mesh (greedy Delaunay insertion or RTIN), and --check to
+// verify any mesh against a raster. Documented in docs/TERRAIN.md.
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "meshlod/core/error.hpp"
+#include "meshlod/terrain/greedy_insertion.hpp"
+#include "meshlod/terrain/rtin.hpp"
+#include "meshlod/terrain/terrain_error.hpp"
+
+namespace meshlod::cli {
+namespace {
+
+struct TerrainOptions {
+  CommonOptions common;
+  std::string first, second;  // IN OUT, or MESH RASTER with --check
+  bool check = false;
+  std::optional<double> max_error;
+  std::optional<std::size_t> faces;
+  std::string method = "delaunay";
+  std::string encoding;
+  double z_scale = 1.0;
+  double z_offset = 0.0;
+  bool backfill = false;
+  std::string sequence;
+};
+
+RasterReadOptions raster_options(const TerrainOptions& o) {
+  RasterReadOptions r;
+  if (o.encoding == "gray") r.encoding = RasterEncoding::gray;
+  if (o.encoding == "mapbox") r.encoding = RasterEncoding::mapbox;
+  if (o.encoding == "terrarium") r.encoding = RasterEncoding::terrarium;
+  r.z_scale = o.z_scale;
+  r.z_offset = o.z_offset;
+  return r;
+}
+
+HeightField read_field(const std::string& path, const TerrainOptions& o) {
+  HeightField field = read_height_field(path, raster_options(o));
+  if (o.backfill) {
+    std::size_t side = 2;
+    while (side + 1 < std::max(field.width(), field.height())) side *= 2;
+    field = field.extended(side + 1, side + 1);
+  }
+  return field;
+}
+
+Json error_json(const TerrainErrorReport& r) {
+  return {{"max_error", r.max_error},         {"rms_error", r.rms_error},
+          {"mean_error", r.mean_error},       {"covered_samples", r.covered_samples},
+          {"uncovered_samples", r.uncovered_samples}, {"nodata_samples", r.nodata_samples},
+          {"worst_column", r.worst_column},   {"worst_row", r.worst_row}};
+}
+
+int run_check(const TerrainOptions& o) {
+  const IndexedMesh mesh = read_input(o.first, o.common);
+  const HeightField field = read_field(o.second, o);
+  const TerrainErrorReport r = measure_terrain_error(mesh, field);
+  const bool failed = o.max_error && r.max_error > *o.max_error;
+  Json j;
+  j["mesh"] = o.first;
+  j["raster"] = o.second;
+  j["width"] = field.width();
+  j["height"] = field.height();
+  j["faces"] = mesh.face_count();
+  j["vertices"] = mesh.vertex_count();
+  j.update(error_json(r));
+  if (o.max_error) j["within_max_error"] = !failed;
+  print_line(o.common, fmt::format("{} against {} ({} x {}): {} faces, max vertical error {:.6g} at column {}, "
+                                   "row {}; RMS {:.6g}; {} samples uncovered, {} no-data",
+                                   o.first, o.second, field.width(), field.height(), mesh.face_count(), r.max_error,
+                                   r.worst_column, r.worst_row, r.rms_error, r.uncovered_samples, r.nodata_samples));
+  if (o.common.json) print_json(j);
+  return failed ? static_cast<int>(kFailure) : static_cast<int>(kSuccess);
+}
+
+// The smallest tolerance whose RTIN has at most `faces` triangles (bisection on count_faces, O(output) each).
+double rtin_tolerance_for_faces(const RtinModel& model, std::size_t faces) {
+  double lo = 0.0, hi = 1.0;
+  while (model.count_faces(hi) > faces && hi < 1e12) hi *= 2.0;
+  if (model.count_faces(lo) <= faces) return lo;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (model.count_faces(mid) <= faces ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+int run_build(const TerrainOptions& o) {
+  if (o.max_error.has_value() == o.faces.has_value()) {
+    throw CLI::ValidationError("terrain", "give exactly one of --max-error and --faces");
+  }
+  const HeightField field = read_field(o.first, o);
+  IndexedMesh mesh;
+  double time_ms = 0.0, tolerance = o.max_error.value_or(0.0), bound = 0.0;
+  std::string stop_reason;
+  if (o.method == "delaunay") {
+    GreedySettings settings;
+    settings.max_error = o.max_error.value_or(0.0);
+    settings.max_faces = o.faces.value_or(0);
+    settings.keep_sequence = !o.sequence.empty();
+    GreedyResult result = greedy_insertion(field, settings);
+    if (!o.sequence.empty()) result.sequence.save(o.sequence);
+    mesh = std::move(result.mesh);
+    time_ms = result.time_ms;
+    bound = result.max_error;
+    stop_reason = stop_reason_name(result.stop_reason);
+  } else {
+    const auto start = std::chrono::steady_clock::now();
+    const RtinModel model(field);
+    if (o.faces) tolerance = rtin_tolerance_for_faces(model, *o.faces);
+    mesh = model.extract(tolerance, &bound);
+    time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    stop_reason = o.faces ? "max_faces" : "max_error";
+  }
+  write_mesh(mesh, o.second);
+  const TerrainErrorReport r = measure_terrain_error(mesh, field);
+
+  Json j;
+  j["input"] = o.first;
+  j["output"] = o.second;
+  j["method"] = o.method;
+  j["width"] = field.width();
+  j["height"] = field.height();
+  j["faces"] = mesh.face_count();
+  j["vertices"] = mesh.vertex_count();
+  j["max_error"] = r.max_error;
+  j["rms_error"] = r.rms_error;
+  j["mean_error"] = r.mean_error;
+  j["uncovered_samples"] = r.uncovered_samples;
+  j["tolerance"] = o.max_error ? Json(*o.max_error) : Json(nullptr);
+  j["bound"] = bound;
+  j["stop_reason"] = stop_reason;
+  j["time_ms"] = time_ms;
+  if (!o.sequence.empty()) j["sequence"] = o.sequence;
+  print_line(o.common, fmt::format("{} ({} x {}) -> {}: {} faces, {} vertices in {:.1f} ms ({}; stopped: {})", o.first,
+                                   field.width(), field.height(), o.second, mesh.face_count(), mesh.vertex_count(),
+                                   time_ms, o.method, stop_reason));
+  print_line(o.common, fmt::format("  verified vertical error: max {:.6g}, RMS {:.6g} (height units)", r.max_error,
+                                   r.rms_error));
+  if (o.common.json) print_json(j);
+  return static_cast<int>(kSuccess);
+}
+
+}  // namespace
+
+Action add_terrain_command(CLI::App& app) {
+  auto o = std::make_shared<TerrainOptions>();
+  CLI::App* command = app.add_subcommand(
+      "terrain", "Triangulate a raster height field (PNG, terrain-RGB, Terrarium, ESRI .asc), or --check a mesh");
+  command->add_option("IN", o->first, "Input raster (with --check: the mesh to verify)")->required();
+  command->add_option("OUT", o->second, "Output mesh file (with --check: the raster)")->required();
+  command->add_flag("--check", o->check, "Verify the mesh IN against the raster OUT: max and RMS vertical error");
+  command->add_option("--max-error", o->max_error,
+                      "Maximum vertical error, in height units (with --check: fail with exit code 1 above it)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--faces", o->faces, "Triangle budget (at most this many faces)")->check(CLI::PositiveNumber);
+  command->add_option("--method", o->method, "delaunay (greedy insertion) or quadtree (RTIN, (2^k+1)^2 grids)")
+      ->check(CLI::IsMember({"delaunay", "quadtree"}));
+  command->add_option("--encoding", o->encoding, "PNG height encoding (default gray; .asc files are read as text)")
+      ->check(CLI::IsMember({"gray", "mapbox", "terrarium"}));
+  command->add_option("--z-scale", o->z_scale, "Height = decoded value * S + O");
+  command->add_option("--z-offset", o->z_offset, "Height = decoded value * S + O");
+  command->add_flag("--backfill", o->backfill,
+                    "Extend the grid to the next (2^k+1)^2 square by repeating the last row and column");
+  command->add_option("--sequence", o->sequence, "delaunay: also save the multiresolution insertion sequence here");
+  add_common_flags(*command, o->common);
+  return [o] { return o->check ? run_check(*o) : run_build(*o); };
+}
+
+}  // namespace meshlod::cli
