@@ -31,3 +31,6 @@ target_compile_definitions(meshlod_bench_terrain PRIVATE
 
 # cluster: meshlod's vertex clustering against meshopt_simplifySloppy, time beside target accuracy and error.
 meshlod_add_bench(meshlod_bench_cluster SOURCES cluster_bench.cpp LIBS meshoptimizer::meshoptimizer)
+
+# multires: .pm bits per vertex and refinement rate beside OpenMesh-mkbalancedpm (run in the same process).
+meshlod_add_bench(meshlod_bench_multires SOURCES multires_bench.cpp)
