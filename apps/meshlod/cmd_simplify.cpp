@@ -49,7 +49,7 @@ Action add_simplify_command(CLI::App& app) {
   command->add_option("IN", options->input, "Input mesh file")->required();
   command->add_option("OUT", options->output, "Output mesh file")->required();
   auto* ratio = command->add_option("--ratio", options->settings.target_ratio, "Target fraction of the input faces")
-                    ->check(CLI::Range(0.0, 1.0));
+                    ->check(CLI::Range(0.0, 1.0) & !CLI::IsMember({0.0}));
   auto* faces = command->add_option("--faces", options->settings.target_faces, "Target face count");
   auto* error = command->add_option("--max-error", options->settings.max_error,
                                     "Stop before a collapse whose error exceeds this (relative to the bounding-box "
@@ -59,7 +59,7 @@ Action add_simplify_command(CLI::App& app) {
   (void)error;
   command->add_flag("--absolute-error", options->settings.error_is_absolute, "--max-error is in mesh units");
   command->add_option("--method", options->method, "Simplification method")
-      ->check(CLI::IsMember({"qem", "halfedge"}));
+      ->check(CLI::IsMember({"qem", "halfedge", "cluster"}));
   command->add_flag("--preserve-boundary", options->settings.preserve_boundary,
                     "Never move or remove boundary vertices");
   command->add_option("--boundary-weight", options->settings.boundary_weight,
@@ -74,7 +74,9 @@ Action add_simplify_command(CLI::App& app) {
   return [options] {
     IndexedMesh mesh = read_input(options->input, options->common);
     SimplifySettings settings = options->settings;
-    settings.method = options->method == "halfedge" ? SimplifyMethod::halfedge : SimplifyMethod::qem;
+    settings.method = options->method == "halfedge" ? SimplifyMethod::halfedge
+                      : options->method == "cluster" ? SimplifyMethod::cluster
+                                                     : SimplifyMethod::qem;
     const IndexedMesh original = options->measure ? mesh : IndexedMesh{};
     ProgressBar bar(options->common, "simplify");
     settings.progress = bar.callback();

@@ -23,7 +23,7 @@ constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
 constexpr int kMaxPasses = 64;       // first search, grid shift 0
 constexpr int kShiftPasses = 16;     // each further grid shift
 constexpr double kTolerance = 0.01;  // the promise: output within 1 % of the target
-constexpr double kGoal = 0.004;      // what the search aims for before it stops early
+constexpr double kGoal = 0.008;      // what the search aims for before it stops early (margin to 1 %)
 
 struct Grid {
   Vec3 origin = Vec3::Zero();
