@@ -14,7 +14,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <numbers>
+#include <type_traits>
 
 #include <sys/mman.h>
 
@@ -44,10 +46,11 @@ double loop_beta(std::size_t n) {
 /// huge pages: filling tens of megabytes then costs hundreds of page faults instead of tens of thousands, which on a
 /// virtual machine is most of the time of a Loop step (trefoil ×3, 2.46 M output triangles: 0.9 s without the
 /// advice and the in-place accumulation below, 0.2 s with them; docs/GEOMETRY.md).
-template <typename T>
-void resize_for_overwrite(std::vector<T>& v, std::size_t n) {
+template <typename Vector>
+void resize_for_overwrite(Vector& v, std::size_t n) {
+  using T = typename Vector::value_type;
   if (v.capacity() < n) {
-    std::vector<T> fresh;
+    Vector fresh;
     fresh.reserve(n);
     constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
     const auto data = reinterpret_cast<std::uintptr_t>(fresh.data());
@@ -58,13 +61,34 @@ void resize_for_overwrite(std::vector<T>& v, std::size_t n) {
   v.resize(n);
 }
 
+/// An allocator that default-initializes: resize() leaves integers uninitialized instead of zeroing them, which
+/// saves a memset pass over buffers that are overwritten anyway.
+template <typename T>
+struct DefaultInitAllocator : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = DefaultInitAllocator<U>;
+  };
+  using std::allocator<T>::allocator;
+  template <typename U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+template <typename T>
+using Buffer = std::vector<T, DefaultInitAllocator<T>>;
+
 /// One level of a triangle mesh with its edges, in flat arrays.
 struct TriLevel {
   std::vector<Vec3> positions;
   std::vector<Index> tris;          ///< 3 per face
-  std::vector<Index> face_edges;    ///< 3 per face: the edge from corner k to corner k+1
-  std::vector<Index> edge_vertices; ///< 2 per edge
-  std::vector<std::uint8_t> sharp;  ///< per edge: boundary, non-manifold or crease
+  Buffer<Index> face_edges;         ///< 3 per face: the edge from corner k to corner k+1
+  Buffer<Index> edge_vertices;      ///< 2 per edge
+  Buffer<std::uint8_t> sharp;       ///< per edge: boundary, non-manifold or crease
 };
 
 /// Level 0 from the Connectivity of the input, with the creases of the settings.
