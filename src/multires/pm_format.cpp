@@ -43,6 +43,7 @@ struct Models {
   std::uint16_t orientation = detail::kProbInit;
   std::array<UIntModel, 3> residual, kept_residual, base_residual;
   UIntModel error_step;
+  UIntModel split_vertex;
 };
 
 // The decoder-side state both ends replay: the current faces, the vertex → face lists and the quantized positions.
@@ -310,7 +311,7 @@ std::vector<std::byte> encode_progressive_mesh(const ProgressiveMesh& pm, const 
     for (std::size_t i = i0; i < i1; ++i) {
       const auto s = d.split_vertex[i];
       const auto r = static_cast<Index>(pm.base_vertices() + i);
-      rc.uniform(s, r);
+      models.split_vertex.encode(rc, r - 1 - s);
       const auto fan = replay.fan(s);
       std::vector<char> moved(fan.size(), 0);
       for (Index k = d.repoint_offset[i]; k < d.repoint_offset[i + 1]; ++k) {
@@ -484,7 +485,9 @@ ProgressiveMesh decode_progressive_mesh(std::span<const std::byte> in, const std
     const auto bad = [&](const char* why) { return fail(block_at, std::string("vertex split block: ") + why); };
     for (std::size_t b = 0; b < count; ++b) {
       const auto r = static_cast<Index>(base_v + decoded);
-      const Index s = rc.uniform(r);
+      const std::uint32_t back = models.split_vertex.decode(rc);
+      if (back >= r) throw bad("split vertex out of range");
+      const Index s = r - 1 - back;
       replay.vertex_faces.emplace_back();
       replay.pos.emplace_back();
       const auto fan = replay.fan(s);
