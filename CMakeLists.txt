@@ -10,7 +10,7 @@ option(MESHLOD_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(MESHLOD_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(MESHLOD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 

@@ -28,7 +28,8 @@ std::string distance_line(const char* label, const OneSidedDistance& d, double d
 /// Writes `mesh` with its per-vertex distances as a PLY scalar property named "distance".
 void write_distance_mesh(IndexedMesh mesh, std::vector<float> distance, const std::string& path) {
   mesh.channels.push_back({"distance", std::move(distance)});
-  write_mesh(mesh, path);
+  // Only PLY carries a named per-vertex scalar, whatever the extension says.
+  write_mesh(mesh, path, {.format = FileFormat::ply});
 }
 
 }  // namespace

@@ -30,6 +30,8 @@ void bucket_by_key(std::size_t key_count, std::size_t item_count, KeyOf key_of, 
 Connectivity::Connectivity(const IndexedMesh& mesh) : corners_(mesh.indices) {
   if (!mesh.is_triangle_mesh()) throw InvalidInput("Connectivity needs a triangle mesh (call triangulate first)");
   if (corners_.size() % 3 != 0) throw InvalidInput("Connectivity: corner count is not a multiple of 3");
+  // Half-edge ids are 32-bit corner numbers.
+  if (corners_.size() >= kInvalidIndex) throw InvalidInput("Connectivity: more than 1.4 billion triangles");
   const std::size_t nv = mesh.vertex_count();
   for (std::size_t c = 0; c < corners_.size(); ++c) {
     if (corners_[c] >= nv) {
@@ -67,7 +69,8 @@ void Connectivity::build_edges() {
       edge_halfedges_.insert(edge_halfedges_.end(), run, run_end);
       edge_offsets_.push_back(static_cast<Index>(edge_halfedges_.size()));
       for (auto it = run; it != run_end; ++it) halfedge_edge_[*it] = e;
-      const bool is_regular = faces == 2 && source(run[0]) != source(run[1]);
+      // Two half-edges of one face (a face repeating a vertex) are never paired: rotation would stay in it.
+      const bool is_regular = faces == 2 && source(run[0]) != source(run[1]) && face(run[0]) != face(run[1]);
       if (is_regular) {
         opposite_[run[0]] = run[1];
         opposite_[run[1]] = run[0];

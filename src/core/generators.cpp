@@ -29,6 +29,12 @@ void require(bool ok, const char* what) {
   if (!ok) throw InvalidInput(what);
 }
 
+/// Grid-based models must stay far below the 32-bit index range.
+void require_grid_size(long long nu, long long nv, const char* what) {
+  constexpr long long kMaxTriangles = 1LL << 28;
+  require(2 * nu * nv <= kMaxTriangles, what);
+}
+
 }  // namespace
 
 IndexedMesh icosphere(int level, double radius) {
@@ -62,6 +68,7 @@ IndexedMesh icosphere(int level, double radius) {
 
 IndexedMesh torus(int major_segments, int minor_segments, double major_radius, double minor_radius) {
   require(major_segments >= 3 && minor_segments >= 3, "torus: segment counts must be at least 3");
+  require_grid_size(major_segments, minor_segments, "torus: more than 2^28 triangles");
   IndexedMesh mesh;
   for (int j = 0; j < minor_segments; ++j) {
     const double phi = 2 * kPi * j / minor_segments;
@@ -77,6 +84,7 @@ IndexedMesh torus(int major_segments, int minor_segments, double major_radius, d
 
 IndexedMesh grid(int nx, int ny, double sx, double sy) {
   require(nx >= 1 && ny >= 1, "grid: nx and ny must be at least 1");
+  require_grid_size(nx, ny, "grid: more than 2^28 triangles");
   IndexedMesh mesh;
   for (int j = 0; j <= ny; ++j) {
     for (int i = 0; i <= nx; ++i) mesh.positions.emplace_back(sx * i / nx, sy * j / ny, 0.0);
@@ -124,7 +132,7 @@ IndexedMesh voxel_surface(const std::vector<std::array<int, 3>>& voxels, double 
 }  // namespace
 
 IndexedMesh cube(int n) {
-  require(n >= 1 && n <= 4096, "cube: n must be in [1, 4096]");
+  require(n >= 1 && n <= 2048, "cube: n must be in [1, 2048]");
   IndexedMesh mesh;
   // Six n×n grids; corner and edge points are shared by welding on exact integer coordinates.
   std::unordered_map<std::uint64_t, Index> ids;
@@ -177,6 +185,7 @@ IndexedMesh holed_plate(int holes) {
 
 IndexedMesh trefoil(int segments, int sides) {
   require(segments >= 8 && sides >= 3, "trefoil: need at least 8 segments and 3 sides");
+  require_grid_size(segments, sides, "trefoil: more than 2^28 triangles");
   auto curve = [](double t) {
     return Vec3(std::sin(t) + 2 * std::sin(2 * t), std::cos(t) - 2 * std::cos(2 * t), -std::sin(3 * t));
   };

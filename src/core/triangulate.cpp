@@ -1,6 +1,7 @@
-// Polygon triangulation by ear clipping in the polygon's best-fit plane (Newell's normal). Ear clipping is O(n^2)
-// per polygon, which is fine for the small polygons of OBJ/OFF/PLY files; a convex polygon takes the first ear at
-// every step, so it costs O(n) there.
+// Polygon triangulation in the polygon's best-fit plane (Newell's normal): a fan for convex polygons (checked in
+// O(n)), ear clipping for non-convex ones. Ear clipping is O(n^2) to O(n^3) in the worst case, so polygons of more
+// than kMaxEarClipCorners corners (which no real file has, but a hostile one may) take the fan as well: a reader must
+// never hang.
 #include <cmath>
 #include <vector>
 
@@ -27,8 +28,27 @@ bool inside_triangle(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& c)
   return cross2(a, b, p) >= 0 && cross2(b, c, p) >= 0 && cross2(c, a, p) >= 0;
 }
 
+constexpr std::size_t kMaxEarClipCorners = 256;
+
+std::vector<std::array<std::uint32_t, 3>> fan(std::size_t n) {
+  std::vector<std::array<std::uint32_t, 3>> out;
+  out.reserve(n - 2);
+  for (std::uint32_t k = 1; k + 1 < n; ++k) out.push_back({0, k, k + 1});
+  return out;
+}
+
+/// True if every turn of the closed polygon is counter-clockwise or straight.
+bool is_convex(const std::vector<Vec2>& pts) {
+  const std::size_t n = pts.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (cross2(pts[i], pts[(i + 1) % n], pts[(i + 2) % n]) < 0) return false;
+  }
+  return true;
+}
+
 /// Returns triples of local corner numbers (0..n-1) covering the polygon.
 std::vector<std::array<std::uint32_t, 3>> clip_ears(const std::vector<Vec2>& pts) {
+  if (pts.size() > kMaxEarClipCorners || is_convex(pts)) return fan(pts.size());
   const std::size_t n = pts.size();
   std::vector<std::array<std::uint32_t, 3>> out;
   std::vector<std::uint32_t> ring(n);

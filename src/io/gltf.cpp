@@ -131,7 +131,13 @@ struct View {
 class GltfReader {
  public:
   GltfReader(const tinygltf::Model& model, const std::string& name, const ReadOptions& options)
-      : model_(model), name_(name), options_(options) {}
+      : model_(model), name_(name), options_(options) {
+    // Meshes and accessors can be referenced many times, so a small file could expand into gigabytes: the output
+    // may hold at most a fixed multiple of the input's bytes (instanced scenes stay far below it).
+    std::uint64_t bytes = 0;
+    for (const auto& buffer : model_.buffers) bytes += buffer.data.size();
+    element_budget_ = std::min<std::uint64_t>(options_.max_elements, std::max<std::uint64_t>(8 * bytes, 1 << 20));
+  }
 
   IndexedMesh read() {
     const auto& scenes = model_.scenes;
@@ -146,7 +152,7 @@ class GltfReader {
       }
       visited_.assign(model_.nodes.size(), false);
       for (std::size_t s : chosen) {
-        for (int node : scenes[s].nodes) visit(node, Eigen::Matrix4d::Identity());
+        for (int node : scenes[s].nodes) visit_tree(node);
       }
     }
     finish();
@@ -156,19 +162,25 @@ class GltfReader {
  private:
   [[noreturn]] void fail(const std::string& reason) const { throw IoError(name_, {}, reason); }
 
-  void visit(int node_index, const Eigen::Matrix4d& parent) {
-    if (node_index < 0 || static_cast<std::size_t>(node_index) >= model_.nodes.size()) {
-      fail(fmt::format("node {} does not exist", node_index));
+  /// Depth-first, pre-order, with an explicit stack: a deep node chain must not overflow the call stack.
+  void visit_tree(int root) {
+    std::vector<std::pair<int, Eigen::Matrix4d>> stack{{root, Eigen::Matrix4d::Identity()}};
+    while (!stack.empty()) {
+      const auto [node_index, parent] = stack.back();
+      stack.pop_back();
+      if (node_index < 0 || static_cast<std::size_t>(node_index) >= model_.nodes.size()) {
+        fail(fmt::format("node {} does not exist", node_index));
+      }
+      if (visited_[static_cast<std::size_t>(node_index)]) {
+        warn_once(fmt::format("node {} is reached twice (a cycle or a shared node); visited once", node_index));
+        continue;
+      }
+      visited_[static_cast<std::size_t>(node_index)] = true;
+      const tinygltf::Node& node = model_.nodes[static_cast<std::size_t>(node_index)];
+      const Eigen::Matrix4d world = parent * local_transform(node);
+      if (node.mesh >= 0) add_mesh(node.mesh, world);
+      for (auto child = node.children.rbegin(); child != node.children.rend(); ++child) stack.emplace_back(*child, world);
     }
-    if (visited_[static_cast<std::size_t>(node_index)]) {
-      warn_once(fmt::format("node {} is reached twice (a cycle or a shared node); visited once", node_index));
-      return;
-    }
-    visited_[static_cast<std::size_t>(node_index)] = true;
-    const tinygltf::Node& node = model_.nodes[static_cast<std::size_t>(node_index)];
-    const Eigen::Matrix4d world = parent * local_transform(node);
-    if (node.mesh >= 0) add_mesh(node.mesh, world);
-    for (int child : node.children) visit(child, world);
   }
 
   Eigen::Matrix4d local_transform(const tinygltf::Node& node) const {
@@ -253,7 +265,10 @@ class GltfReader {
       const View pos = view(pos_it->second, "POSITION");
       if (pos.components != 3) fail("POSITION is not a VEC3");
       const std::size_t base = mesh_.positions.size();
-      if (base + pos.count > options_.max_elements) fail("too many vertices (ReadOptions::max_elements)");
+      if (base + pos.count > element_budget_) {
+        fail(fmt::format("the scene expands to more than {} vertices (ReadOptions::max_elements, or 8 per input byte)",
+                         element_budget_));
+      }
       for (std::size_t i = 0; i < pos.count; ++i) {
         const Eigen::Vector4d p(pos.get(i, 0), pos.get(i, 1), pos.get(i, 2), 1.0);
         const Vec3 q = (transform * p).head<3>();
@@ -303,6 +318,10 @@ class GltfReader {
         mesh_.indices.push_back(static_cast<Index>(base + b));
         mesh_.indices.push_back(static_cast<Index>(base + c));
       };
+      if (mesh_.indices.size() + 3 * local.size() > element_budget_) {
+        fail(fmt::format("the scene expands to more than {} corners (ReadOptions::max_elements, or 8 per input byte)",
+                         element_budget_));
+      }
       if (mode == TINYGLTF_MODE_TRIANGLES) {
         if (local.size() % 3 != 0) warn_once("a triangle primitive's corner count is not a multiple of 3");
         for (std::size_t i = 0; i + 2 < local.size(); i += 3) emit(local[i], local[i + 1], local[i + 2]);
@@ -317,7 +336,6 @@ class GltfReader {
       } else {
         for (std::size_t i = 1; i + 1 < local.size(); ++i) emit(local[0], local[i], local[i + 1]);
       }
-      if (mesh_.indices.size() > options_.max_elements) fail("too many corners (ReadOptions::max_elements)");
       const std::size_t new_faces = (mesh_.indices.size() - corners_before) / 3;
       face_material_.insert(face_material_.end(), new_faces, prim.material);
     }
@@ -377,6 +395,7 @@ class GltfReader {
   IndexedMesh mesh_;
   std::vector<bool> visited_;
   std::vector<int> face_material_;
+  std::uint64_t element_budget_ = 0;  ///< bound on output vertices and on output corners
   bool has_normals_ = false, has_uvs_ = false, has_colors_ = false;
   std::set<std::string> warned_;
 };

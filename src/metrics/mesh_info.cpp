@@ -5,6 +5,7 @@
 
 #include "meshlod/core/connectivity.hpp"
 #include "meshlod/core/mesh_measures.hpp"
+#include "meshlod/core/repair.hpp"
 #include "meshlod/metrics/triangle_bvh.hpp"
 
 namespace meshlod {
@@ -61,7 +62,19 @@ MeshInfo mesh_info(const IndexedMesh& input, const IndexedMesh* reference) {
   info.triangles = mesh->face_count();
   info.bbox = mesh->bounding_box();
 
-  const Connectivity topology(*mesh);
+  // Topology of the faces that have three distinct corners; the others are reported as degenerate.
+  bool has_repeated_vertex = false;
+  for (std::size_t f = 0; f < mesh->face_count() && !has_repeated_vertex; ++f) {
+    const auto [a, b, c] = mesh->triangle(f);
+    has_repeated_vertex = a == b || b == c || c == a;
+  }
+  IndexedMesh proper;
+  if (has_repeated_vertex) {
+    proper.positions = mesh->positions;
+    proper.indices = mesh->indices;
+    remove_degenerate_faces(proper);
+  }
+  const Connectivity topology(has_repeated_vertex ? proper : *mesh);
   info.unreferenced_vertices = info.vertices - topology.referenced_vertex_count();
   info.edges = topology.edge_count();
   info.components = topology.face_components().count;

@@ -28,6 +28,11 @@ for format in "${formats[@]}"; do
   "$bin_dir/fuzz_$format" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
     -print_final_stats=1 -artifact_prefix="$build/fuzz-artifacts/$format-" \
     "$work" "$root/tests/fuzz/corpus/$format" 2>&1 | grep -E '^(==|#[0-9]+ +DONE|stat::number_of_executed_units|INFO: seed)|ERROR|SUMMARY|Test unit written' || true
+  status=${PIPESTATUS[0]}
+  if ((status != 0)); then
+    echo "fuzz_$format exited with status $status" >&2
+    exit 1
+  fi
   if compgen -G "$build/fuzz-artifacts/$format-*" >/dev/null; then
     echo "fuzz_$format found a problem: $(ls "$build/fuzz-artifacts/$format-"*)" >&2
     exit 1

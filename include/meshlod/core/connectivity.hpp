@@ -14,6 +14,9 @@ namespace meshlod {
 /// across a *regular* edge: exactly two faces, traversing it in opposite directions. Every other edge — boundary
 /// (one face), non-manifold (three or more faces) or inconsistently oriented (two faces, same direction) — leaves
 /// its half-edges unpaired, so the paired structure is always a manifold and traversals never loop.
+/// A face that repeats a vertex has an edge from a vertex to itself and counts twice on its other edge, so boundary
+/// and non-manifold counts are meaningful only once such faces are removed (remove_degenerate_faces, as mesh_info
+/// does before counting).
 ///
 ///                 c               h = source → target, next(h) = target → c, prev(h) = c → source
 ///      prev(h)  /     ^  next(h)    counter-clockwise rotation around source(h): opposite(prev(h))

@@ -17,6 +17,7 @@ namespace meshlod::generate {
 [[nodiscard]] IndexedMesh grid(int nx, int ny, double sx = 1.0, double sy = 1.0);
 
 /// Closed axis-aligned box [0,1]³ with sharp edges, each side an n × n grid of quads split into triangles.
+/// Precondition: 1 ≤ n ≤ 2048. The grid-based models (torus, grid, trefoil) throw InvalidInput above 2^28 triangles.
 [[nodiscard]] IndexedMesh cube(int n = 1);
 
 /// Closed surface of a voxel plate with `holes` square holes through it: a manifold of genus `holes`

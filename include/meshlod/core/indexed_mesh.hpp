@@ -79,8 +79,9 @@ struct IndexedMesh {
 /// Throws InvalidInput naming the first violation. O(V + corners).
 void check_consistent(const IndexedMesh& mesh);
 
-/// Splits every polygon into a fan of triangles from the corner that gives the best smallest angle (ear clipping
-/// for non-convex faces), carrying corner attributes and face materials. A triangle mesh is returned unchanged.
+/// Splits every polygon into triangles in its best-fit plane: a fan from its first corner when it is convex (or has
+/// more than 256 corners), ear clipping otherwise. Corner attributes and face materials are carried; a triangle mesh
+/// is returned unchanged. O(corners) for convex polygons.
 void triangulate(IndexedMesh& mesh);
 
 }  // namespace meshlod

@@ -8,7 +8,7 @@
 
 namespace meshlod {
 
-/// Index of a vertex, face, corner or half-edge. 32 bits: meshes up to 4 G elements.
+/// Index of a vertex, face, corner or half-edge. 32 bits: up to 4 G vertices and 1.4 G triangles (3 corners each).
 using Index = std::uint32_t;
 
 /// Sentinel for "no element" (a boundary half-edge's missing opposite, an unset map entry).

@@ -23,7 +23,7 @@ struct MeshInfo {
   std::size_t inconsistent_edges = 0;    ///< two faces that traverse their shared edge in the same direction
   std::size_t degenerate_faces = 0;      ///< a repeated vertex or zero area (≤ 1e-12 · diagonal²)
   std::size_t duplicate_faces = 0;       ///< same vertex set as an earlier face
-  long long euler_characteristic = 0;    ///< V − E + F over referenced vertices
+  long long euler_characteristic = 0;    ///< V − E + F over referenced vertices, without faces that repeat a vertex
   std::optional<long long> genus;        ///< total genus; set only when closed, manifold and consistently oriented
   bool closed = false;                   ///< no boundary edge
   bool manifold = false;                 ///< no non-manifold edge or vertex

@@ -106,6 +106,14 @@ TEST(Connectivity, FlippedFaceMakesInconsistentEdgesButNoNonManifold) {
   EXPECT_EQ(topology.euler_characteristic(), 2);
 }
 
+TEST(Connectivity, FaceRepeatingAVertexIsNeverPairedWithItself) {
+  IndexedMesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}};
+  mesh.indices = {0, 0, 1};
+  const Connectivity topology(mesh);
+  for (Index h = 0; h < 3; ++h) EXPECT_EQ(topology.opposite(h), kInvalidIndex);
+}
+
 TEST(Connectivity, IsolatedVerticesAreNotCountedInEuler) {
   auto mesh = generate::icosphere(0);
   mesh.positions.emplace_back(5, 5, 5);
