@@ -17,7 +17,9 @@ Action add_repair_command(CLI::App& app);
 Action add_generate_command(CLI::App& app);
 Action add_simplify_command(CLI::App& app);
 Action add_terrain_command(CLI::App& app);
-Action add_curvature_command(CLI::App& app), add_smooth_command(CLI::App& app), add_subdivide_command(CLI::App& app);
-Action add_pm_command(CLI::App& app), add_lod_command(CLI::App& app);
+Action add_curvature_command(CLI::App& app);
+Action add_smooth_command(CLI::App& app);
+Action add_subdivide_command(CLI::App& app);
+Action add_pm_command(CLI::App& app);
 
 }  // namespace meshlod::cli
