@@ -79,13 +79,15 @@ function writeObj(file, coords, triangles) {
   fs.writeFileSync(file, out.join('\n') + '\n');
 }
 
-// Best of `reps` timings (ms) of fn, and its last result.
+// Best of `reps` timings of fn in CPU milliseconds (user + system: the machine may be shared, and wall time then
+// measures the other processes), and its last result.
 function time(fn, reps) {
   let best = Infinity, result;
   for (let i = 0; i < reps; i++) {
-    const t0 = process.hrtime.bigint();
+    const t0 = process.cpuUsage();
     result = fn();
-    best = Math.min(best, Number(process.hrtime.bigint() - t0) / 1e6);
+    const d = process.cpuUsage(t0);
+    best = Math.min(best, (d.user + d.system) / 1000);
   }
   return {ms: best, result};
 }
@@ -98,7 +100,7 @@ for (const e of tolerances) {
     tin.run(e);
     return tin;
   }, reps);
-  const mesh = d.result.getMesh();
+  const mesh = {coords: d.result.coords, triangles: d.result.triangles};
   const file = path.join(outDir, `delatin_${e}.obj`);
   writeObj(file, mesh.coords, mesh.triangles);
   console.log(JSON.stringify({peer: 'delatin', tolerance: e, threshold: e, faces: mesh.triangles.length / 3,

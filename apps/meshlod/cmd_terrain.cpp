@@ -1,6 +1,7 @@
 // meshlod terrain: raster height field -> triangle mesh (greedy Delaunay insertion or RTIN), and --check to
 // verify any mesh against a raster. Documented in docs/TERRAIN.md.
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <optional>
 
@@ -96,6 +97,7 @@ int run_build(const TerrainOptions& o) {
     throw CLI::ValidationError("terrain", "give exactly one of --max-error and --faces");
   }
   const HeightField field = read_field(o.first, o);
+  const std::clock_t cpu_start = std::clock();
   IndexedMesh mesh;
   double time_ms = 0.0, tolerance = o.max_error.value_or(0.0), bound = 0.0;
   std::string stop_reason;
@@ -118,6 +120,7 @@ int run_build(const TerrainOptions& o) {
     time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     stop_reason = o.faces ? "max_faces" : "max_error";
   }
+  const double cpu_ms = 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   write_mesh(mesh, o.second);
   const TerrainErrorReport r = measure_terrain_error(mesh, field);
 
@@ -137,6 +140,7 @@ int run_build(const TerrainOptions& o) {
   j["bound"] = bound;
   j["stop_reason"] = stop_reason;
   j["time_ms"] = time_ms;
+  j["cpu_ms"] = cpu_ms;
   if (!o.sequence.empty()) j["sequence"] = o.sequence;
   print_line(o.common, fmt::format("{} ({} x {}) -> {}: {} faces, {} vertices in {:.1f} ms ({}; stopped: {})", o.first,
                                    field.width(), field.height(), o.second, mesh.face_count(), mesh.vertex_count(),

@@ -180,7 +180,7 @@ TEST(GreedyInsertion, RealTileMatchesThePeersTriangleCounts) {
     const TerrainErrorReport report = measure_terrain_error(r.mesh, f);
     EXPECT_LE(report.max_error, tol + 1e-9);
     EXPECT_EQ(report.uncovered_samples, 0u);
-    EXPECT_LE(r.mesh.face_count(), delatin * 101 / 100) << "within 1% of delatin";
+    EXPECT_LE(r.mesh.face_count(), delatin) << "no more triangles than delatin";
     RecordProperty("faces_" + std::to_string(static_cast<int>(tol)), static_cast<int>(r.mesh.face_count()));
   }
 }
