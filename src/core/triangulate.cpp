@@ -83,6 +83,16 @@ std::vector<std::array<std::uint32_t, 3>> clip_ears(const std::vector<Vec2>& pts
 
 }  // namespace
 
+const IndexedMesh& as_triangle_mesh(const IndexedMesh& mesh, IndexedMesh& storage) {
+  if (mesh.is_triangle_mesh()) return mesh;
+  storage = IndexedMesh{};
+  storage.positions = mesh.positions;
+  storage.indices = mesh.indices;
+  storage.face_offsets = mesh.face_offsets;
+  triangulate(storage);
+  return storage;
+}
+
 void triangulate(IndexedMesh& mesh) {
   if (mesh.is_triangle_mesh()) return;
   const std::size_t nf = mesh.face_count();

@@ -210,14 +210,7 @@ IndexedMesh read_stl(std::span<const std::byte> data, const std::string& name, c
 
 std::string write_stl(const IndexedMesh& input, const WriteOptions& options) {
   IndexedMesh triangulated;
-  const IndexedMesh* mesh = &input;
-  if (!input.is_triangle_mesh()) {
-    triangulated.positions = input.positions;
-    triangulated.indices = input.indices;
-    triangulated.face_offsets = input.face_offsets;
-    triangulate(triangulated);
-    mesh = &triangulated;
-  }
+  const IndexedMesh* mesh = &as_triangle_mesh(input, triangulated);
   const std::size_t nt = mesh->face_count();
   std::string out;
   if (options.binary) {

@@ -51,14 +51,7 @@ MeshInfo mesh_info(const IndexedMesh& input, const IndexedMesh* reference) {
   info.faces = input.face_count();
   for (std::size_t f = 0; f < input.face_count(); ++f) info.polygons += input.face_size(f) > 3 ? 1 : 0;
   IndexedMesh triangulated;
-  const IndexedMesh* mesh = &input;
-  if (!input.is_triangle_mesh()) {
-    triangulated.positions = input.positions;
-    triangulated.indices = input.indices;
-    triangulated.face_offsets = input.face_offsets;
-    triangulate(triangulated);
-    mesh = &triangulated;
-  }
+  const IndexedMesh* mesh = &as_triangle_mesh(input, triangulated);
   info.triangles = mesh->face_count();
   info.bbox = mesh->bounding_box();
 
@@ -109,13 +102,8 @@ MeshInfo mesh_info(const IndexedMesh& input, const IndexedMesh* reference) {
     }
   }
   if (reference != nullptr) {
-    if (reference->is_triangle_mesh()) {
-      info.flipped_faces = count_flipped_faces(*mesh, *reference);
-    } else {
-      IndexedMesh ref = *reference;
-      triangulate(ref);
-      info.flipped_faces = count_flipped_faces(*mesh, ref);
-    }
+    IndexedMesh triangulated_reference;
+    info.flipped_faces = count_flipped_faces(*mesh, as_triangle_mesh(*reference, triangulated_reference));
   }
   return info;
 }

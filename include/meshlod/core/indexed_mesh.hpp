@@ -84,4 +84,9 @@ void check_consistent(const IndexedMesh& mesh);
 /// is returned unchanged. O(corners) for convex polygons.
 void triangulate(IndexedMesh& mesh);
 
+/// The mesh itself when it is a triangle mesh; otherwise `storage` receives a triangulated copy of its positions and
+/// faces (attributes dropped) and is returned. Lets code that only needs geometry accept polygon meshes without
+/// copying triangle meshes.
+[[nodiscard]] const IndexedMesh& as_triangle_mesh(const IndexedMesh& mesh, IndexedMesh& storage);
+
 }  // namespace meshlod
