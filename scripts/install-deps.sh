@@ -7,7 +7,8 @@ level=${1:-build}
 build_pkgs=(cmake g++ make pkg-config libeigen3-dev libcli11-dev libfmt-dev libtinygltf-dev nlohmann-json3-dev
             libstb-dev libtbb-dev)
 test_pkgs=(libgtest-dev libgmock-dev clang libclang-rt-14-dev libcgal-demo assimp-testmodels libcgal-dev libopenmesh-dev)
-bench_pkgs=(libbenchmark-dev libassimp-dev libmeshoptimizer-dev libcgal-dev libopenmesh-dev meshlab xvfb xauth time)
+bench_pkgs=(libbenchmark-dev libassimp-dev libmeshoptimizer-dev libcgal-dev libopenmesh-dev libopenmesh-apps meshlab xvfb xauth time
+            nodejs npm)
 
 pkgs=("${build_pkgs[@]}")
 [[ $level == test || $level == bench ]] && pkgs+=("${test_pkgs[@]}")
