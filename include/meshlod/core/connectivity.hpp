@@ -67,9 +67,10 @@ class Connectivity {
   [[nodiscard]] bool is_isolated(Index v) const { return vertex_halfedge_[v] == kInvalidIndex; }
   /// True if v lies on an unpaired edge (boundary, non-manifold or inconsistent).
   [[nodiscard]] bool is_boundary_vertex(Index v) const { return on_unpaired_edge_[v]; }
-  /// True if the faces around v form one fan through regular edges and v is on no non-manifold edge.
+  /// True if the faces around v form one fan through two-face edges (of either orientation) and v is on no
+  /// non-manifold edge. With inconsistent edges around v, rotation (which uses paired edges) covers only part of it.
   [[nodiscard]] bool is_manifold_vertex(Index v) const { return vertex_fans_[v] <= 1 && !on_nonmanifold_edge_[v]; }
-  /// Number of fans (groups of faces joined through regular edges) around v; 0 for an isolated vertex.
+  /// Number of fans (groups of faces joined through two-face edges) around v; 0 for an isolated vertex.
   [[nodiscard]] Index fan_count(Index v) const { return vertex_fans_[v]; }
 
   /// Calls f(h) for each outgoing half-edge of v's first fan, counter-clockwise, starting at vertex_halfedge(v).
