@@ -8,9 +8,10 @@ meshlod_add_test(test_geometry
   ${CMAKE_CURRENT_LIST_DIR}/geometry/test_smoothing.cpp
   ${CMAKE_CURRENT_LIST_DIR}/geometry/test_subdivision.cpp)
 # Cross-checks against CGAL and OpenMesh (one file: their headers are slow to compile), when both are installed.
+# Not in the sanitizer build: it checks results, which the release build already does, and costs minutes there.
 find_package(OpenMesh CONFIG QUIET)
 find_package(CGAL QUIET)
-if(TARGET OpenMeshCore AND TARGET CGAL::CGAL)
+if(TARGET OpenMeshCore AND TARGET CGAL::CGAL AND NOT MESHLOD_SANITIZE)
   target_sources(test_geometry PRIVATE ${CMAKE_CURRENT_LIST_DIR}/geometry/test_subdivision_reference.cpp)
   target_link_libraries(test_geometry PRIVATE OpenMeshCore OpenMeshTools CGAL::CGAL)
 endif()
