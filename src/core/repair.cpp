@@ -17,7 +17,9 @@ namespace {
 
 struct CellHash {
   std::size_t operator()(const std::array<std::int64_t, 3>& c) const {
-    return std::size_t(c[0] * 73856093LL) ^ std::size_t(c[1] * 19349663LL) ^ std::size_t(c[2] * 83492791LL);
+    // Unsigned arithmetic: the products wrap by design (signed overflow would be undefined).
+    return std::size_t(std::uint64_t(c[0]) * 73856093u) ^ std::size_t(std::uint64_t(c[1]) * 19349663u) ^
+           std::size_t(std::uint64_t(c[2]) * 83492791u);
   }
 };
 
