@@ -25,10 +25,12 @@ for format in "${formats[@]}"; do
   work=$build/fuzz-corpus/$format
   mkdir -p "$work"
   echo "== fuzz_$format for ${seconds}s"
+  log=$build/fuzz-$format.log
+  status=0
   "$bin_dir/fuzz_$format" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
     -print_final_stats=1 -artifact_prefix="$build/fuzz-artifacts/$format-" \
-    "$work" "$root/tests/fuzz/corpus/$format" 2>&1 | grep -E '^(==|#[0-9]+ +DONE|stat::number_of_executed_units|INFO: seed)|ERROR|SUMMARY|Test unit written' || true
-  status=${PIPESTATUS[0]}
+    "$work" "$root/tests/fuzz/corpus/$format" >"$log" 2>&1 || status=$?
+  grep -E '^(==|#[0-9]+ +DONE|stat::number_of_executed_units|INFO: seed)|ERROR|SUMMARY|Test unit written' "$log" || true
   if ((status != 0)); then
     echo "fuzz_$format exited with status $status" >&2
     exit 1
