@@ -1,6 +1,6 @@
 # Each module lists its own sources in sources.cmake (explicit lists, no globbing).
 set(MESHLOD_SOURCES)
-foreach(module core io metrics simplify geometry terrain multires)
+foreach(module core io metrics simplify geometry terrain multires solid maps)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/sources.cmake)
 endforeach()
 

@@ -14,7 +14,7 @@ function(meshlod_add_test name)
 endfunction()
 
 # Each module registers its tests in tests/unit/<module>.cmake.
-foreach(module core io metrics simplify geometry terrain multires)
+foreach(module core io metrics simplify geometry terrain multires solid maps)
   include(${CMAKE_CURRENT_SOURCE_DIR}/unit/${module}.cmake)
 endforeach()
 

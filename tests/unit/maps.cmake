@@ -1,0 +1,1 @@
+# Tests of the maps module: meshlod_add_test(test_name file.cpp ...)

@@ -1,0 +1,1 @@
+# Tests of the solid module: meshlod_add_test(test_name file.cpp ...)
