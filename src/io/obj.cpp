@@ -130,6 +130,7 @@ LineCounts count_lines(std::span<const std::byte> data) {
 IndexedMesh read_obj(std::span<const std::byte> data, const std::string& name, const ReadOptions& options) {
   TextCursor in(data, name);
   in.set_terminators("/#");
+  in.enable_line_continuations();
   IndexedMesh mesh;
   std::vector<Vec2> uv_values;
   std::vector<Vec3> normal_values;
@@ -231,7 +232,9 @@ IndexedMesh read_obj(std::span<const std::byte> data, const std::string& name, c
         const std::size_t corner = mesh.indices.size() - 1;
         uv_corners.push(vt, corner);
         normal_corners.push(vn, corner);
-        if (!TextCursor::is_space(in.peek()) && in.peek() != '#' && !in.at_end()) in.fail_expected("a face corner");
+        if (!TextCursor::is_space(in.peek()) && in.peek() != '#' && !in.at_end() && !in.at_continuation()) {
+          in.fail_expected("a face corner");
+        }
       }
       const std::size_t n = mesh.indices.size() - first_corner;
       if (n < 3) {

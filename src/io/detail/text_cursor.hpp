@@ -32,10 +32,15 @@ class TextCursor {
   static bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
   static bool is_space(char c) { return is_blank(c) || c == '\n'; }
 
-  /// Skips spaces and tabs on the current line.
+  /// Skips spaces and tabs on the current line, and line continuations when they are enabled.
   void skip_blanks() {
     while (p_ < end_ && is_blank(*p_)) ++p_;
+    while (continuations_ && skip_continuation()) {
+      while (p_ < end_ && is_blank(*p_)) ++p_;
+    }
   }
+  /// True before a line continuation (a backslash ending the line) when they are enabled.
+  [[nodiscard]] bool at_continuation() const { return continuations_ && continuation_length() != 0; }
   /// True at the end of the line (or file) after skipping blanks; `comment` (if non-zero) also ends the line.
   [[nodiscard]] bool at_eol(char comment = '\0') {
     skip_blanks();
@@ -140,9 +145,27 @@ class TextCursor {
 
   /// Characters that may directly follow a number: OBJ's '/' in "1/2/3", '#' starting a comment.
   void set_terminators(std::string_view terminators) { terminators_ = terminators; }
+  /// OBJ joins a line ending in a backslash with the next one; the other formats have no such rule.
+  void enable_line_continuations() { continuations_ = true; }
 
  private:
-  [[nodiscard]] bool is_terminator(char c) const { return terminators_.find(c) != std::string_view::npos; }
+  [[nodiscard]] bool is_terminator(char c) const {
+    return terminators_.find(c) != std::string_view::npos || (continuations_ && c == '\\');
+  }
+  /// Length of the "\\\n" or "\\\r\n" at the cursor, 0 if there is none.
+  [[nodiscard]] std::size_t continuation_length() const {
+    if (p_ >= end_ || *p_ != '\\') return 0;
+    if (p_ + 1 < end_ && p_[1] == '\n') return 2;
+    if (p_ + 2 < end_ && p_[1] == '\r' && p_[2] == '\n') return 3;
+    return 0;
+  }
+  bool skip_continuation() {
+    const std::size_t n = continuation_length();
+    if (n == 0) return false;
+    p_ += n;
+    ++line_;
+    return true;
+  }
 
   const char* p_;
   const char* begin_;
@@ -150,6 +173,7 @@ class TextCursor {
   const std::string& name_;
   std::uint64_t line_ = 1;
   std::string_view terminators_ = "#";
+  bool continuations_ = false;
 };
 
 }  // namespace meshlod::io_detail

@@ -1,6 +1,8 @@
 // Atomic writes: the target is replaced only by a complete file; any failure leaves it untouched.
 #include "meshlod/io/atomic_file.hpp"
 
+#include <sys/stat.h>
+
 #include <gtest/gtest.h>
 
 #include "io_test_util.hpp"
@@ -34,6 +36,16 @@ TEST(AtomicFile, CommitReplacesTheTargetAndKeepsItsMode) {
             std::filesystem::perms::owner_read | std::filesystem::perms::owner_write |
                 std::filesystem::perms::group_read);
   EXPECT_EQ(count_entries(dir.path()), 1u);
+}
+
+// A new file gets what open(2) would give it, 0666 less the umask, like every other tool's output.
+TEST(AtomicFile, ANewFileFollowsTheUmask) {
+  TempDir dir;
+  const mode_t previous = ::umask(027);
+  const auto path = dir / "new.txt";
+  write_file_atomically(path, "x");
+  ::umask(previous);
+  EXPECT_EQ(static_cast<unsigned>(std::filesystem::status(path).permissions() & std::filesystem::perms::all), 0640u);
 }
 
 TEST(AtomicFile, AnExceptionWhileWritingLeavesTheExistingFileUntouched) {

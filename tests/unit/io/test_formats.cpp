@@ -73,6 +73,16 @@ TEST(ObjReader, PolygonsAreTriangulatedUnlessKept) {
   EXPECT_EQ(kept.face_offsets, (std::vector<Index>{0, 3, 7}));
 }
 
+TEST(ObjReader, BackslashContinuesALineAndErrorsCountPhysicalLines) {
+  const IndexedMesh m = parse("v 0 0 \\\n0\nv 1 0 0\nv 1 1 0\\\r\n\nf 1 2\\\n 3\n", FileFormat::obj);
+  ASSERT_EQ(m.vertex_count(), 3u);
+  EXPECT_EQ(m.positions[0], Vec3(0, 0, 0));
+  ASSERT_EQ(m.face_count(), 1u);
+  EXPECT_EQ(m.triangle(0), (std::array<Index, 3>{0, 1, 2}));
+  // A backslash that does not end the line is no continuation.
+  expect_io_error([] { (void)parse("v 0 0 \\\n0\nv 1 \\ 0 0\n", FileFormat::obj); }, {"mem.obj:3:"});
+}
+
 // ---- PLY -------------------------------------------------------------------------------------------------------
 
 TEST(PlyReader, EveryScalarTypeNameAndListCountType) {
