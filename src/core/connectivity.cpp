@@ -9,6 +9,7 @@
 
 #include "meshlod/core/error.hpp"
 #include "detail/union_find.hpp"
+#include "detail/vertex_fans.hpp"
 
 namespace meshlod {
 namespace {
@@ -90,24 +91,12 @@ void Connectivity::build_vertex_fans() {
   std::vector<Index> offsets, outgoing;
   bucket_by_key(nv, corners_.size(), [&](std::size_t h) { return corners_[h]; }, offsets, outgoing);
 
-  // Per vertex, join its corners through the edges at v that have exactly two faces; each group is a fan.
-  std::vector<std::pair<Index, Index>> edge_corner;  // (edge at v, local corner number)
+  std::vector<std::pair<Index, Index>> scratch;
   detail::UnionFind fans;
   for (std::size_t v = 0; v < nv; ++v) {
     const Index begin = offsets[v], count = offsets[v + 1] - begin;
     if (count == 0) continue;
-    edge_corner.clear();
-    for (Index i = 0; i < count; ++i) {
-      const Index h = outgoing[begin + i];
-      edge_corner.emplace_back(edge(h), i);
-      edge_corner.emplace_back(edge(prev(h)), i);
-    }
-    std::sort(edge_corner.begin(), edge_corner.end());
-    fans.reset(count);
-    for (std::size_t k = 0; k + 1 < edge_corner.size(); ++k) {
-      const Index e = edge_corner[k].first;
-      if (e == edge_corner[k + 1].first && edge_face_count(e) == 2) fans.unite(edge_corner[k].second, edge_corner[k + 1].second);
-    }
+    detail::group_into_fans(*this, std::span<const Index>(outgoing).subspan(begin, count), scratch, fans);
     vertex_fans_[v] = fans.set_count();
 
     // Start the first paired fan where clockwise rotation is blocked, so counter-clockwise rotation covers it.

@@ -11,6 +11,7 @@
 #include "meshlod/core/mesh_editing.hpp"
 #include "meshlod/core/mesh_measures.hpp"
 #include "detail/union_find.hpp"
+#include "detail/vertex_fans.hpp"
 
 namespace meshlod {
 namespace {
@@ -101,20 +102,27 @@ std::size_t remove_degenerate_faces(IndexedMesh& mesh, double area_epsilon) {
 
 std::size_t remove_duplicate_faces(IndexedMesh& mesh) {
   const std::size_t nf = mesh.face_count();
-  // Sort faces by their sorted vertex lists; equal neighbours after the sort are duplicates.
-  std::vector<std::vector<Index>> keys(nf);
-  for (std::size_t f = 0; f < nf; ++f) {
+  // Sort faces by their sorted vertex lists; equal neighbours after the sort are duplicates. The sorted lists live
+  // in one flat copy of the corners, laid out like the faces themselves (no allocation per face).
+  std::vector<Index> sorted = mesh.indices;
+  const auto key = [&](std::size_t f) {
     const auto face = mesh.face(f);
-    keys[f].assign(face.begin(), face.end());
-    std::sort(keys[f].begin(), keys[f].end());
-  }
+    return std::span<Index>(sorted).subspan(static_cast<std::size_t>(face.data() - mesh.indices.data()), face.size());
+  };
+  for (std::size_t f = 0; f < nf; ++f) std::ranges::sort(key(f));
+  const auto same = [&](Index a, Index b) { return std::ranges::equal(key(a), key(b)); };
   std::vector<Index> order(nf);
   for (Index f = 0; f < nf; ++f) order[f] = f;
-  std::sort(order.begin(), order.end(), [&](Index a, Index b) { return keys[a] != keys[b] ? keys[a] < keys[b] : a < b; });
+  std::sort(order.begin(), order.end(), [&](Index a, Index b) {
+    const auto ka = key(a), kb = key(b);
+    if (ka.size() != kb.size()) return ka.size() < kb.size();
+    const auto [ia, ib] = std::ranges::mismatch(ka, kb);
+    return ia != ka.end() ? *ia < *ib : a < b;
+  });
   std::vector<bool> keep(nf, true);
   std::size_t removed = 0;
   for (std::size_t i = 1; i < nf; ++i) {
-    if (keys[order[i]] == keys[order[i - 1]]) {
+    if (same(order[i], order[i - 1])) {
       keep[order[i]] = false;
       ++removed;
     }
@@ -202,19 +210,7 @@ std::size_t split_nonmanifold(IndexedMesh& mesh) {
   for (Index v = 0; v < nv; ++v) {
     const auto& corners = corners_of[v];
     if (topology.fan_count(v) <= 1 && topology.is_manifold_vertex(v)) continue;
-    fans.reset(corners.size());
-    edge_corner.clear();
-    for (Index i = 0; i < corners.size(); ++i) {
-      edge_corner.emplace_back(topology.edge(corners[i]), i);
-      edge_corner.emplace_back(topology.edge(Connectivity::prev(corners[i])), i);
-    }
-    std::sort(edge_corner.begin(), edge_corner.end());
-    for (std::size_t k = 0; k + 1 < edge_corner.size(); ++k) {
-      const Index e = edge_corner[k].first;
-      if (e == edge_corner[k + 1].first && topology.edge_face_count(e) == 2) {
-        fans.unite(edge_corner[k].second, edge_corner[k + 1].second);
-      }
-    }
+    detail::group_into_fans(topology, corners, edge_corner, fans);
     // The fan of the first corner keeps v; every other fan gets a copy.
     std::vector<Index> fan_vertex(corners.size(), kInvalidIndex);
     const Index first_root = fans.find(0);
