@@ -1,0 +1,57 @@
+#pragma once
+// Reconstruction of a feasible polyhedron P_k from the pruned octree O_k: a closed polyhedron whose boundary lies in
+// the terminal grey cells of O_k, hence within 2^(m-k)·ε of the input (SolidOctree::error_bound).
+//
+//   signs  <- at every corner of the depth-k grid touched by a grey cell: the colour of an adjacent uniform leaf
+//             (black inside, white outside; forced, which keeps the surface out of uniform cells), or, for a
+//             corner touched only by grey cells, the side of the input surface it lies on (closest point and
+//             angle-weighted pseudo-normal, Bærentzen–Aanæs 2005): free, so only the shape depends on it
+//   loops  <- per grey cell, the boundary of its inside corners on its six faces: a face with two diagonal inside
+//             corners cuts each off (the same rule seen from both cells of a face, so the loops close up into a
+//             2-manifold), loops chained through the cell's edges
+//   marching_cubes: one vertex per sign-changing grid edge, at the interpolated crossing of the distance field
+//             (kept 1% away from the grid corners), each loop a fan of triangles (a centroid star when no fan
+//             corner avoids laying a triangle or a chord on a cell face)
+//   planar:   the dual of those loops (the manifold dual contouring of Schaefer, Ju and Warren 2007 on the grid):
+//             one vertex per loop at the minimiser of its crossings' quadric error (Ju et al. 2002), constrained
+//             to its cell, which places it on the input's sharp edges and corners; one quad per crossing, lying in
+//             the convex 2×2×1 block of the four grey cells around its edge; then coplanar triangles are merged
+//             into planar polygons and vertices on a straight polygon edge between two polygons dropped, which
+//             leaves the surface exactly where it was, so it stays feasible
+#include <cstdint>
+
+#include "meshlod/core/indexed_mesh.hpp"
+#include "meshlod/solid/solid_octree.hpp"
+
+namespace meshlod::solid {
+
+/// The reconstruction method.
+enum class SolidMethod {
+  marching_cubes,  ///< the baseline of the seed paper: triangles
+  planar,          ///< dual contouring, then coplanar faces merged into planar polygons; sharp features kept
+};
+
+/// Options of reconstruct_solid().
+struct ReconstructSettings {
+  SolidMethod method = SolidMethod::marching_cubes;
+  int threads = 0;  ///< worker threads, >= 0; 0 = all cores. The result does not depend on it.
+};
+
+/// P_k and what it was built from.
+struct SolidLevel {
+  IndexedMesh mesh;              ///< closed, consistently oriented outward; triangles (mc) or polygons (planar)
+  int level = 0;                 ///< k
+  std::size_t octree_nodes = 0;  ///< nodes of O_k
+  std::size_t grey_cells = 0;    ///< terminal grey nodes of O_k
+  double error_bound = 0;        ///< 2^(m-k)·ε, mesh units
+  double seconds = 0;            ///< time of the reconstruction
+};
+
+/// Reconstructs P_k from O_k. Every vertex and face lies in the closed grey cells of depth `level`.
+/// A grey cell whose eight corners have one sign contributes no face: a feature thinner than a cell there is lost,
+/// and the distance from it to P_k is then not covered by the bound (the other direction always is).
+/// Throws InvalidInput when level is outside [1, octree.depth()] or threads < 0.
+/// O(grey cells of depth k · log) time and memory.
+[[nodiscard]] SolidLevel reconstruct_solid(const SolidOctree& octree, int level, const ReconstructSettings& settings = {});
+
+}  // namespace meshlod::solid

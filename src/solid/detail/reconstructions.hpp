@@ -1,0 +1,14 @@
+#pragma once
+
+#include "meshlod/core/indexed_mesh.hpp"
+#include "solid/detail/level_surface.hpp"
+
+namespace meshlod::solid::detail {
+
+/// Marching cubes over the loops of one level: triangles, positions in grid units.
+[[nodiscard]] IndexedMesh marching_cubes_mesh(const LevelSurface& surface);
+
+/// Dual contouring over the loops of one level, coplanar faces merged: polygons, positions in grid units.
+[[nodiscard]] IndexedMesh planar_mesh(const SolidOctree& octree, const LevelSurface& surface);
+
+}  // namespace meshlod::solid::detail

@@ -1,0 +1,196 @@
+#include "solid/detail/level_surface.hpp"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <tbb/parallel_for.h>
+
+#include "solid/detail/surface_field.hpp"
+
+namespace meshlod::solid::detail {
+namespace {
+
+using Coords = std::array<std::int64_t, 3>;
+
+constexpr int kRefinementSteps = 12;
+
+std::uint64_t corner_key(const Coords& c) {
+  return SolidOctree::key(static_cast<std::uint64_t>(c[0]), static_cast<std::uint64_t>(c[1]),
+                          static_cast<std::uint64_t>(c[2]));
+}
+
+Index find_sorted(const std::vector<std::uint64_t>& sorted, std::uint64_t key) {
+  return static_cast<Index>(std::lower_bound(sorted.begin(), sorted.end(), key) - sorted.begin());
+}
+
+/// Cube edge (axis·4 + bit of axis+1 + 2·bit of axis+2) between two cube corners (bit a = coordinate a) that
+/// differ in one bit.
+int cube_edge(int p, int q) {
+  const int lower = p & q, axis = std::countr_zero(static_cast<unsigned>(p ^ q));
+  return axis * 4 + ((lower >> ((axis + 1) % 3)) & 1) + 2 * ((lower >> ((axis + 2) % 3)) & 1);
+}
+
+int cube_edge_lower_corner(int edge) {
+  const int axis = edge / 4;
+  return ((edge & 1) << ((axis + 1) % 3)) | (((edge >> 1) & 1) << ((axis + 2) % 3));
+}
+
+/// The loops of a cell whose corners are inside where bit c of `inside` is set: for each face, walking its corners
+/// counter-clockwise seen from outside the cell, each edge leaving an inside corner is joined to the edge entering
+/// the run of inside corners it closes (two diagonal inside corners are thus cut off one by one). Returns the
+/// successor of each crossing edge in its loop (-1 for edges without a crossing).
+std::array<int, 12> loop_successors(unsigned inside) {
+  std::array<int, 12> next;
+  next.fill(-1);
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    for (int side = 0; side < 2; ++side) {
+      static constexpr int kUv[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+      std::array<int, 4> ring;
+      for (int i = 0; i < 4; ++i) {
+        const int* uv = kUv[side == 1 ? i : (4 - i) % 4];
+        ring[i] = (side << axis) | (uv[0] << u) | (uv[1] << v);
+      }
+      const auto in = [&](int i) { return ((inside >> ring[(i + 4) % 4]) & 1) != 0; };
+      for (int i = 0; i < 4; ++i) {
+        if (!in(i) || in(i + 1)) continue;
+        int j = i;
+        while (in(j)) --j;
+        next[cube_edge(ring[i], ring[(i + 1) % 4])] = cube_edge(ring[(j + 4) % 4], ring[(j + 5) % 4]);
+      }
+    }
+  }
+  return next;
+}
+
+}  // namespace
+
+LevelSurface build_level_surface(const SolidOctree& octree, int level, bool with_hermite_data) {
+  LevelSurface out;
+  out.level = level;
+  out.cell_side = std::ldexp(1.0, octree.depth() - level);
+  const std::vector<std::uint64_t>& cells = octree.grey_cells(level);
+  const SurfaceField field(octree.surface());
+
+  std::vector<std::uint64_t> corners;
+  corners.reserve(8 * cells.size());
+  for (std::uint64_t cell : cells) {
+    const Coords c = SolidOctree::coords(cell);
+    for (int b = 0; b < 8; ++b) corners.push_back(corner_key({c[0] + (b & 1), c[1] + ((b >> 1) & 1), c[2] + (b >> 2)}));
+  }
+  std::sort(corners.begin(), corners.end());
+  corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+
+  // Signed distance at each corner, grid units, negative inside (a corner on the surface gets -0 and counts inside).
+  std::vector<double> value(corners.size());
+  std::vector<std::uint8_t> is_inside(corners.size());
+  tbb::parallel_for(std::size_t{0}, corners.size(), [&](std::size_t n) {
+    const Coords c = SolidOctree::coords(corners[n]);
+    int forced = -1;
+    for (int b = 0; b < 8 && forced < 0; ++b) {
+      const NodeColor color = octree.color(level, c[0] - (b & 1), c[1] - ((b >> 1) & 1), c[2] - (b >> 2));
+      if (color != NodeColor::grey) forced = color == NodeColor::black ? 1 : 0;
+    }
+    const Vec3 grid_point = Vec3(static_cast<double>(c[0]), static_cast<double>(c[1]), static_cast<double>(c[2])) *
+                            out.cell_side;
+    const FieldSample s = field.sample(octree.to_mesh_units(grid_point));
+    is_inside[n] = forced >= 0 ? static_cast<std::uint8_t>(forced) : static_cast<std::uint8_t>(s.inside);
+    value[n] = s.distance / octree.cell_size();
+  });
+
+  // Loops per cell, first with their crossings named by edge key.
+  std::vector<std::uint64_t> loop_edge_keys;
+  for (std::uint64_t cell : cells) {
+    const Coords c = SolidOctree::coords(cell);
+    std::array<Index, 8> corner_index;
+    unsigned inside = 0;
+    for (int b = 0; b < 8; ++b) {
+      corner_index[b] = find_sorted(corners, corner_key({c[0] + (b & 1), c[1] + ((b >> 1) & 1), c[2] + (b >> 2)}));
+      inside |= static_cast<unsigned>(is_inside[corner_index[b]]) << b;
+    }
+    if (inside == 0 || inside == 255) continue;
+    const std::array<int, 12> next = loop_successors(inside);
+    std::array<bool, 12> used{};
+    for (int start = 0; start < 12; ++start) {
+      if (next[start] < 0 || used[start]) continue;
+      // Walked backwards: the successor rule leaves the inside on the left seen from outside the cell, which
+      // orients the patch towards the inside; reversed, its normal points outward.
+      std::vector<int> loop;
+      for (int e = start; !used[e]; e = next[e]) {
+        used[e] = true;
+        loop.push_back(e);
+      }
+      std::reverse(loop.begin(), loop.end());
+      for (int e : loop) {
+        const int lower = cube_edge_lower_corner(e);
+        const Coords at{c[0] + (lower & 1), c[1] + ((lower >> 1) & 1), c[2] + (lower >> 2)};
+        loop_edge_keys.push_back(corner_key(at) * 4 + static_cast<std::uint64_t>(e / 4));
+        out.loop_cube_edges.push_back(static_cast<std::uint8_t>(e));
+      }
+      out.loop_offsets.push_back(static_cast<Index>(loop_edge_keys.size()));
+      out.loop_cell.push_back(cell);
+    }
+  }
+  out.crossing_edges = loop_edge_keys;
+  std::sort(out.crossing_edges.begin(), out.crossing_edges.end());
+  out.crossing_edges.erase(std::unique(out.crossing_edges.begin(), out.crossing_edges.end()), out.crossing_edges.end());
+  out.loop_vertices.resize(loop_edge_keys.size());
+  for (std::size_t n = 0; n < loop_edge_keys.size(); ++n) {
+    out.loop_vertices[n] = find_sorted(out.crossing_edges, loop_edge_keys[n]);
+  }
+
+  out.crossings.resize(out.crossing_edges.size());
+  if (with_hermite_data) {
+    out.surface_points.resize(out.crossing_edges.size());
+    out.surface_normals.resize(out.crossing_edges.size());
+  }
+  tbb::parallel_for(std::size_t{0}, out.crossing_edges.size(), [&](std::size_t n) {
+    const std::uint64_t edge = out.crossing_edges[n];
+    const int axis = static_cast<int>(edge & 3);
+    const Coords a = SolidOctree::coords(edge >> 2);
+    Coords b = a;
+    ++b[axis];
+    const Index ia = find_sorted(corners, edge >> 2), ib = find_sorted(corners, corner_key(b));
+    const Vec3 pa = Vec3(static_cast<double>(a[0]), static_cast<double>(a[1]), static_cast<double>(a[2])) *
+                    out.cell_side;
+    const auto point_at = [&](double t) {
+      Vec3 p = pa;
+      p[axis] += t * out.cell_side;
+      return p;
+    };
+    // Signed distances, negative inside; the corner with the inside flag is the negative end.
+    double ta = 0, tb = 1;
+    double fa = is_inside[ia] ? -value[ia] : value[ia], fb = is_inside[ib] ? -value[ib] : value[ib];
+    double t = fa == fb ? 0.5 : fa / (fa - fb);
+    FieldSample s = field.sample(octree.to_mesh_units(point_at(t)));
+    // Regula falsi (Illinois) on the field along the edge: exact after one step where one face is nearest to both
+    // ends, a few steps near edges and corners of the input. Stopped where the field's sign disagrees with the
+    // corners' (a corner the octree forced, on a defective input): the interpolated point is kept then.
+    const bool consistent = (fa <= 0) != (fb <= 0);
+    const double tolerance = 1e-10 * out.cell_side * octree.cell_size();  // mesh units
+    for (int iteration = 0; consistent && iteration < kRefinementSteps && s.distance > tolerance;
+         ++iteration) {
+      const double f = s.inside ? -s.distance / octree.cell_size() : s.distance / octree.cell_size();
+      if ((f <= 0) == (fa <= 0)) {
+        ta = t;
+        fa = f;
+        fb *= 0.5;
+      } else {
+        tb = t;
+        fb = f;
+        fa *= 0.5;
+      }
+      t = fa == fb ? 0.5 * (ta + tb) : std::clamp(ta + (tb - ta) * fa / (fa - fb), ta, tb);
+      s = field.sample(octree.to_mesh_units(point_at(t)));
+    }
+    out.crossings[n] = point_at(t);
+    if (with_hermite_data) {
+      out.surface_points[n] = octree.to_grid_units(s.point);
+      out.surface_normals[n] = s.normal;
+    }
+  });
+  return out;
+}
+
+}  // namespace meshlod::solid::detail

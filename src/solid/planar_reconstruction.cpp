@@ -1,0 +1,413 @@
+#include <algorithm>
+#include <cmath>
+#include <Eigen/Eigenvalues>
+#include <stdexcept>
+
+#include "meshlod/core/connectivity.hpp"
+#include "meshlod/core/mesh_measures.hpp"
+#include "solid/detail/reconstructions.hpp"
+#include "solid/detail/triangle_box_overlap.hpp"
+
+namespace meshlod::solid::detail {
+namespace {
+
+/// Quadric error Σ (n_i · (x − p_i))² of a loop's crossings (Ju, Losasso, Schaefer, Warren 2002).
+struct Qef {
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Vec3 atb = Vec3::Zero();
+  double btb = 0;
+
+  void add(const Vec3& normal, const Vec3& point) {
+    const double b = normal.dot(point);
+    ata += normal * normal.transpose();
+    atb += b * normal;
+    btb += b * b;
+  }
+  [[nodiscard]] double error(const Vec3& x) const { return x.dot(ata * x) - 2 * atb.dot(x) + btb; }
+};
+
+/// Eigenvalues below this fraction of the largest are dropped: a nearly flat or nearly straight set of planes then
+/// keeps the solution near the mass point along the undetermined directions.
+constexpr double kTruncation = 0.05;
+
+/// Minimiser of |A x − b|² over the coordinates in `free_axes` (the others fixed at fixed[axis]), nearest the mass
+/// point along directions the planes leave undetermined.
+Vec3 solve_restricted(const Qef& q, const Vec3& mass_point, const Vec3& fixed, const std::array<bool, 3>& free_axes) {
+  int index[3];
+  int r = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (free_axes[a]) index[r++] = a;
+  }
+  Vec3 x = fixed;
+  if (r == 0) return x;
+  for (int i = 0; i < r; ++i) x[index[i]] = mass_point[index[i]];
+  Eigen::MatrixXd m(r, r);
+  Eigen::VectorXd rhs(r);
+  const Vec3 gradient = q.atb - q.ata * x;  // residual right-hand side at x
+  for (int i = 0; i < r; ++i) {
+    rhs[i] = gradient[index[i]];
+    for (int j = 0; j < r; ++j) m(i, j) = q.ata(index[i], index[j]);
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(m);
+  const double largest = eigen.eigenvalues().cwiseAbs().maxCoeff();
+  if (!(largest > 0)) return x;
+  Eigen::VectorXd step = Eigen::VectorXd::Zero(r);
+  for (int i = 0; i < r; ++i) {
+    const double lambda = eigen.eigenvalues()[i];
+    if (lambda > kTruncation * largest) {
+      const Eigen::VectorXd axis = eigen.eigenvectors().col(i);
+      step += axis * (axis.dot(rhs) / lambda);
+    }
+  }
+  for (int i = 0; i < r; ++i) x[index[i]] += step[i];
+  return x;
+}
+
+/// The QEF minimiser within the closed box [lo, hi]: the unconstrained one when it lies inside, else the best over
+/// the box's faces, edges and corners (each solved with those coordinates fixed), ties to the mass point.
+Vec3 solve_in_box(const Qef& q, const Vec3& mass_point, const Vec3& lo, const Vec3& hi) {
+  const double slack = 1e-9 * (hi - lo).maxCoeff();
+  const auto inside = [&](const Vec3& x) {
+    return (x.array() >= lo.array() - slack).all() && (x.array() <= hi.array() + slack).all();
+  };
+  const Vec3 free_solution = solve_restricted(q, mass_point, mass_point, {true, true, true});
+  if (inside(free_solution)) return free_solution.cwiseMax(lo).cwiseMin(hi);
+  Vec3 best = mass_point;
+  double best_error = q.error(mass_point), best_distance = 0;
+  for (int pattern = 1; pattern < 27; ++pattern) {
+    std::array<bool, 3> free_axes{};
+    Vec3 fixed = Vec3::Zero();
+    int code = pattern;
+    for (int a = 0; a < 3; ++a, code /= 3) {
+      free_axes[a] = code % 3 == 0;
+      fixed[a] = code % 3 == 1 ? lo[a] : hi[a];
+    }
+    const Vec3 x = solve_restricted(q, mass_point, fixed, free_axes);
+    if (!inside(x)) continue;
+    const double error = q.error(x), distance = (x - mass_point).squaredNorm();
+    const double tie = 1e-12 * std::max(1.0, q.btb);
+    if (error < best_error - tie || (error <= best_error + tie && distance < best_distance)) {
+      best = x;
+      best_error = error;
+      best_distance = distance;
+    }
+  }
+  return best.cwiseMax(lo).cwiseMin(hi);
+}
+
+/// Where each loop's vertex may go: `in_cell`, the QEF minimiser constrained to the loop's cell, under which every
+/// dual quad lies in the convex block of its four grey cells; and `preferred`, the unconstrained minimiser when it
+/// stays within one cell of the loop's cell (a sharp edge or corner of the input passing just beside the cell).
+struct VertexChoices {
+  std::vector<Vec3> in_cell, preferred;
+};
+
+VertexChoices vertex_choices(const LevelSurface& surface) {
+  VertexChoices choices;
+  choices.in_cell.resize(surface.loop_count());
+  choices.preferred.resize(surface.loop_count());
+  for (std::size_t l = 0; l < surface.loop_count(); ++l) {
+    Qef q;
+    Vec3 mass_point = Vec3::Zero();
+    for (Index c = surface.loop_offsets[l]; c < surface.loop_offsets[l + 1]; ++c) {
+      const Index v = surface.loop_vertices[c];
+      q.add(surface.surface_normals[v], surface.surface_points[v]);
+      mass_point += surface.crossings[v];
+    }
+    mass_point /= static_cast<double>(surface.loop_offsets[l + 1] - surface.loop_offsets[l]);
+    const auto cell = SolidOctree::coords(surface.loop_cell[l]);
+    const Vec3 lo = Vec3(static_cast<double>(cell[0]), static_cast<double>(cell[1]), static_cast<double>(cell[2])) *
+                    surface.cell_side;
+    const Vec3 hi = lo + Vec3::Constant(surface.cell_side);
+    choices.in_cell[l] = solve_in_box(q, mass_point, lo, hi);
+    const Vec3 free_solution = solve_restricted(q, mass_point, mass_point, {true, true, true});
+    const Vec3 margin = Vec3::Constant(surface.cell_side);
+    const bool near = (free_solution.array() >= (lo - margin).array()).all() &&
+                      (free_solution.array() <= (hi + margin).array()).all();
+    choices.preferred[l] = near ? free_solution : choices.in_cell[l];
+  }
+  return choices;
+}
+
+/// Whether triangle (a, b, c) (grid units) meets no uniform cell of depth `level` beyond its boundary.
+bool is_feasible(const SolidOctree& octree, const LevelSurface& surface, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 lo = a.cwiseMin(b).cwiseMin(c) / surface.cell_side, hi = a.cwiseMax(b).cwiseMax(c) / surface.cell_side;
+  const double half = 0.5 * surface.cell_side * (1 - 1e-7);  // touching a uniform cell's face is allowed
+  for (auto l = static_cast<std::int64_t>(std::floor(lo[2])); l <= static_cast<std::int64_t>(std::floor(hi[2])); ++l) {
+    for (auto j = static_cast<std::int64_t>(std::floor(lo[1])); j <= static_cast<std::int64_t>(std::floor(hi[1])); ++j) {
+      for (auto i = static_cast<std::int64_t>(std::floor(lo[0])); i <= static_cast<std::int64_t>(std::floor(hi[0]));
+           ++i) {
+        if (octree.is_grey(surface.level, i, j, l)) continue;
+        const Vec3 centre = (Vec3(static_cast<double>(i), static_cast<double>(j), static_cast<double>(l)) +
+                             Vec3::Constant(0.5)) * surface.cell_side;
+        if (solid::detail::triangle_overlaps_box(centre, half, a, b, c)) return false;
+      }
+    }
+  }
+  return true;
+}
+
+/// Moves the preferred vertices of every triangle that leaves the grey cells back into their cells, until all
+/// triangles are feasible (each vertex moves at most once; with every vertex in its cell all are feasible).
+void make_feasible(const SolidOctree& octree, const LevelSurface& surface, const VertexChoices& choices,
+                   IndexedMesh& mesh) {
+  std::vector<bool> moved(mesh.vertex_count());
+  for (std::size_t v = 0; v < moved.size(); ++v) moved[v] = mesh.positions[v] == choices.in_cell[v];
+  std::vector<std::vector<Index>> faces_of(mesh.vertex_count());
+  for (Index t = 0; t < mesh.face_count(); ++t) {
+    for (Index v : mesh.triangle(t)) faces_of[v].push_back(t);
+  }
+  std::vector<Index> pending(mesh.face_count());
+  for (Index t = 0; t < pending.size(); ++t) pending[t] = t;
+  while (!pending.empty()) {
+    const Index t = pending.back();
+    pending.pop_back();
+    const auto [a, b, c] = mesh.triangle(t);
+    if (is_feasible(octree, surface, mesh.positions[a], mesh.positions[b], mesh.positions[c])) continue;
+    for (Index v : {a, b, c}) {
+      if (moved[v]) continue;
+      moved[v] = true;
+      mesh.positions[v] = choices.in_cell[v];
+      pending.insert(pending.end(), faces_of[v].begin(), faces_of[v].end());
+    }
+  }
+}
+
+/// The dual of the loops: around every crossing, the loops of its four cells in their cyclic order (each loop
+/// holding u → v is followed by the one holding v → u), one quad per crossing, split along its shorter diagonal.
+IndexedMesh dual_triangles(const LevelSurface& surface, std::vector<Vec3> positions) {
+  std::vector<std::pair<std::uint64_t, Index>> directed;  // (u << 32 | v) -> loop
+  std::vector<std::pair<Index, Index>> a_loop_of(surface.crossings.size(), {kInvalidIndex, 0});
+  for (Index l = 0; l < surface.loop_count(); ++l) {
+    const Index begin = surface.loop_offsets[l], n = surface.loop_offsets[l + 1] - begin;
+    for (Index i = 0; i < n; ++i) {
+      const Index u = surface.loop_vertices[begin + i], v = surface.loop_vertices[begin + (i + 1) % n];
+      directed.emplace_back((std::uint64_t{u} << 32) | v, l);
+      a_loop_of[v] = {l, (i + 1) % n};
+    }
+  }
+  std::sort(directed.begin(), directed.end());
+  const auto loop_with_edge = [&](Index u, Index v) {
+    const std::uint64_t key = (std::uint64_t{u} << 32) | v;
+    const auto it = std::lower_bound(directed.begin(), directed.end(), std::make_pair(key, Index{0}));
+    if (it == directed.end() || it->first != key) throw std::logic_error("solid: loops do not close up");
+    return it->second;
+  };
+  IndexedMesh mesh;
+  mesh.positions = std::move(positions);
+  std::vector<Index> ring;
+  for (Index v = 0; v < surface.crossings.size(); ++v) {
+    ring.clear();
+    auto [loop, at] = a_loop_of[v];
+    const Index first = loop;
+    do {
+      ring.push_back(loop);
+      const Index begin = surface.loop_offsets[loop], n = surface.loop_offsets[loop + 1] - begin;
+      const Index previous = surface.loop_vertices[begin + (at + n - 1) % n];
+      loop = loop_with_edge(v, previous);
+      const Index nb = surface.loop_offsets[loop], nn = surface.loop_offsets[loop + 1] - nb;
+      at = 0;
+      while (surface.loop_vertices[nb + at] != v) ++at;
+      if (ring.size() > 4 || at >= nn) throw std::logic_error("solid: a crossing is not surrounded by four loops");
+    } while (loop != first);
+    if (ring.size() != 4) throw std::logic_error("solid: a crossing is not surrounded by four loops");
+    const auto& p = mesh.positions;
+    if ((p[ring[0]] - p[ring[2]]).squaredNorm() <= (p[ring[1]] - p[ring[3]]).squaredNorm()) {
+      mesh.add_triangle(ring[0], ring[1], ring[2]);
+      mesh.add_triangle(ring[0], ring[2], ring[3]);
+    } else {
+      mesh.add_triangle(ring[1], ring[2], ring[3]);
+      mesh.add_triangle(ring[1], ring[3], ring[0]);
+    }
+  }
+  return mesh;
+}
+
+/// Coplanar regions of a closed triangle mesh, each written as one polygon: its boundary loop.
+class CoplanarMerger {
+ public:
+  CoplanarMerger(const IndexedMesh& mesh, double tolerance)
+      : mesh_(mesh), connectivity_(mesh), tolerance_(tolerance), region_(mesh.face_count(), kInvalidIndex),
+        vertex_stamp_(mesh.vertex_count(), kInvalidIndex) {}
+
+  /// Each region is the whole connected coplanar patch of its seed when that is a topological disk; otherwise it
+  /// is grown again from the seed keeping it a disk (a triangle joins when it shares one edge and brings a new
+  /// vertex, or shares two edges), and the rest of the patch seeds further regions.
+  std::vector<std::vector<Index>> polygons() {
+    // Largest triangles first: a sliver's normal is too inaccurate to define its region's plane.
+    std::vector<std::pair<double, Index>> by_area(mesh_.face_count());
+    for (Index f = 0; f < mesh_.face_count(); ++f) {
+      const auto [a, b, c] = mesh_.triangle(f);
+      const auto& p = mesh_.positions;
+      by_area[f] = {-(p[b] - p[a]).cross(p[c] - p[a]).squaredNorm(), f};
+    }
+    std::sort(by_area.begin(), by_area.end());
+    std::vector<std::vector<Index>> out;
+    for (const auto& [area, seed] : by_area) {
+      if (region_[seed] != kInvalidIndex) continue;
+      const Index id = static_cast<Index>(out.size());
+      grow(seed, id, /*keep_disk=*/false);
+      std::vector<Index> loop = boundary_loop(id);
+      if (loop.empty()) {
+        for (Index f : members_) region_[f] = kInvalidIndex;
+        grow(seed, id, /*keep_disk=*/true);
+        loop = boundary_loop(id);
+      }
+      out.push_back(std::move(loop));
+    }
+    return out;
+  }
+
+ private:
+  void grow(Index seed, Index id, bool keep_disk) {
+    const auto& p = mesh_.positions;
+    const auto [a, b, c] = mesh_.triangle(seed);
+    region_[seed] = id;
+    members_.assign(1, seed);
+    ++stamp_;
+    for (Index v : {a, b, c}) vertex_stamp_[v] = stamp_;
+    const Vec3 normal_vector = (p[b] - p[a]).cross(p[c] - p[a]);
+    if (!(normal_vector.norm() > tolerance_ * tolerance_)) return;  // no plane: a region of its own
+    const Vec3 normal = normal_vector.normalized();
+    const double offset = normal.dot(p[a]);
+    const auto on_plane = [&](Index v) { return std::abs(normal.dot(p[v]) - offset) <= tolerance_; };
+    std::vector<Index> queue{seed};
+    while (!queue.empty()) {
+      const Index f = queue.back();
+      queue.pop_back();
+      for (int k = 0; k < 3; ++k) {
+        const Index h = connectivity_.opposite(3 * f + k);
+        if (h == kInvalidIndex) continue;
+        const Index g = Connectivity::face(h);
+        if (region_[g] != kInvalidIndex) continue;
+        const auto corners = mesh_.triangle(g);
+        if (!on_plane(corners[0]) || !on_plane(corners[1]) || !on_plane(corners[2])) continue;
+        if (keep_disk) {
+          int shared = 0;
+          for (int e = 0; e < 3; ++e) {
+            const Index o = connectivity_.opposite(3 * g + e);
+            shared += o != kInvalidIndex && region_[Connectivity::face(o)] == id;
+          }
+          const Index apex = corners[(h % 3 + 2) % 3];
+          if (shared == 3 || (shared == 1 && vertex_stamp_[apex] == stamp_)) continue;
+        }
+        region_[g] = id;
+        members_.push_back(g);
+        for (Index v : corners) vertex_stamp_[v] = stamp_;
+        queue.push_back(g);  // its neighbours, including any refused a moment ago that now share two edges
+      }
+    }
+  }
+
+  /// The boundary of the current region as one loop of vertices, or empty when the region is not a disk
+  /// (Euler characteristic other than 1, several loops, or a vertex visited twice).
+  std::vector<Index> boundary_loop(Index id) const {
+    std::vector<std::pair<Index, Index>> boundary;  // (source, target)
+    std::vector<Index> vertices;
+    for (Index f : members_) {
+      for (int k = 0; k < 3; ++k) {
+        const Index h = 3 * f + k, o = connectivity_.opposite(h);
+        vertices.push_back(connectivity_.source(h));
+        if (o == kInvalidIndex || region_[Connectivity::face(o)] != id) {
+          boundary.emplace_back(connectivity_.source(h), connectivity_.target(h));
+        }
+      }
+    }
+    std::sort(vertices.begin(), vertices.end());
+    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+    const auto faces = static_cast<long long>(members_.size());
+    const long long edges = (3 * faces + static_cast<long long>(boundary.size())) / 2;
+    if (static_cast<long long>(vertices.size()) - edges + faces != 1) return {};
+    std::sort(boundary.begin(), boundary.end());
+    for (std::size_t i = 1; i < boundary.size(); ++i) {
+      if (boundary[i].first == boundary[i - 1].first) return {};  // a vertex twice on the boundary
+    }
+    std::vector<Index> loop{boundary.front().first};
+    for (std::size_t step = 0; step < boundary.size(); ++step) {
+      const auto it = std::lower_bound(boundary.begin(), boundary.end(), std::make_pair(loop.back(), Index{0}));
+      if (it->second == loop.front()) break;
+      loop.push_back(it->second);
+    }
+    if (loop.size() != boundary.size()) return {};  // several loops
+    return loop;
+  }
+
+  const IndexedMesh& mesh_;
+  const Connectivity connectivity_;
+  double tolerance_;
+  std::vector<Index> region_;
+  std::vector<Index> vertex_stamp_;
+  Index stamp_ = 0;
+  std::vector<Index> members_;
+};
+
+/// Drops the vertices that two polygons share on a straight edge: the surface does not change.
+void drop_straight_vertices(const std::vector<Vec3>& positions, std::vector<std::vector<Index>>& polygons,
+                            double tolerance) {
+  std::vector<Index> valence(positions.size(), 0);
+  for (const auto& polygon : polygons) {
+    for (Index v : polygon) ++valence[v];
+  }
+  std::vector<bool> dropped(positions.size(), false);
+  // Decide per vertex once (the same answer for both of its polygons), then rebuild each polygon.
+  for (const auto& polygon : polygons) {
+    const std::size_t n = polygon.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Index v = polygon[i];
+      if (valence[v] != 2 || dropped[v]) continue;
+      const Vec3& u = positions[polygon[(i + n - 1) % n]];
+      const Vec3& w = positions[polygon[(i + 1) % n]];
+      const Vec3 direction = w - u;
+      const double length = direction.norm();
+      if (!(length > 0)) continue;
+      const double off_line = direction.cross(positions[v] - u).norm() / length;
+      const double along = direction.dot(positions[v] - u) / (length * length);
+      if (off_line <= tolerance && along > 0 && along < 1) dropped[v] = true;
+    }
+  }
+  // A polygon that would keep fewer than three corners keeps them all, and so does its neighbour (the same vertex
+  // must go from both polygons or from neither).
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const auto& polygon : polygons) {
+      const auto kept = std::count_if(polygon.begin(), polygon.end(), [&](Index v) { return !dropped[v]; });
+      if (kept >= 3) continue;
+      for (Index v : polygon) {
+        changed = changed || dropped[v];
+        dropped[v] = false;
+      }
+    }
+  }
+  for (auto& polygon : polygons) std::erase_if(polygon, [&](Index v) { return dropped[v]; });
+}
+
+}  // namespace
+
+IndexedMesh planar_mesh(const SolidOctree& octree, const LevelSurface& surface) {
+  const VertexChoices choices = vertex_choices(surface);
+  IndexedMesh triangles = dual_triangles(surface, choices.preferred);
+  make_feasible(octree, surface, choices, triangles);
+  if (signed_volume(triangles) < 0) {
+    for (std::size_t t = 0; t < triangles.face_count(); ++t) std::swap(triangles.indices[3 * t + 1], triangles.indices[3 * t + 2]);
+  }
+  const double tolerance = 1e-7 * surface.cell_side;
+  std::vector<std::vector<Index>> polygons = CoplanarMerger(triangles, tolerance).polygons();
+  drop_straight_vertices(triangles.positions, polygons, tolerance);
+
+  IndexedMesh mesh;
+  std::vector<Index> remap(triangles.vertex_count(), kInvalidIndex);
+  mesh.face_offsets.push_back(0);
+  for (const auto& polygon : polygons) {
+    for (Index v : polygon) {
+      if (remap[v] == kInvalidIndex) {
+        remap[v] = static_cast<Index>(mesh.positions.size());
+        mesh.positions.push_back(triangles.positions[v]);
+      }
+      mesh.indices.push_back(remap[v]);
+    }
+    mesh.face_offsets.push_back(static_cast<Index>(mesh.indices.size()));
+  }
+  return mesh;
+}
+
+}  // namespace meshlod::solid::detail

@@ -1,0 +1,149 @@
+#include "meshlod/solid/reconstruct_solid.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "meshlod/core/error.hpp"
+#include "meshlod/core/generators.hpp"
+#include "meshlod/metrics/compare.hpp"
+#include "meshlod/metrics/mesh_info.hpp"
+#include "solid_test_meshes.hpp"
+
+namespace meshlod::solid::test {
+namespace {
+
+struct Solid {
+  std::string name;
+  IndexedMesh mesh;
+  int genus;  ///< of the input; -1: two shells (genus not compared)
+};
+
+std::vector<Solid> solids() {
+  const IndexedMesh outer = box(Vec3(0, 0, 0), Vec3(66, 66, 30));
+  return {{"sphere", generate::icosphere(3), 0},
+          {"torus", generate::torus(48, 24, 1.0, 0.4), 1},
+          {"plate3", generate::holed_plate(3), 3},
+          {"cube", generate::cube(2), 0},
+          {"rotated_cube", rotated(generate::cube(2), 0.7), 0},
+          {"two_boxes", combined(outer, box(Vec3(2, 2, 40), Vec3(15.984375, 64, 66))), -1}};
+}
+
+/// Whether grid point p (grid units) lies in a closed grey cell of depth `level`.
+bool in_grey_cell(const SolidOctree& octree, int level, const Vec3& p) {
+  const double side = std::ldexp(1.0, octree.depth() - level);
+  const Vec3 cell = p / side;
+  constexpr double kSlack = 1e-7;
+  for (int b = 0; b < 8; ++b) {
+    std::int64_t c[3];
+    for (int a = 0; a < 3; ++a) {
+      const double shifted = cell[a] + (((b >> a) & 1) ? kSlack : -kSlack);
+      c[a] = static_cast<std::int64_t>(std::floor(shifted));
+    }
+    if (octree.is_grey(level, c[0], c[1], c[2])) return true;
+  }
+  return false;
+}
+
+class ReconstructSolid : public ::testing::TestWithParam<SolidMethod> {};
+
+// Every level of every solid: a closed, oriented 2-manifold whose vertices lie in grey cells, within the bound of
+// the input both ways, with the input's genus at the finest level and never more handles at coarser ones.
+TEST_P(ReconstructSolid, IsAFeasibleClosedManifoldWithinTheBound) {
+  constexpr int kDepth = 5;
+  for (const Solid& solid : solids()) {
+    const SolidOctree octree(solid.mesh, {.depth = kDepth});
+    for (int level = 3; level <= kDepth; ++level) {
+      SCOPED_TRACE(solid.name + " level " + std::to_string(level));
+      const SolidLevel p = reconstruct_solid(octree, level, {.method = GetParam()});
+      ASSERT_GT(p.mesh.face_count(), 0u);
+      const MeshInfo info = mesh_info(p.mesh);
+      EXPECT_TRUE(info.closed);
+      EXPECT_TRUE(info.manifold);
+      EXPECT_TRUE(info.oriented);
+      ASSERT_TRUE(info.volume.has_value());
+      EXPECT_GT(*info.volume, 0);
+      for (const Vec3& v : p.mesh.positions) ASSERT_TRUE(in_grey_cell(octree, level, octree.to_grid_units(v)));
+      const CompareResult distance = compare(solid.mesh, p.mesh, {.samples = 20000});
+      EXPECT_LE(distance.b_to_a.max, p.error_bound);
+      EXPECT_LE(distance.hausdorff, p.error_bound);
+      EXPECT_DOUBLE_EQ(p.error_bound, octree.error_bound(level));
+      EXPECT_EQ(p.octree_nodes, octree.counts(level).nodes);
+      if (solid.genus >= 0) {
+        ASSERT_TRUE(info.genus.has_value());
+        EXPECT_LE(*info.genus, solid.genus);
+        if (level == kDepth) {
+          EXPECT_EQ(*info.genus, solid.genus);
+        }
+      }
+      if (level == kDepth) {
+        EXPECT_EQ(info.components, solid.genus >= 0 ? 1u : 2u);
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, ReconstructSolid,
+                         ::testing::Values(SolidMethod::marching_cubes, SolidMethod::planar),
+                         [](const auto& method) {
+                           return std::string(method.param == SolidMethod::planar ? "planar" : "marching_cubes");
+                         });
+
+TEST(ReconstructSolidPlanar, AxisAlignedBoxHasSixFacesAtEveryLevel) {
+  const IndexedMesh cube = box(Vec3(0.1, 0.2, 0.3), Vec3(1.1, 1.7, 0.8));
+  const SolidOctree octree(cube, {.depth = 6});
+  for (int level = 1; level <= 6; ++level) {
+    SCOPED_TRACE(level);
+    const SolidLevel p = reconstruct_solid(octree, level, {.method = SolidMethod::planar});
+    EXPECT_EQ(p.mesh.face_count(), 6u);
+    EXPECT_EQ(p.mesh.vertex_count(), 8u);
+    for (const Vec3& v : p.mesh.positions) {  // the box's own corners
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_TRUE(std::abs(v[a] - cube.positions[0][a]) < 1e-9 || std::abs(v[a] - cube.positions[7][a]) < 1e-9 ||
+                    std::abs(v[a] - 0.1) < 1e-9 || std::abs(v[a] - 1.1) < 1e-9 || std::abs(v[a] - 0.2) < 1e-9 ||
+                    std::abs(v[a] - 1.7) < 1e-9 || std::abs(v[a] - 0.3) < 1e-9 || std::abs(v[a] - 0.8) < 1e-9)
+            << v.transpose();
+      }
+    }
+    EXPECT_NEAR(*mesh_info(p.mesh).volume, 1.0 * 1.5 * 0.5, 1e-9);
+  }
+}
+
+TEST(ReconstructSolidPlanar, RotatedBoxFaceCountDoesNotGrowWithDepth) {
+  const IndexedMesh cube = rotated(box(Vec3(0, 0, 0), Vec3(1, 1, 1)), 0.7);
+  const SolidOctree octree(cube, {.depth = 6});
+  std::vector<std::size_t> faces;
+  for (int level = 3; level <= 6; ++level) {
+    faces.push_back(reconstruct_solid(octree, level, {.method = SolidMethod::planar}).mesh.face_count());
+  }
+  for (std::size_t f : faces) EXPECT_EQ(f, faces.back());
+}
+
+TEST(ReconstructSolid, MarchingCubesOfABoxGrowsWithTheLevel) {
+  const SolidOctree octree(box(Vec3(0.1, 0.2, 0.3), Vec3(1.1, 1.7, 0.8)), {.depth = 5});
+  const std::size_t coarse = reconstruct_solid(octree, 4).mesh.face_count();
+  const std::size_t fine = reconstruct_solid(octree, 5).mesh.face_count();
+  EXPECT_GT(fine, 3 * coarse);
+  EXPECT_TRUE(reconstruct_solid(octree, 5).mesh.is_triangle_mesh());
+}
+
+TEST(ReconstructSolid, SameResultForAnyThreadCount) {
+  const SolidOctree octree(generate::torus(48, 24, 1.0, 0.4), {.depth = 5});
+  for (SolidMethod method : {SolidMethod::marching_cubes, SolidMethod::planar}) {
+    const SolidLevel one = reconstruct_solid(octree, 5, {.method = method, .threads = 1});
+    const SolidLevel two = reconstruct_solid(octree, 5, {.method = method, .threads = 2});
+    EXPECT_EQ(one.mesh.positions, two.mesh.positions);
+    EXPECT_EQ(one.mesh.indices, two.mesh.indices);
+  }
+}
+
+TEST(ReconstructSolid, RejectsLevelsOutsideTheOctree) {
+  const SolidOctree octree(generate::cube(1), {.depth = 3});
+  EXPECT_THROW((void)reconstruct_solid(octree, 0), InvalidInput);
+  EXPECT_THROW((void)reconstruct_solid(octree, 4), InvalidInput);
+  EXPECT_THROW((void)reconstruct_solid(octree, 2, {.threads = -1}), InvalidInput);
+}
+
+}  // namespace
+}  // namespace meshlod::solid::test
