@@ -7,6 +7,8 @@ list(APPEND MESHLOD_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/subdivision_polygon.cpp
   ${CMAKE_CURRENT_LIST_DIR}/predicates.cpp
   ${CMAKE_CURRENT_LIST_DIR}/delaunay_2d.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/icp.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/kd_tree.cpp
   ${CMAKE_CURRENT_LIST_DIR}/parameterization.cpp
   ${CMAKE_CURRENT_LIST_DIR}/parameterization_arap.cpp
   ${CMAKE_CURRENT_LIST_DIR}/parameterization_distortion.cpp

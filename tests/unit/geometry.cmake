@@ -16,6 +16,7 @@ if(TARGET OpenMeshCore AND TARGET CGAL::CGAL AND NOT MESHLOD_SANITIZE)
   target_link_libraries(test_geometry PRIVATE OpenMeshCore OpenMeshTools CGAL::CGAL)
 endif()
 meshlod_add_test(test_parameterization ${CMAKE_CURRENT_LIST_DIR}/geometry/test_parameterization.cpp)
+meshlod_add_test(test_icp ${CMAKE_CURRENT_LIST_DIR}/geometry/test_icp.cpp)
 # Distortion against CGAL's Surface_mesh_parameterization (its ARAP needs Eigen), on the same terms as above.
 if(TARGET CGAL::CGAL AND NOT MESHLOD_SANITIZE)
   target_sources(test_parameterization PRIVATE ${CMAKE_CURRENT_LIST_DIR}/geometry/test_parameterization_reference.cpp)
