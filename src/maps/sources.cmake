@@ -1,3 +1,8 @@
 # Sources of the maps module (MAPS parameterization and remeshing).
 list(APPEND MESHLOD_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/polygon_triangulation.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/level_mesh.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/dk_hierarchy.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/base_charts.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/surface_locator.cpp
 )

@@ -1,1 +1,6 @@
 # Tests of the maps module: meshlod_add_test(test_name file.cpp ...)
+meshlod_add_test(test_maps
+  ${CMAKE_CURRENT_LIST_DIR}/maps/test_polygon_triangulation.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/maps/test_dk_hierarchy.cpp
+)
+target_include_directories(test_maps PRIVATE ${CMAKE_CURRENT_LIST_DIR})

@@ -1,0 +1,148 @@
+#include "base_charts.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "meshlod/core/connectivity.hpp"
+#include "meshlod/geometry/conformal_flattening.hpp"
+#include "meshlod/geometry/predicates.hpp"
+
+namespace meshlod::maps::detail {
+
+namespace {
+
+// The ring evenly spread over the (half) disk: always star-shaped.
+std::vector<Vec2> uniform_layout(std::size_t k, bool is_open) {
+  std::vector<Vec2> points(k);
+  for (std::size_t j = 0; j < k; ++j) {
+    const double angle = is_open ? std::numbers::pi * static_cast<double>(j) / static_cast<double>(k - 1)
+                                 : 2 * std::numbers::pi * static_cast<double>(j) / static_cast<double>(k);
+    points[j] = Vec2(std::cos(angle), std::sin(angle));
+  }
+  if (is_open) points.back() = k == 2 ? Vec2(0, 1) : Vec2(-1, 0);  // a lone triangle: a right angle
+  return points;
+}
+
+std::vector<Vec2> chart_layout(const Vec3& centre, const std::vector<Vec3>& points, bool is_open) {
+  const std::size_t k = points.size();
+  for (const Vec3& p : points) {
+    if (!((p - centre).squaredNorm() > 0)) return uniform_layout(k, is_open);
+  }
+  std::vector<Vec2> layout;
+  if (is_open && k == 2) {
+    // A lone boundary triangle: a half disk would flatten it to a segment, so lay it out as it is.
+    const Vec3 u = points[0] - centre, w = points[1] - centre;
+    const double angle = std::atan2(u.cross(w).norm(), u.dot(w));
+    layout = {Vec2(u.norm(), 0), w.norm() * Vec2(std::cos(angle), std::sin(angle))};
+  } else if (k >= (is_open ? 2u : 3u)) {
+    layout = geometry::flatten_one_ring(centre, points, is_open).points;
+  }
+  if (layout.empty() || !geometry::is_star_shaped_fan(layout, is_open)) return uniform_layout(k, is_open);
+  return layout;
+}
+
+}  // namespace
+
+Vec3 barycentric_2d(const Vec2& q, const Vec2& a, const Vec2& b, const Vec2& c) {
+  const double area = orient2d_fast(a, b, c);
+  return Vec3(orient2d_fast(q, b, c), orient2d_fast(a, q, c), orient2d_fast(a, b, q)) / area;
+}
+
+BaseCharts::BaseCharts(const Hierarchy& hierarchy) : hierarchy_(hierarchy) {
+  const IndexedMesh& base = hierarchy.base;
+  const Connectivity topology(base);
+  charts_.resize(base.vertex_count());
+  star_faces_.resize(base.vertex_count());
+  is_open_.assign(base.vertex_count(), 0);
+  for (Index x = 0; x < base.vertex_count(); ++x) {
+    if (topology.is_isolated(x)) continue;
+    const std::vector<Index> ring = topology.one_ring(x);
+    std::vector<Vec3> points;
+    for (const Index w : ring) points.push_back(base.positions[w]);
+    const std::vector<Vec2> layout = chart_layout(base.positions[x], points, topology.is_boundary_vertex(x));
+    charts_[x].emplace_back(x, Vec2(0, 0));
+    for (std::size_t j = 0; j < ring.size(); ++j) charts_[x].emplace_back(ring[j], layout[j]);
+    star_faces_[x] = topology.vertex_faces(x);
+    is_open_[x] = topology.is_boundary_vertex(x);
+  }
+}
+
+const Vec2* BaseCharts::base_point(Index x, Index b) const {
+  for (const auto& [vertex, p] : charts_[x]) {
+    if (vertex == b) return &p;
+  }
+  return nullptr;
+}
+
+bool BaseCharts::original_point(Index x, Index v, Vec2& out) const {
+  const DomainPoint& d = hierarchy_.parameter[v];
+  if (d.face == kInvalidIndex) return false;
+  const auto t = hierarchy_.base.triangle(d.face);
+  if (t[0] == x || t[1] == x || t[2] == x) {
+    out = domain_point(x, d);
+    return true;
+  }
+  // Not in a triangle around X, but possibly on the far edge of X's star or on one of its vertices.
+  std::array<std::size_t, 3> slot{};
+  int used = 0;
+  out = Vec2::Zero();
+  for (int k = 0; k < 3; ++k) {
+    if (d.barycentric[k] == 0) continue;
+    const auto& chart = charts_[x];
+    const auto it = std::find_if(chart.begin(), chart.end(), [&](const auto& e) { return e.first == t[k]; });
+    if (it == chart.end()) return false;
+    slot[used++] = static_cast<std::size_t>(it - chart.begin());
+    out += d.barycentric[k] * it->second;
+  }
+  if (used == 1) return true;
+  if (used == 3) return false;
+  // An edge of the star's rim joins ring neighbours that are consecutive (ring slots 1..k).
+  const std::size_t k = charts_[x].size() - 1;
+  const std::size_t a = std::min(slot[0], slot[1]), b = std::max(slot[0], slot[1]);
+  return b == a + 1 || (!is_open_[x] && a == 1 && b == k);
+}
+
+void BaseCharts::candidate_charts(std::span<const Index> vertices, std::vector<Index>& out) const {
+  out.clear();
+  for (const Index v : vertices) {
+    const DomainPoint& d = hierarchy_.parameter[v];
+    if (d.face == kInvalidIndex) continue;
+    const auto t = hierarchy_.base.triangle(d.face);
+    const bool on_rim = d.barycentric.minCoeff() == 0;
+    for (int k = 0; k < 3; ++k) {
+      out.push_back(t[k]);
+      // A vertex on a base edge or vertex also lies in the stars of the vertices around it.
+      if (on_rim && d.barycentric[k] > 0) {
+        for (const auto& entry : charts_[t[k]]) out.push_back(entry.first);
+      }
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
+Vec2 BaseCharts::domain_point(Index x, const DomainPoint& p) const {
+  const auto t = hierarchy_.base.triangle(p.face);
+  Vec2 q = Vec2::Zero();
+  for (int k = 0; k < 3; ++k) q += p.barycentric[k] * *base_point(x, t[k]);
+  return q;
+}
+
+double BaseCharts::locate_in_star(Index x, const Vec2& q, DomainPoint& out) const {
+  double best = -std::numeric_limits<double>::infinity();
+  for (const Index f : star_faces_[x]) {
+    const auto t = hierarchy_.base.triangle(f);
+    const Vec3 w = barycentric_2d(q, *base_point(x, t[0]), *base_point(x, t[1]), *base_point(x, t[2]));
+    if (w.minCoeff() > best) {
+      best = w.minCoeff();
+      out.face = f;
+      out.barycentric = w;
+    }
+  }
+  return best;
+}
+
+}  // namespace meshlod::maps::detail

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "meshlod/maps/dk_hierarchy.hpp"
+
+/// A chart per base vertex X: X's base 1-ring flattened with z^a (a half disk on the boundary, a lone boundary
+/// triangle as it is, an even spread when the conformal layout is not star-shaped). Every base triangle around X
+/// maps linearly into it, and so does every original vertex mapped into those triangles.
+namespace meshlod::maps::detail {
+
+class BaseCharts {
+ public:
+  explicit BaseCharts(const Hierarchy& hierarchy);
+
+  /// Chart position of base vertex b in X's chart; nullptr unless b is X or one of its neighbours.
+  [[nodiscard]] const Vec2* base_point(Index x, Index b) const;
+  /// Chart position of original vertex v in X's chart; false if v maps outside X's star. A vertex on a base edge
+  /// or vertex belongs to the charts of all triangles around it, whichever triangle Π names.
+  bool original_point(Index x, Index v, Vec2& out) const;
+  /// The base vertices whose charts may hold all of `vertices` (original vertices), sorted, into `out`.
+  void candidate_charts(std::span<const Index> vertices, std::vector<Index>& out) const;
+  /// Chart position of a domain point whose triangle has X as a corner.
+  [[nodiscard]] Vec2 domain_point(Index x, const DomainPoint& p) const;
+  /// The base triangle around X holding chart point q, with q's barycentrics in it; the smallest barycentric
+  /// tells how far inside (negative: outside X's star).
+  double locate_in_star(Index x, const Vec2& q, DomainPoint& out) const;
+
+ private:
+  const Hierarchy& hierarchy_;
+  /// Per base vertex X: (X, origin) and then its ring in rotation order with their chart positions.
+  std::vector<std::vector<std::pair<Index, Vec2>>> charts_;
+  std::vector<std::uint8_t> is_open_;
+  std::vector<std::vector<Index>> star_faces_;               ///< per base vertex: the base triangles around it
+};
+
+/// Barycentric coordinates of q in the counter-clockwise triangle (a, b, c).
+[[nodiscard]] Vec3 barycentric_2d(const Vec2& q, const Vec2& a, const Vec2& b, const Vec2& c);
+
+}  // namespace meshlod::maps::detail

@@ -1,0 +1,130 @@
+#include "meshlod/maps/dk_hierarchy.hpp"
+#include "meshlod/maps/surface_locator.hpp"
+
+#include <algorithm>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "maps_test_meshes.hpp"
+#include "meshlod/core/error.hpp"
+#include "meshlod/core/generators.hpp"
+#include "meshlod/metrics/mesh_info.hpp"
+
+namespace meshlod::maps {
+namespace {
+
+class HierarchyOnSuite : public ::testing::TestWithParam<int> {};
+
+TEST_P(HierarchyOnSuite, BaseDomainKeepsTopologyAndPiIsABijection) {
+  const test::MapsMesh subject = test::maps_suite()[static_cast<std::size_t>(GetParam())];
+  SCOPED_TRACE(subject.name);
+  const Hierarchy h = build_hierarchy(subject.mesh, {.feature_angle_degrees = subject.feature_angle});
+  const MeshInfo fine = mesh_info(subject.mesh);
+  const MeshInfo base = mesh_info(h.base);
+
+  // Same topology: Euler characteristic, genus, boundary loops, components; still a clean manifold.
+  EXPECT_EQ(base.euler_characteristic, fine.euler_characteristic);
+  EXPECT_EQ(base.genus, fine.genus);
+  EXPECT_EQ(base.boundary_loops, fine.boundary_loops);
+  EXPECT_EQ(base.components, fine.components);
+  EXPECT_TRUE(base.manifold);
+  EXPECT_TRUE(base.oriented);
+  EXPECT_EQ(base.degenerate_faces, 0u);
+  EXPECT_EQ(base.duplicate_faces, 0u);
+  EXPECT_EQ(base.unreferenced_vertices, 0u);
+
+  // Coarsening happened in several levels, each one smaller than the one before.
+  EXPECT_GE(h.levels, 3);
+  EXPECT_LT(h.base.vertex_count() * 4, subject.mesh.vertex_count());
+  for (std::size_t l = 1; l < h.level_vertices.size(); ++l) EXPECT_LT(h.level_vertices[l], h.level_vertices[l - 1]);
+  EXPECT_EQ(h.level_vertices.back(), h.base.vertex_count());
+
+  // Π: every original vertex on a base triangle with valid barycentrics; base vertices on themselves.
+  ASSERT_EQ(h.parameter.size(), subject.mesh.vertex_count());
+  for (Index v = 0; v < subject.mesh.vertex_count(); ++v) {
+    const DomainPoint& p = h.parameter[v];
+    ASSERT_LT(p.face, h.base.face_count()) << v;
+    EXPECT_GE(p.barycentric.minCoeff(), 0.0) << v;
+    EXPECT_LE(p.barycentric.maxCoeff(), 1.0) << v;
+    EXPECT_NEAR(p.barycentric.sum(), 1.0, 1e-12) << v;
+    const Index b = h.original_to_base[v];
+    if (b != kInvalidIndex) {
+      EXPECT_EQ(h.base_to_original[b], v);
+      const auto t = h.base.triangle(p.face);
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(p.barycentric[k], t[k] == b ? 1.0 : 0.0);
+      EXPECT_EQ(h.base.positions[b], subject.mesh.positions[v]);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Suite, HierarchyOnSuite, ::testing::Range(0, static_cast<int>(test::maps_suite().size())),
+                         [](const auto& param_info) { return test::maps_suite()[static_cast<std::size_t>(param_info.param)].name; });
+
+TEST(Hierarchy, NoOriginalTriangleIsFlippedInTheParameterDomain) {
+  // Every original triangle keeps its orientation in each base-vertex chart that holds its three vertices
+  // (triangles inside one base triangle, and those straddling base triangles around a common vertex).
+  for (const test::MapsMesh& subject : test::maps_suite()) {
+    SCOPED_TRACE(subject.name);
+    const Hierarchy h = build_hierarchy(subject.mesh, {.feature_angle_degrees = subject.feature_angle});
+    const SurfaceLocator locator(subject.mesh, h);
+    EXPECT_EQ(h.folded_triangles, 0u);
+    EXPECT_EQ(locator.folded_triangles(), 0u);
+  }
+}
+
+TEST(Hierarchy, CubeCornersStayAndFeaturePathsRunOnBaseEdges) {
+  const IndexedMesh cube = generate::cube(6);
+  const Hierarchy h = build_hierarchy(cube, {.feature_angle_degrees = 45});
+  EXPECT_EQ(h.feature_edges, 12u * 6u);
+  EXPECT_EQ(h.fixed_vertices, 8u);
+  // The 8 corners survive.
+  std::size_t corners = 0;
+  for (Index b = 0; b < h.base.vertex_count(); ++b) {
+    const Vec3& p = h.base.positions[b];
+    corners += ((p.array() == 0.0) || (p.array() == 1.0)).all();
+  }
+  EXPECT_EQ(corners, 8u);
+  // Every vertex on a cube edge (two coordinates in {0, 1}) maps onto a base feature edge.
+  const std::set<std::array<Index, 2>> features(h.base_feature_edges.begin(), h.base_feature_edges.end());
+  EXPECT_EQ(features.size(), h.base_feature_edges.size());
+  for (Index v = 0; v < cube.vertex_count(); ++v) {
+    const Vec3& p = cube.positions[v];
+    if (((p.array() == 0.0) || (p.array() == 1.0)).count() < 2) continue;
+    const DomainPoint& d = h.parameter[v];
+    const auto t = h.base.triangle(d.face);
+    bool on_feature = false;
+    for (int k = 0; k < 3; ++k) {
+      if (d.barycentric[k] != 0.0) continue;
+      const Index a = t[(k + 1) % 3], b = t[(k + 2) % 3];
+      on_feature = on_feature || features.count({std::min(a, b), std::max(a, b)}) > 0;
+    }
+    EXPECT_TRUE(on_feature) << "vertex " << v;
+  }
+  // The base feature edges join corners in 12 paths: every base vertex on them has feature degree 2 or 3.
+  std::vector<int> degree(h.base.vertex_count(), 0);
+  for (const auto& [a, b] : h.base_feature_edges) ++degree[a], ++degree[b];
+  for (Index b = 0; b < h.base.vertex_count(); ++b) EXPECT_TRUE(degree[b] == 0 || degree[b] == 2 || degree[b] == 3);
+}
+
+TEST(Hierarchy, UserFeatureVerticesAreKept) {
+  const IndexedMesh sphere = generate::icosphere(3);
+  const Hierarchy h = build_hierarchy(sphere, {.feature_vertices = {5, 77, 300}});
+  for (const Index v : {5u, 77u, 300u}) EXPECT_NE(h.original_to_base[v], kInvalidIndex);
+}
+
+TEST(Hierarchy, RejectsNonManifoldAndBadSettings) {
+  EXPECT_THROW((void)build_hierarchy(generate::edge_fan(3)), TopologyError);
+  EXPECT_THROW((void)build_hierarchy(generate::bowtie()), TopologyError);
+  const IndexedMesh sphere = generate::icosphere(1);
+  EXPECT_THROW((void)build_hierarchy(sphere, {.area_weight = 1.5}), InvalidInput);
+  EXPECT_THROW((void)build_hierarchy(sphere, {.max_outdegree = 2}), InvalidInput);
+  EXPECT_THROW((void)build_hierarchy(sphere, {.feature_edges = {{0, 0}}}), InvalidInput);
+  EXPECT_THROW((void)build_hierarchy(sphere, {.feature_vertices = {100000}}), InvalidInput);
+  IndexedMesh flipped = sphere;
+  std::swap(flipped.indices[0], flipped.indices[1]);
+  EXPECT_THROW((void)build_hierarchy(flipped), TopologyError);
+}
+
+}  // namespace
+}  // namespace meshlod::maps
