@@ -6,7 +6,9 @@ add_executable(meshlod_cli
   cmd_generate.cpp
   cmd_info.cpp
   cmd_curvature.cpp
+  cmd_param.cpp
   cmd_pm.cpp
+  cmd_register.cpp
   cmd_repair.cpp
   cmd_simplify.cpp
   cmd_smooth.cpp

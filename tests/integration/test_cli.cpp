@@ -181,5 +181,189 @@ TEST_F(Cli, UsageErrorsGiveExitCode2AndHelpGivesZero) {
   EXPECT_NE(help.out.find("--max-error"), std::string::npos);
 }
 
+/// The upper part of an icosphere: a curved disk (with vertices the faces no longer use).
+IndexedMesh spherical_cap() {
+  const IndexedMesh sphere = generate::icosphere(3);
+  IndexedMesh cap;
+  cap.positions = sphere.positions;
+  for (std::size_t f = 0; f < sphere.face_count(); ++f) {
+    const auto [a, b, c] = sphere.triangle(f);
+    if (sphere.positions[a].z() + sphere.positions[b].z() + sphere.positions[c].z() > 0.6) cap.add_triangle(a, b, c);
+  }
+  return cap;
+}
+
+TEST_F(Cli, ParamWritesUvsInTheUnitSquareAndReportsTheDistortion) {
+  write_mesh(spherical_cap(), path("cap.ply"));
+  double tutte_angle = 0;
+  for (const std::string method : {"tutte", "lscm", "arap"}) {
+    const std::string out = path(method + ".obj");
+    const CliRun run = run_cli("param --json --method " + method + " " + path("cap.ply") + " " + out);
+    ASSERT_EQ(run.status, 0) << method << ": " << run.err;
+    const auto j = nlohmann::json::parse(run.out);
+    for (const char* key : {"input", "output", "method", "vertices", "faces", "boundary_vertices", "iterations",
+                            "flipped_triangles", "distortion", "seconds"}) {
+      EXPECT_TRUE(j.contains(key)) << method << ": " << key;
+    }
+    for (const char* key : {"angle_mean", "angle_max", "area_mean", "area_max", "conformal", "mips", "arap"}) {
+      EXPECT_TRUE(j["distortion"].contains(key)) << method << ": " << key;
+    }
+    EXPECT_EQ(j["method"], method);
+    EXPECT_EQ(j["flipped_triangles"], 0) << method;
+    const IndexedMesh result = read_mesh(out);
+    ASSERT_EQ(result.corner_uvs.empty() ? result.uvs.size() : result.corner_uvs.indices.size(),
+              result.corner_uvs.empty() ? result.vertex_count() : result.indices.size());
+    EXPECT_EQ(result.face_count(), j["faces"].get<std::size_t>());
+    const double angle = j["distortion"]["angle_mean"].get<double>();
+    if (method == "tutte") tutte_angle = angle;
+    if (method == "lscm") {
+      EXPECT_LT(angle, 0.5 * tutte_angle);  // the conformal map keeps angles far better
+    }
+    if (method == "arap") {
+      EXPECT_GT(j["iterations"].get<int>(), 0);
+    }
+  }
+  // Tutte with explicit weights and a square boundary: every UV of the written file in [0, 1]².
+  ASSERT_EQ(run_cli("param -q --method tutte --weights uniform --boundary square " + path("cap.ply") + " " +
+                    path("square.ply"))
+                .status,
+            0);
+  const IndexedMesh square = read_mesh(path("square.ply"));
+  ASSERT_EQ(square.uvs.size(), square.vertex_count());
+  for (const Vec2& uv : square.uvs) EXPECT_TRUE(uv.minCoeff() >= 0 && uv.maxCoeff() <= 1) << uv.transpose();
+}
+
+TEST_F(Cli, ParamRefusesANonDiskWithExitCode4AndAnOutputWithoutUvsWithExitCode2) {
+  write_mesh(generate::icosphere(2), path("sphere.ply"));
+  CliRun run = run_cli("param " + path("sphere.ply") + " " + path("uv.obj"));
+  EXPECT_EQ(run.status, 4);
+  EXPECT_NE(run.err.find("closed"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(path("uv.obj")));
+  write_mesh(spherical_cap(), path("cap.ply"));
+  run = run_cli("param " + path("cap.ply") + " " + path("uv.off"));
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.err.find("UVs"), std::string::npos) << run.err;
+  EXPECT_EQ(run_cli("param --method conformal " + path("cap.ply") + " " + path("uv.obj")).status, 2);
+}
+
+TEST_F(Cli, RegisterRecoversAKnownRigidTransformAndPrintsIt) {
+  IndexedMesh fixed = generate::grid(30, 30);
+  for (Vec3& p : fixed.positions) p.z() = 0.15 * std::sin(5 * p.x() + 1) * std::cos(4 * p.y()) + 0.1 * p.x() * p.x();
+  write_mesh(fixed, path("fixed.ply"));
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::AngleAxisd(0.1, Vec3(0.2, 0.6, -0.4).normalized()).toRotationMatrix();
+  t.translation() = Vec3(0.05, 0.02, -0.04);
+  IndexedMesh moving = fixed;
+  for (Vec3& p : moving.positions) p = t.inverse() * p;
+  write_mesh(moving, path("moving.ply"));
+
+  const CliRun run = run_cli("register --json " + path("moving.ply") + " " + path("fixed.ply") + " " +
+                             path("moved.ply"));
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  for (const char* key : {"transform", "rotation_degrees", "translation", "iterations", "stop_reason", "converged",
+                          "rms", "points", "inliers", "history", "seconds"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["converged"], true);
+  EXPECT_LT(j["rms"].get<double>(), 1e-8);
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) EXPECT_NEAR(j["transform"][r][c].get<double>(), t.matrix()(r, c), 1e-8) << r << c;
+  }
+  EXPECT_NEAR(j["rotation_degrees"].get<double>(), 0.1 * 180 / 3.141592653589793, 1e-6);
+  const IndexedMesh moved = read_mesh(path("moved.ply"));
+  ASSERT_EQ(moved.vertex_count(), fixed.vertex_count());
+  for (std::size_t v = 0; v < moved.vertex_count(); ++v) EXPECT_LT((moved.positions[v] - fixed.positions[v]).norm(), 1e-6);
+
+  // The text form prints the 4×4 matrix and the residual.
+  const CliRun text = run_cli("register --metric point-to-point " + path("moving.ply") + " " + path("fixed.ply") + " " +
+                              path("moved2.ply"));
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("residual rms"), std::string::npos) << text.out;
+  EXPECT_EQ(std::count(text.out.begin(), text.out.end(), '['), 4) << text.out;
+}
+
+TEST_F(Cli, CurvatureWritesAPlyPropertyAndTheGaussBonnetCheck) {
+  write_mesh(generate::icosphere(3), path("sphere.ply"));
+  CliRun run = run_cli("curvature --json --kind gaussian " + path("sphere.ply") + " " + path("k.ply"));
+  ASSERT_EQ(run.status, 0) << run.err;
+  auto j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["euler_characteristic"], 2);
+  EXPECT_LT(std::abs(j["gauss_bonnet_error"].get<double>()), 1e-9);
+  EXPECT_NEAR(j["total_angle_defect"].get<double>(), 4 * 3.141592653589793, 1e-9);
+  const IndexedMesh k = read_mesh(path("k.ply"));
+  ASSERT_EQ(k.channels.size(), 1u);
+  EXPECT_EQ(k.channels[0].name, "gaussian");
+  ASSERT_EQ(k.channels[0].values.size(), k.vertex_count());
+  for (float value : k.channels[0].values) EXPECT_NEAR(value, 1.0, 0.02);  // K = 1/r² on the unit sphere
+
+  run = run_cli("curvature --json --kind principal " + path("sphere.ply") + " " + path("k12.ply"));
+  ASSERT_EQ(run.status, 0) << run.err;
+  j = nlohmann::json::parse(run.out);
+  ASSERT_EQ(j["channels"].size(), 2u);
+  // κ1 = κ2 = 1; a quadric fitted over two rings (radius ≈ 0.16) misses the sphere's quartic term: ≈ 2 % high.
+  for (const auto& channel : j["channels"]) EXPECT_NEAR(channel["mean"].get<double>(), 1.0, 0.04) << channel["name"];
+  EXPECT_EQ(read_mesh(path("k12.ply")).channels.size(), 2u);
+  EXPECT_EQ(run_cli("curvature --kind willmore " + path("sphere.ply") + " " + path("x.ply")).status, 2);
+}
+
+TEST_F(Cli, SmoothKeepsTheBoundaryAndTaubinKeepsTheVolume) {
+  IndexedMesh grid = generate::grid(16, 16);
+  for (std::size_t v = 0; v < grid.vertex_count(); ++v) grid.positions[v].z() = 0.02 * ((v * 7919) % 13) / 13.0;
+  write_mesh(grid, path("grid.ply"));
+  CliRun run = run_cli("smooth --json --method laplacian --iterations 5 " + path("grid.ply") + " " + path("s.ply"));
+  ASSERT_EQ(run.status, 0) << run.err;
+  auto j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["fixed_vertices"], 64);
+  EXPECT_GT(j["max_displacement"].get<double>(), 0);
+  const IndexedMesh smoothed = read_mesh(path("s.ply"));
+  for (std::size_t v = 0; v < grid.vertex_count(); ++v) {
+    const Vec3& p = grid.positions[v];
+    if (p.x() == 0 || p.y() == 0 || p.x() == 1 || p.y() == 1) {
+      EXPECT_EQ(smoothed.positions[v], p) << v;
+    }
+  }
+  // Roughness: the summed height differences along the edges.
+  double roughness_before = 0, roughness_after = 0;
+  for (std::size_t c = 0; c < grid.indices.size(); ++c) {
+    const Index a = grid.indices[c], b = grid.indices[c % 3 == 2 ? c - 2 : c + 1];
+    roughness_before += std::abs(grid.positions[a].z() - grid.positions[b].z());
+    roughness_after += std::abs(smoothed.positions[a].z() - smoothed.positions[b].z());
+  }
+  EXPECT_LT(roughness_after, 0.5 * roughness_before);
+
+  write_mesh(generate::icosphere(3), path("sphere.ply"));
+  run = run_cli("smooth --json --method taubin --iterations 10 " + path("sphere.ply") + " " + path("t.ply"));
+  ASSERT_EQ(run.status, 0) << run.err;
+  j = nlohmann::json::parse(run.out);
+  EXPECT_NEAR(j["volume_after"].get<double>(), j["volume_before"].get<double>(),
+              0.02 * j["volume_before"].get<double>());
+  EXPECT_EQ(run_cli("smooth --method taubin --mu 0.1 " + path("sphere.ply") + " " + path("t.ply")).status, 4);
+}
+
+TEST_F(Cli, SubdivideMultipliesTheFacesAndKeepsTheTopology) {
+  write_mesh(generate::icosphere(1), path("ico.ply"));
+  CliRun run = run_cli("subdivide --json --scheme loop --iterations 2 " + path("ico.ply") + " " + path("loop.ply"));
+  ASSERT_EQ(run.status, 0) << run.err;
+  auto j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["input_faces"], 80);
+  EXPECT_EQ(j["output_faces"], 80 * 16);
+  const auto info = nlohmann::json::parse(run_cli("info --json " + path("loop.ply")).out);
+  EXPECT_EQ(info["faces"], 1280);
+  EXPECT_EQ(info["genus"], 0);
+  EXPECT_EQ(info["manifold"], true);
+
+  // Catmull-Clark writes quads: one per input triangle corner.
+  write_mesh(generate::cube(1), path("cube.obj"));
+  run = run_cli("subdivide --json --scheme catmull-clark " + path("cube.obj") + " " + path("cc.obj"));
+  ASSERT_EQ(run.status, 0) << run.err;
+  j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["output_faces"], 3 * j["input_faces"].get<int>());
+  const IndexedMesh quads = read_mesh(path("cc.obj"), {.keep_polygons = true});
+  EXPECT_EQ(quads.face_count(), j["output_faces"].get<std::size_t>());
+  for (std::size_t f = 0; f < quads.face_count(); ++f) EXPECT_EQ(quads.face_size(f), 4u);
+  EXPECT_EQ(run_cli("subdivide --scheme kobbelt " + path("ico.ply") + " " + path("x.ply")).status, 2);
+}
+
 }  // namespace
 }  // namespace meshlod
