@@ -116,14 +116,32 @@ SurfacePoint SurfaceLocator::locate(const DomainPoint& p) const {
   std::sort(order.begin(), order.end(), [&](int a, int b) { return p.barycentric[a] > p.barycentric[b]; });
   SurfacePoint best;
   double best_score = -std::numeric_limits<double>::infinity();
-  for (const int k : order) {
+  auto try_chart = [&](Index x, const Vec2& q) {
     SurfacePoint candidate;
-    const double score = search(stars_[t[k]], charts_->domain_point(t[k], p), candidate);
+    const double score = search(stars_[x], q, candidate);
     if (score > best_score) {
       best_score = score;
       best = candidate;
     }
-    if (best_score >= kInsideTolerance) break;
+    return best_score >= kInsideTolerance;
+  };
+  bool found = false;
+  for (std::size_t i = 0; i < 3 && !found; ++i) {
+    const Index x = t[static_cast<std::size_t>(order[i])];
+    found = try_chart(x, charts_->domain_point(x, p));
+  }
+  if (!found && p.barycentric.minCoeff() == 0) {
+    // On a base edge or vertex: the charts of the triangles on the other side hold the point too, and an original
+    // triangle straddling the edge may be laid out the right way round only there.
+    std::vector<Index> others;
+    charts_->add_candidates(p, others);
+    std::sort(others.begin(), others.end());
+    others.erase(std::unique(others.begin(), others.end()), others.end());
+    for (const Index x : others) {
+      Vec2 q;
+      if (x == t[0] || x == t[1] || x == t[2] || !charts_->domain_point_in(x, p, q)) continue;
+      if (try_chart(x, q)) break;
+    }
   }
   best.is_exact = best_score >= kInsideTolerance;
   if (best.face == kInvalidIndex) {

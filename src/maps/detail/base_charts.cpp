@@ -78,7 +78,10 @@ const Vec2* BaseCharts::base_point(Index x, Index b) const {
 }
 
 bool BaseCharts::original_point(Index x, Index v, Vec2& out) const {
-  const DomainPoint& d = hierarchy_.parameter[v];
+  return domain_point_in(x, hierarchy_.parameter[v], out);
+}
+
+bool BaseCharts::domain_point_in(Index x, const DomainPoint& d, Vec2& out) const {
   if (d.face == kInvalidIndex) return false;
   const auto t = hierarchy_.base.triangle(d.face);
   if (t[0] == x || t[1] == x || t[2] == x) {
@@ -107,21 +110,22 @@ bool BaseCharts::original_point(Index x, Index v, Vec2& out) const {
 
 void BaseCharts::candidate_charts(std::span<const Index> vertices, std::vector<Index>& out) const {
   out.clear();
-  for (const Index v : vertices) {
-    const DomainPoint& d = hierarchy_.parameter[v];
-    if (d.face == kInvalidIndex) continue;
-    const auto t = hierarchy_.base.triangle(d.face);
-    const bool on_rim = d.barycentric.minCoeff() == 0;
-    for (int k = 0; k < 3; ++k) {
-      out.push_back(t[k]);
-      // A vertex on a base edge or vertex also lies in the stars of the vertices around it.
-      if (on_rim && d.barycentric[k] > 0) {
-        for (const auto& entry : charts_[t[k]]) out.push_back(entry.first);
-      }
-    }
-  }
+  for (const Index v : vertices) add_candidates(hierarchy_.parameter[v], out);
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
+void BaseCharts::add_candidates(const DomainPoint& d, std::vector<Index>& out) const {
+  if (d.face == kInvalidIndex) return;
+  const auto t = hierarchy_.base.triangle(d.face);
+  const bool on_rim = d.barycentric.minCoeff() == 0;
+  for (int k = 0; k < 3; ++k) {
+    out.push_back(t[k]);
+    // A point on a base edge or vertex also lies in the stars of the vertices around it.
+    if (on_rim && d.barycentric[k] > 0) {
+      for (const auto& entry : charts_[t[k]]) out.push_back(entry.first);
+    }
+  }
 }
 
 Vec2 BaseCharts::domain_point(Index x, const DomainPoint& p) const {

@@ -21,6 +21,10 @@ class BaseCharts {
   /// Chart position of original vertex v in X's chart; false if v maps outside X's star. A vertex on a base edge
   /// or vertex belongs to the charts of all triangles around it, whichever triangle Π names.
   bool original_point(Index x, Index v, Vec2& out) const;
+  /// Chart position of domain point d in X's chart (the same rules as original_point); false if outside.
+  bool domain_point_in(Index x, const DomainPoint& d, Vec2& out) const;
+  /// Appends the base vertices whose charts may hold d (unsorted, with repeats).
+  void add_candidates(const DomainPoint& d, std::vector<Index>& out) const;
   /// The base vertices whose charts may hold all of `vertices` (original vertices), sorted, into `out`.
   void candidate_charts(std::span<const Index> vertices, std::vector<Index>& out) const;
   /// Chart position of a domain point whose triangle has X as a corner.

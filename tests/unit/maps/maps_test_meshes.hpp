@@ -15,11 +15,11 @@ struct MapsMesh {
   double feature_angle = 0;
 };
 
-/// The smooth 3-holed torus of the MAPS paper's size class: the voxel plate with three holes, Loop-subdivided
-/// `iterations` times (184 · 4^iterations triangles; 3 iterations give the paper's 11,776).
+/// A smooth 3-holed torus: the voxel plate with three holes (136 triangles), √3-subdivided `iterations` times
+/// (136 · 3^iterations triangles; 4 iterations give 11,016, the size class of the paper's 11,776).
 inline IndexedMesh smooth_three_holed_torus(int iterations) {
   IndexedMesh mesh = generate::holed_plate(3);
-  geometry::subdivide(mesh, {.iterations = iterations});
+  geometry::subdivide(mesh, {.scheme = geometry::SubdivisionScheme::sqrt3, .iterations = iterations});
   return mesh;
 }
 
