@@ -159,6 +159,13 @@ class GltfReader {
     return std::move(mesh_);
   }
 
+  /// One mesh of the model alone, without a transform (a level of an MSFT_lod chain).
+  IndexedMesh read_mesh(int mesh_index) {
+    add_mesh(mesh_index, Eigen::Matrix4d::Identity());
+    finish();
+    return std::move(mesh_);
+  }
+
  private:
   [[noreturn]] void fail(const std::string& reason) const { throw IoError(name_, {}, reason); }
 
@@ -422,10 +429,8 @@ int add_accessor(tinygltf::Model& model, const std::vector<T>& data, int type, i
   return static_cast<int>(model.accessors.size() - 1);
 }
 
-}  // namespace
-
-IndexedMesh read_gltf(std::span<const std::byte> data, bool binary, const std::string& name,
-                      const std::filesystem::path& base_dir, const ReadOptions& options) {
+tinygltf::Model load_model(std::span<const std::byte> data, bool binary, const std::string& name,
+                           const std::filesystem::path& base_dir, const ReadOptions& options) {
   if (data.size() > 0xffffffffull) throw IoError(name, {}, "glTF files above 4 GB are not supported");
   tinygltf::TinyGLTF loader;
   FsContext ctx{base_dir};
@@ -452,11 +457,30 @@ IndexedMesh read_gltf(std::span<const std::byte> data, bool binary, const std::s
     throw IoError(name, {}, "invalid glTF: " + (err.empty() ? std::string("unknown error") : err));
   }
   if (!warn.empty()) io_detail::warn(options, name, "tinygltf: " + warn);
+  return model;
+}
+
+}  // namespace
+
+IndexedMesh read_gltf(std::span<const std::byte> data, bool binary, const std::string& name,
+                      const std::filesystem::path& base_dir, const ReadOptions& options) {
+  const tinygltf::Model model = load_model(data, binary, name, base_dir, options);
   IndexedMesh mesh = GltfReader(model, name, options).read();
   return mesh;
 }
 
-std::string write_gltf(const IndexedMesh& input, bool binary, const WriteOptions&) {
+namespace {
+
+tinygltf::Model new_model() {
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = "meshlod";
+  model.buffers.emplace_back();
+  return model;
+}
+
+/// Appends `input` as one triangle primitive of a new glTF mesh; returns the mesh's index.
+int add_gltf_mesh(tinygltf::Model& model, const IndexedMesh& input) {
   IndexedMesh triangulated;
   const IndexedMesh* mesh = &input;
   if (!input.is_triangle_mesh()) {
@@ -466,10 +490,6 @@ std::string write_gltf(const IndexedMesh& input, bool binary, const WriteOptions
     triangulate(triangulated);
     mesh = &triangulated;
   }
-  tinygltf::Model model;
-  model.asset.version = "2.0";
-  model.asset.generator = "meshlod";
-  model.buffers.emplace_back();
   tinygltf::Primitive prim;
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   const std::size_t nv = mesh->positions.size();
@@ -519,20 +539,106 @@ std::string write_gltf(const IndexedMesh& input, bool binary, const WriteOptions
   tinygltf::Mesh gmesh;
   gmesh.primitives.push_back(prim);
   model.meshes.push_back(gmesh);
+  return static_cast<int>(model.meshes.size() - 1);
+}
+
+/// Adds a node of `mesh` and returns its index.
+int add_node(tinygltf::Model& model, int mesh) {
   tinygltf::Node node;
-  node.mesh = 0;
+  node.mesh = mesh;
   model.nodes.push_back(node);
+  return static_cast<int>(model.nodes.size() - 1);
+}
+
+std::string encode(tinygltf::Model& model, int root, bool binary) {
   tinygltf::Scene scene;
-  scene.nodes.push_back(0);
+  scene.nodes.push_back(root);
   model.scenes.push_back(scene);
   model.defaultScene = 0;
-
   tinygltf::TinyGLTF writer;
   std::ostringstream stream;
   if (!writer.WriteGltfSceneToStream(&model, stream, false, binary)) {
     throw IoError("<memory>", {}, "tinygltf could not encode the mesh");
   }
   return std::move(stream).str();
+}
+
+}  // namespace
+
+std::string write_gltf(const IndexedMesh& mesh, bool binary, const WriteOptions&) {
+  tinygltf::Model model = new_model();
+  const int root = add_node(model, add_gltf_mesh(model, mesh));
+  return encode(model, root, binary);
+}
+
+std::string write_gltf_lod(std::span<const IndexedMesh> levels, std::span<const double> screen_coverage,
+                           bool binary) {
+  if (levels.empty()) throw InvalidInput("write_gltf_lod: no level to write");
+  if (screen_coverage.size() != levels.size()) {
+    throw InvalidInput(fmt::format("write_gltf_lod: {} screen-coverage values for {} levels", screen_coverage.size(),
+                                   levels.size()));
+  }
+  tinygltf::Model model = new_model();
+  const int root = add_node(model, add_gltf_mesh(model, levels[0]));
+  tinygltf::Value::Array ids, coverage;
+  for (std::size_t i = 1; i < levels.size(); ++i) ids.emplace_back(add_node(model, add_gltf_mesh(model, levels[i])));
+  for (const double c : screen_coverage) coverage.emplace_back(c);
+  tinygltf::Node& node = model.nodes[static_cast<std::size_t>(root)];
+  node.extensions["MSFT_lod"] = tinygltf::Value(tinygltf::Value::Object{{"ids", tinygltf::Value(std::move(ids))}});
+  node.extras = tinygltf::Value(tinygltf::Value::Object{{"MSFT_screencoverage", tinygltf::Value(std::move(coverage))}});
+  model.extensionsUsed.emplace_back("MSFT_lod");
+  return encode(model, root, binary);
+}
+
+GltfLod read_gltf_lod(std::span<const std::byte> data, bool binary, const std::string& name,
+                      const std::filesystem::path& base_dir, const ReadOptions& options) {
+  const tinygltf::Model model = load_model(data, binary, name, base_dir, options);
+  std::vector<int> roots;
+  if (!model.scenes.empty()) {
+    const std::size_t s = model.defaultScene >= 0 && static_cast<std::size_t>(model.defaultScene) < model.scenes.size()
+                              ? static_cast<std::size_t>(model.defaultScene)
+                              : 0;
+    roots = model.scenes[s].nodes;
+  }
+  if (roots.empty()) throw IoError(name, {}, "glTF LOD: the scene has no root node");
+  const auto valid_node = [&](int n) { return n >= 0 && static_cast<std::size_t>(n) < model.nodes.size(); };
+  int root = -1;
+  for (const int n : roots) {
+    if (valid_node(n) && model.nodes[static_cast<std::size_t>(n)].extensions.count("MSFT_lod") != 0) {
+      root = n;
+      break;
+    }
+  }
+  if (root < 0) root = roots.front();
+  if (!valid_node(root)) throw IoError(name, {}, fmt::format("glTF LOD: root node {} does not exist", root));
+  GltfLod lod;
+  lod.nodes.push_back(root);
+  const tinygltf::Node& node = model.nodes[static_cast<std::size_t>(root)];
+  if (const auto it = node.extensions.find("MSFT_lod"); it != node.extensions.end()) {
+    const tinygltf::Value& ids = it->second.Get("ids");
+    if (!ids.IsArray()) throw IoError(name, {}, "glTF LOD: MSFT_lod has no ids array");
+    for (std::size_t i = 0; i < ids.ArrayLen(); ++i) {
+      const tinygltf::Value& id = ids.Get(static_cast<int>(i));
+      if (!id.IsInt() || !valid_node(id.GetNumberAsInt())) {
+        throw IoError(name, {}, fmt::format("glTF LOD: MSFT_lod id {} does not name a node", i));
+      }
+      lod.nodes.push_back(id.GetNumberAsInt());
+    }
+  }
+  if (node.extras.Has("MSFT_screencoverage")) {
+    const tinygltf::Value& coverage = node.extras.Get("MSFT_screencoverage");
+    for (std::size_t i = 0; coverage.IsArray() && i < coverage.ArrayLen(); ++i) {
+      const tinygltf::Value& c = coverage.Get(static_cast<int>(i));
+      if (!c.IsNumber()) throw IoError(name, {}, "glTF LOD: MSFT_screencoverage holds a non-number");
+      lod.screen_coverage.push_back(c.GetNumberAsDouble());
+    }
+  }
+  for (const int n : lod.nodes) {
+    const int mesh = model.nodes[static_cast<std::size_t>(n)].mesh;
+    if (mesh < 0) throw IoError(name, {}, fmt::format("glTF LOD: node {} has no mesh", n));
+    lod.levels.push_back(GltfReader(model, name, options).read_mesh(mesh));
+  }
+  return lod;
 }
 
 }  // namespace meshlod

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "meshlod/io/mesh_io.hpp"
 
@@ -21,5 +22,27 @@ namespace meshlod {
 /// and COLOR_0 when present, uint32 indices; `binary` selects GLB, else JSON with an embedded data: buffer.
 /// Corner attributes are dropped. Precondition: check_consistent(mesh).
 [[nodiscard]] std::string write_gltf(const IndexedMesh& mesh, bool binary, const WriteOptions& options = {});
+
+/// Encodes a chain of levels of detail as one glTF scene with the MSFT_lod extension: node 0 (the only scene root)
+/// holds levels[0] and lists, in its MSFT_lod `ids`, one node per coarser level (levels[1..], in order, each with
+/// its own mesh); node 0's extras carry MSFT_screencoverage = screen_coverage (one value per level). Each level is
+/// written as write_gltf() writes a mesh. Throws InvalidInput when levels is empty or screen_coverage's size
+/// differs from it. Precondition: check_consistent() of every level. O(total size).
+[[nodiscard]] std::string write_gltf_lod(std::span<const IndexedMesh> levels, std::span<const double> screen_coverage,
+                                         bool binary);
+
+/// The levels of detail of a glTF file, as write_gltf_lod() stores them.
+struct GltfLod {
+  std::vector<IndexedMesh> levels;     ///< the root's mesh, then the meshes of its MSFT_lod ids, in order
+  std::vector<double> screen_coverage;  ///< the root's extras.MSFT_screencoverage (empty when absent)
+  std::vector<int> nodes;               ///< the node of each level
+};
+
+/// Reads the LOD chain of the first root node of the default scene (of the first scene when none is default)
+/// that carries MSFT_lod; a file without one gives that root's mesh as the only level. Node transforms are not
+/// applied (the levels share one). Throws IoError for a malformed file, a MSFT_lod id that names no node or a node
+/// without a mesh. O(size).
+[[nodiscard]] GltfLod read_gltf_lod(std::span<const std::byte> data, bool binary, const std::string& name,
+                                    const std::filesystem::path& base_dir, const ReadOptions& options = {});
 
 }  // namespace meshlod
