@@ -34,3 +34,10 @@ meshlod_add_bench(meshlod_bench_cluster SOURCES cluster_bench.cpp LIBS meshoptim
 
 # multires: .pm bits per vertex and refinement rate beside OpenMesh-mkbalancedpm (run in the same process).
 meshlod_add_bench(meshlod_bench_multires SOURCES multires_bench.cpp)
+
+# kd-tree: meshlod's KdTree (ICP's nearest-neighbour search) against nanoflann (header-only, libnanoflann-dev).
+find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp)
+if(NANOFLANN_INCLUDE_DIR)
+  meshlod_add_bench(meshlod_bench_kd_tree SOURCES kd_tree_bench.cpp)
+  target_include_directories(meshlod_bench_kd_tree SYSTEM PRIVATE ${NANOFLANN_INCLUDE_DIR})
+endif()

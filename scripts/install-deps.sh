@@ -8,7 +8,7 @@ build_pkgs=(cmake g++ make pkg-config libeigen3-dev libcli11-dev libfmt-dev libt
             libstb-dev libtbb-dev)
 test_pkgs=(libgtest-dev libgmock-dev clang libclang-rt-14-dev libcgal-demo assimp-testmodels libcgal-dev libopenmesh-dev)
 bench_pkgs=(libbenchmark-dev libassimp-dev libmeshoptimizer-dev libcgal-dev libopenmesh-dev libopenmesh-apps meshlab xvfb xauth time
-            nodejs npm)
+            nodejs npm libnanoflann-dev)
 
 pkgs=("${build_pkgs[@]}")
 [[ $level == test || $level == bench ]] && pkgs+=("${test_pkgs[@]}")

@@ -44,7 +44,10 @@ Index KdTree::build(Index begin, Index end) {
   std::nth_element(ids_.begin() + begin, ids_.begin() + mid, ids_.begin() + end,
                    [&](Index a, Index b) { return points_[a][axis] < points_[b][axis]; });
   nodes_[node].axis = axis;
-  nodes_[node].split = points_[ids_[mid]][axis];
+  nodes_[node].split = points_[ids_[mid]][axis];  // the smallest coordinate of the right half
+  double left_max = points_[ids_[begin]][axis];
+  for (Index i = begin + 1; i < mid; ++i) left_max = std::max(left_max, points_[ids_[i]][axis]);
+  nodes_[node].left_max = left_max;
   build(begin, mid);
   const Index right = build(mid, end);
   nodes_[node].right = right;
@@ -54,25 +57,36 @@ Index KdTree::build(Index begin, Index end) {
 KdTree::Neighbour KdTree::nearest(const Vec3& query, double max_distance_squared) const {
   Neighbour best{kInvalidIndex, max_distance_squared};
   if (nodes_.empty()) return best;
-  // Each entry: a subtree and a lower bound on the squared distance from the query to it.
+  // Each entry: a subtree and its cell's squared distance from the query, per axis and summed (Arya & Mount's
+  // incremental distance: the far child differs from its parent's cell on the split axis only). The summed
+  // distance prunes far better than the distance to the last splitting plane when the query is off the surface.
   struct Pending {
     Index node;
     double bound;
+    std::array<double, 3> axis_distance;
   };
   constexpr std::size_t kStack = 64;  // one pending far side per level: the depth is below 33
   std::array<Pending, kStack> stack;
   std::size_t top = 0;
-  stack[top++] = {0, 0.0};
+  stack[top++] = {0, 0.0, {0.0, 0.0, 0.0}};
   while (top > 0) {
-    const Pending p = stack[--top];
+    Pending p = stack[--top];
     if (p.bound >= best.distance_squared) continue;
     Index n = p.node;
     while (nodes_[n].right != 0) {
       const Node& node = nodes_[n];
-      const double diff = query[node.axis] - node.split;
-      const Index near = diff < 0 ? n + 1 : node.right;
-      const Index far = diff < 0 ? node.right : n + 1;
-      stack[top++] = {far, std::max(p.bound, diff * diff)};
+      const double q = query[node.axis];
+      const bool go_left = q - node.split < 0;
+      const Index near = go_left ? n + 1 : node.right;
+      const Index far = go_left ? node.right : n + 1;
+      // The gap to the far child's own points along the split axis (the right half starts at `split`, the left
+      // half ends at `left_max`), which is at least the distance to the splitting plane.
+      const double gap = go_left ? node.split - q : std::max(0.0, q - node.left_max);
+      Pending far_side = p;
+      far_side.node = far;
+      far_side.bound = p.bound - p.axis_distance[node.axis] + gap * gap;
+      far_side.axis_distance[node.axis] = gap * gap;
+      if (far_side.bound < best.distance_squared) stack[top++] = far_side;
       n = near;
     }
     for (Index i = nodes_[n].begin; i < nodes_[n].end; ++i) {

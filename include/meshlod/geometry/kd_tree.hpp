@@ -11,8 +11,9 @@
 ///   build:  split the widest axis of the node's bounding box at the median (nth_element), recurse until a node
 ///           holds at most `leaf_size` points; nodes in pre-order (left child = node + 1), points copied in leaf
 ///           order so a leaf scan reads contiguous memory
-///   query:  descend to the query's leaf, then visit the far sides whose splitting plane is nearer than the best
-///           distance found so far (an explicit stack, no recursion)
+///   query:  descend to the query's leaf, then visit the far sides whose cell is nearer than the best distance
+///           found so far: the cell distance is kept per axis and updated incrementally (Arya & Mount), with each
+///           child's cell shrunk to its points' extent along the split axis; an explicit stack, no recursion
 namespace meshlod::geometry {
 
 class KdTree {
@@ -35,7 +36,8 @@ class KdTree {
 
  private:
   struct Node {
-    double split = 0;
+    double split = 0;     ///< points_[begin .. mid) have coordinate ≤ split on `axis`, the rest ≥ split
+    double left_max = 0;  ///< the largest coordinate of the left half on `axis`
     Index begin = 0, end = 0;  ///< points of the subtree: points_[begin .. end)
     Index right = 0;           ///< right child; 0 for a leaf (the root is never a child)
     int axis = 0;

@@ -3,11 +3,18 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <numbers>
+#include <filesystem>
+#include <iostream>
 #include <random>
+
+#include <fmt/format.h>
 
 #include "meshlod/core/error.hpp"
 #include "meshlod/core/generators.hpp"
 #include "meshlod/geometry/kd_tree.hpp"
+#include "meshlod/io/mesh_io.hpp"
 
 namespace meshlod::geometry {
 namespace {
@@ -170,6 +177,43 @@ TEST(Icp, ReportsTooFewPairsAndRefusesBadInput) {
   const IcpResult cloud_point = icp(transformed(fixed, test_transform()), cloud,
                                     {.metric = IcpMetric::point_to_point, .max_iterations = 300});
   EXPECT_LT(cloud_point.rms, 1e-6);
+}
+
+TEST(IcpRealData, ASubsampledNoisyScanIsRegisteredOntoItsSourceByBothMetrics) {
+  const char* cache = std::getenv("MESHLOD_DATA_CACHE");
+  if (cache == nullptr) GTEST_SKIP() << "MESHLOD_DATA_CACHE is not set";
+  const std::filesystem::path path = std::filesystem::path(cache) / "cgal" / "bunny00.off";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is missing";
+  const IndexedMesh fixed = read_mesh(path);
+  const double diagonal = fixed.bounding_box().diagonal();
+  // Moving: every third vertex (no exact correspondences), noise of 0.1 % of the diagonal, displaced by 6° and
+  // 2 % of the diagonal.
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::AngleAxisd(0.1, Vec3(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
+  t.translation() = 0.02 * diagonal * Vec3(1, -1, 0.5).normalized();
+  std::mt19937 rng(9);
+  std::normal_distribution<double> noise(0, 0.001 * diagonal);
+  IndexedMesh moving;
+  for (std::size_t v = 0; v < fixed.vertex_count(); v += 3) {
+    moving.positions.push_back(t.inverse() * (fixed.positions[v] + Vec3(noise(rng), noise(rng), noise(rng))));
+  }
+  int iterations[2] = {0, 0};
+  for (IcpMetric metric : {IcpMetric::point_to_plane, IcpMetric::point_to_point}) {
+    const IcpResult r = icp(moving, fixed, {.metric = metric, .max_iterations = 300, .tolerance = 1e-7});
+    const double angle = rotation_error(r.transform, t) * 180 / std::numbers::pi;
+    const double shift = (r.transform.translation() - t.translation()).norm() / diagonal;
+    std::cout << fmt::format("bunny00 {} moving vertices, {}: {} iterations ({}), rms {:.3e} of the diagonal, "
+                             "{} inliers, rotation error {:.4f} deg, translation error {:.2e} of the diagonal, "
+                             "{:.3f} s\n",
+                             r.points, metric == IcpMetric::point_to_plane ? "point-to-plane" : "point-to-point",
+                             r.iterations, r.stop == IcpStop::converged ? "converged" : "not converged",
+                             r.rms / diagonal, r.inliers, angle, shift, r.seconds);
+    EXPECT_EQ(r.stop, IcpStop::converged);
+    EXPECT_LT(angle, 0.1);
+    EXPECT_LT(shift, 1e-3);
+    iterations[metric == IcpMetric::point_to_plane ? 0 : 1] = r.iterations;
+  }
+  EXPECT_LT(iterations[0], iterations[1]);
 }
 
 }  // namespace
