@@ -40,6 +40,7 @@ Action add_simplify_command(CLI::App& app) {
     CommonOptions common;
     std::string input, output;
     std::string method = "qem";
+    std::string representative = "quadric";
     SimplifySettings settings;
     bool measure = false;
     WriteOptions write;
@@ -60,6 +61,10 @@ Action add_simplify_command(CLI::App& app) {
   command->add_flag("--absolute-error", options->settings.error_is_absolute, "--max-error is in mesh units");
   command->add_option("--method", options->method, "Simplification method")
       ->check(CLI::IsMember({"qem", "halfedge", "cluster"}));
+  command->add_option("--cluster-representative", options->representative,
+                      "Output vertex of a cluster cell: quadric (Lindstrom's optimal point) or graded (Rossignac-"
+                      "Borrel's most important input vertex)")
+      ->check(CLI::IsMember({"quadric", "graded"}));
   command->add_flag("--preserve-boundary", options->settings.preserve_boundary,
                     "Never move or remove boundary vertices");
   command->add_option("--boundary-weight", options->settings.boundary_weight,
@@ -77,6 +82,8 @@ Action add_simplify_command(CLI::App& app) {
     settings.method = options->method == "halfedge" ? SimplifyMethod::halfedge
                       : options->method == "cluster" ? SimplifyMethod::cluster
                                                      : SimplifyMethod::qem;
+    settings.cluster_representative =
+        options->representative == "graded" ? ClusterRepresentative::graded : ClusterRepresentative::quadric;
     const IndexedMesh original = options->measure ? mesh : IndexedMesh{};
     ProgressBar bar(options->common, "simplify");
     settings.progress = bar.callback();

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -115,6 +116,27 @@ TEST_F(Cli, SimplifyJsonReportsTheContractKeys) {
   EXPECT_EQ(j["measured"]["genus"], 0);
   EXPECT_EQ(j["measured"]["flipped_faces"], 0);
   EXPECT_LT(j["measured"]["hausdorff"].get<double>(), 0.02);
+}
+
+// Rossignac-Borrel's graded representative keeps input positions; Lindstrom's quadric point moves them.
+TEST_F(Cli, ClusterRepresentativeSelectsGradedInputVerticesOrQuadricPoints) {
+  const IndexedMesh sphere = generate::icosphere(4);
+  write_mesh(sphere, path("sphere.ply"));
+  const auto farthest_from_input = [&](const std::string& representative) {
+    const CliRun run = run_cli("simplify -q --method cluster --ratio 0.1 --cluster-representative " + representative +
+                               " " + path("sphere.ply") + " " + path(representative + ".ply"));
+    EXPECT_EQ(run.status, 0) << run.err;
+    double farthest = 0.0;
+    for (const Vec3& p : read_mesh(path(representative + ".ply")).positions) {
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const Vec3& q : sphere.positions) nearest = std::min(nearest, (p - q).norm());
+      farthest = std::max(farthest, nearest);
+    }
+    return farthest;
+  };
+  EXPECT_LT(farthest_from_input("graded"), 1e-6);
+  EXPECT_GT(farthest_from_input("quadric"), 1e-3);
+  EXPECT_EQ(run_cli("simplify --method cluster --cluster-representative mean a.ply b.ply").status, 2);
 }
 
 TEST_F(Cli, ConvertRoundTripsThroughEveryFormat) {
