@@ -18,3 +18,7 @@ set_target_properties(meshlod_cli PROPERTIES OUTPUT_NAME meshlod)
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(meshlod_cli PRIVATE meshlod::meshlod CLI11::CLI11 nlohmann_json::nlohmann_json meshlod_warnings
                                           meshlod_sanitizers)
+# Every subcommand includes CLI11, which costs ~10 s of g++ time per including file whatever the optimisation level
+# or a precompiled header (it instantiates its validators and option templates in each): compile the subcommands as
+# one unity file so that cost is paid once. File-local helpers in cmd_*.cpp need names unique across subcommands.
+set_target_properties(meshlod_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
