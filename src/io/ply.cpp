@@ -723,6 +723,8 @@ class PlyWriter {
     std::size_t max_face = 3;
     for (std::size_t f = 0; f < m_.face_count() && !m_.is_triangle_mesh(); ++f) max_face = std::max(max_face, m_.face_size(f));
     wide_count_ = max_face > 255;
+    corner_uvs_ = !m_.corner_uvs.empty();
+    wide_texcoord_count_ = 2 * max_face > 255;
     header();
     for (std::size_t v = 0; v < m_.positions.size(); ++v) vertex(v);
     for (std::size_t f = 0; f < m_.face_count(); ++f) face(f);
@@ -745,6 +747,8 @@ class PlyWriter {
     for (const NamedChannel& c : m_.channels) out_ += fmt::format("property float {}\n", sanitize(c.name));
     out_ += fmt::format("element face {}\n", m_.face_count());
     out_ += wide_count_ ? "property list uint int vertex_indices\n" : "property list uchar int vertex_indices\n";
+    // Per-corner UVs as MeshLab writes them: u0 v0 u1 v1 ... per face, so UV seams survive without split vertices.
+    if (corner_uvs_) out_ += wide_texcoord_count_ ? "property list uint float texcoord\n" : "property list uchar float texcoord\n";
     out_ += "end_header\n";
     out_.reserve(out_.size() + m_.positions.size() * (o_.binary ? 40 : 80) + m_.indices.size() * (o_.binary ? 5 : 10));
     io_detail::advise_huge_pages(out_.data(), out_.capacity());
@@ -823,6 +827,20 @@ class PlyWriter {
       byte(static_cast<std::uint8_t>(corners.size()));
     }
     for (Index i : corners) integer(i, true);
+    if (corner_uvs_) {
+      const auto count = static_cast<std::uint32_t>(2 * corners.size());
+      if (wide_texcoord_count_) {
+        integer(count, false);
+      } else {
+        byte(static_cast<std::uint8_t>(count));
+      }
+      const std::size_t first = static_cast<std::size_t>(corners.data() - m_.indices.data());
+      for (std::size_t c = first; c < first + corners.size(); ++c) {
+        const Vec2& uv = m_.corner_uvs.at_corner(c);
+        real(uv.x(), false);
+        real(uv.y(), false);
+      }
+    }
     end_line();
   }
 
@@ -831,6 +849,8 @@ class PlyWriter {
   std::string out_;
   bool double_positions_ = false;
   bool wide_count_ = false;
+  bool corner_uvs_ = false;
+  bool wide_texcoord_count_ = false;
   bool first_ = true;
 };
 

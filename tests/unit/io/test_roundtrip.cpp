@@ -196,6 +196,15 @@ TEST(ObjRoundTrip, UvAndNormalSeamsSurviveAsCornerAttributes) {
     EXPECT_EQ(back.corner_uvs.at_corner(c), mesh.corner_uvs.at_corner(c));
     EXPECT_EQ(back.corner_normals.at_corner(c), mesh.corner_normals.at_corner(c));
   }
+  // PLY keeps the UV seam as MeshLab's per-face texcoord list, in both encodings.
+  for (const bool binary : {true, false}) {
+    const IndexedMesh ply = parse(write_ply(mesh, {.binary = binary}), FileFormat::ply, {.keep_polygons = true});
+    expect_same_geometry(mesh, ply, 1e-6);
+    ASSERT_EQ(ply.corner_uvs.indices.size(), mesh.indices.size());
+    for (std::size_t c = 0; c < mesh.indices.size(); ++c) {
+      EXPECT_LE((ply.corner_uvs.at_corner(c) - mesh.corner_uvs.at_corner(c)).norm(), 1e-7) << "corner " << c;
+    }
+  }
 
   // Triangulated on load, the corner attributes follow their corners.
   const IndexedMesh tri = parse(text, FileFormat::obj);
