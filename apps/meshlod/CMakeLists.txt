@@ -5,6 +5,8 @@ add_executable(meshlod_cli
   cmd_convert.cpp
   cmd_generate.cpp
   cmd_info.cpp
+  cmd_lod.cpp
+  cmd_mt.cpp
   cmd_curvature.cpp
   cmd_param.cpp
   cmd_pm.cpp

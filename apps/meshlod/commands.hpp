@@ -23,5 +23,7 @@ Action add_subdivide_command(CLI::App& app);
 Action add_pm_command(CLI::App& app);
 Action add_param_command(CLI::App& app);
 Action add_register_command(CLI::App& app);
+Action add_lod_command(CLI::App& app);
+Action add_mt_command(CLI::App& app);
 
 }  // namespace meshlod::cli

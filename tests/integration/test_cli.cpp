@@ -387,5 +387,138 @@ TEST_F(Cli, SubdivideMultipliesTheFacesAndKeepsTheTopology) {
   EXPECT_EQ(run_cli("subdivide --scheme kobbelt " + path("ico.ply") + " " + path("x.ply")).status, 2);
 }
 
+TEST_F(Cli, LodWritesOneFilePerLevelWithShrinkingFacesAndGrowingErrors) {
+  write_mesh(generate::torus(32, 16), path("torus.ply"));
+  const CliRun run = run_cli("lod --json --samples 30000 --levels 0.5,f100,e0.05 " + path("torus.ply") + " " +
+                             path("t.obj"));
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  ASSERT_EQ(j["levels"].size(), 4u);
+  EXPECT_EQ(j["format"], "files");
+  for (std::size_t k = 0; k < 4; ++k) {
+    const auto& level = j["levels"][k];
+    for (const char* key : {"level", "faces", "vertices", "error", "error_absolute", "screen_coverage", "file"}) {
+      EXPECT_TRUE(level.contains(key)) << key;
+    }
+    EXPECT_EQ(read_mesh(path("t_lod" + std::to_string(k) + ".obj")).face_count(), level["faces"].get<std::size_t>());
+    if (k > 0) {
+      EXPECT_LE(level["faces"].get<int>(), j["levels"][k - 1]["faces"].get<int>());
+      EXPECT_GE(level["error"].get<double>(), j["levels"][k - 1]["error"].get<double>());
+      EXPECT_LE(level["screen_coverage"].get<double>(), j["levels"][k - 1]["screen_coverage"].get<double>());
+    }
+  }
+  EXPECT_EQ(j["levels"][0]["faces"], 32 * 16 * 2);
+  EXPECT_LE(j["levels"][2]["faces"].get<int>(), 101);
+  EXPECT_LE(j["levels"][3]["error"].get<double>(), 0.05);
+}
+
+TEST_F(Cli, LodWritesOneGltfWithMsftLodAndRejectsBadLevels) {
+  write_mesh(generate::icosphere(3), path("ico.ply"));
+  const CliRun run = run_cli("lod --json --samples 30000 --levels 0.25,0.05 " + path("ico.ply") + " " + path("l.gltf"));
+  ASSERT_EQ(run.status, 0) << run.err;
+  std::ifstream file(path("l.gltf"));
+  const auto gltf = nlohmann::json::parse(file);
+  EXPECT_EQ(gltf["extensionsUsed"][0], "MSFT_lod");
+  const auto& root = gltf["nodes"][gltf["scenes"][0]["nodes"][0].get<int>()];
+  ASSERT_EQ(root["extensions"]["MSFT_lod"]["ids"].size(), 2u);
+  ASSERT_EQ(root["extras"]["MSFT_screencoverage"].size(), 3u);
+  const auto& ids = root["extensions"]["MSFT_lod"]["ids"];
+  const int mesh0 = root["mesh"].get<int>(), mesh1 = gltf["nodes"][ids[0].get<int>()]["mesh"].get<int>(),
+            mesh2 = gltf["nodes"][ids[1].get<int>()]["mesh"].get<int>();
+  EXPECT_TRUE(mesh0 != mesh1 && mesh1 != mesh2 && mesh0 != mesh2);  // each level its own mesh
+  EXPECT_EQ(read_mesh(path("l.gltf")).face_count(), 1280u);  // a reader without MSFT_lod sees the finest level
+  EXPECT_EQ(run_cli("lod --levels 0.5,abc " + path("ico.ply") + " " + path("x.obj")).status, 2);
+  EXPECT_EQ(run_cli("lod --levels f0 " + path("ico.ply") + " " + path("x.obj")).status, 2);
+  EXPECT_EQ(run_cli("lod " + path("ico.ply") + " " + path("x.obj")).status, 2);  // --levels is required
+  EXPECT_FALSE(fs::exists(path("x_lod0.obj")));
+}
+
+TEST_F(Cli, MtBuildExtractInfoGiveConformingCutsWithinTheirBound) {
+  write_mesh(generate::torus(32, 16), path("torus.ply"));
+  CliRun run = run_cli("mt build --json " + path("torus.ply") + " " + path("t.mt"));
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto built = nlohmann::json::parse(run.out);
+  EXPECT_EQ(built["faces"], 1024);
+  run = run_cli("mt info --json " + path("t.mt"));
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto info = nlohmann::json::parse(run.out);
+  for (const char* key : {"nodes", "arcs", "triangles", "vertices", "base_faces", "faces", "bytes"}) {
+    EXPECT_TRUE(info.contains(key)) << key;
+  }
+  EXPECT_EQ(info["nodes"], built["nodes"]);
+  EXPECT_EQ(info["bytes"].get<std::size_t>(), fs::file_size(path("t.mt")));
+  for (const std::string& choice :
+       {std::string("--error 0.01"), std::string("--eye 8,0,2 --target 0,0,0 --fov 50 --viewport 640x480 --pixel-error 4")}) {
+    run = run_cli("mt extract --json " + choice + " " + path("t.mt") + " " + path("cut.ply"));
+    ASSERT_EQ(run.status, 0) << run.err;
+    const auto cut = nlohmann::json::parse(run.out);
+    EXPECT_LT(cut["faces"].get<int>(), 1024) << choice;
+    const auto cut_info = nlohmann::json::parse(run_cli("info --json " + path("cut.ply")).out);
+    EXPECT_EQ(cut_info["manifold"], true) << choice;
+    EXPECT_EQ(cut_info["genus"], 1) << choice;
+    EXPECT_EQ(cut_info["faces"], cut["faces"]) << choice;
+    const auto measured =
+        nlohmann::json::parse(run_cli("compare --json --samples 50000 " + path("torus.ply") + " " + path("cut.ply")).out);
+    EXPECT_LE(measured["hausdorff"].get<double>(),
+              cut["error_bound_absolute"].get<double>() * (1 + 1e-9) + 1e-12 * measured["diagonal"].get<double>())
+        << choice;
+  }
+  EXPECT_EQ(run_cli("mt extract " + path("t.mt") + " " + path("x.ply")).status, 2);
+  EXPECT_EQ(run_cli("mt extract --eye 1,2 --target 0,0,0 " + path("t.mt") + " " + path("x.ply")).status, 2);
+  EXPECT_EQ(run_cli("mt extract --error 0.1 --eye 1,2,3 --target 0,0,0 " + path("t.mt") + " " + path("x.ply")).status, 2);
+  EXPECT_EQ(run_cli("mt extract --eye 1,1,1 --target 1,1,1 " + path("t.mt") + " " + path("x.ply")).status, 4);
+  EXPECT_EQ(run_cli("mt info " + path("torus.ply")).status, 3);  // not an .mt file
+  EXPECT_FALSE(fs::exists(path("x.ply")));
+}
+
+TEST_F(Cli, MapsAdaptiveJsonBaseAndParameterization) {
+  write_mesh(generate::torus(32, 12), path("torus.ply"));
+  const CliRun run = run_cli("maps " + path("torus.ply") + " " + path("remesh.obj") + " --tolerance 0.01 --base " +
+                             path("base.obj") + " --param " + path("torus.param") + " --json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  for (const char* key : {"levels", "base_faces", "output_faces", "tolerance", "max_error", "time_ms"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["tolerance"].get<double>(), 0.01);
+  EXPECT_GT(j["levels"].get<int>(), 2);
+  EXPECT_EQ(read_mesh(path("remesh.obj")).face_count(), j["output_faces"].get<std::size_t>());
+  EXPECT_EQ(read_mesh(path("base.obj")).face_count(), j["base_faces"].get<std::size_t>());
+  // The guarantee holds for the original vertices, measured by the command itself with compare().
+  EXPECT_LE(j["max_vertex_error"].get<double>(), 0.01 * (1 + 1e-6));
+  std::ifstream param(path("torus.param"));
+  std::string line;
+  std::size_t lines = 0;
+  while (std::getline(param, line)) lines += !line.empty() && line[0] != '#';
+  EXPECT_EQ(lines, 32u * 12u);
+}
+
+TEST_F(Cli, MapsUniformLevelsMultiplyTheBaseByFourPerLevel) {
+  write_mesh(generate::icosphere(3), path("sphere.ply"));
+  const CliRun run = run_cli("maps " + path("sphere.ply") + " " + path("remesh.ply") + " --uniform-levels 2 --json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["output_faces"].get<std::size_t>(), 16 * j["base_faces"].get<std::size_t>());
+  EXPECT_TRUE(j["tolerance"].is_null());
+}
+
+TEST_F(Cli, MapsRejectsNonManifoldInputAndMissingModes) {
+  write_mesh(generate::edge_fan(3), path("fan.ply"));
+  const CliRun bad = run_cli("maps " + path("fan.ply") + " " + path("x.ply") + " --tolerance 0.01");
+  EXPECT_EQ(bad.status, 4);
+  EXPECT_NE(bad.err.find("non-manifold"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(path("x.ply")));
+  write_mesh(generate::icosphere(1), path("s.ply"));
+  EXPECT_EQ(run_cli("maps " + path("s.ply") + " " + path("x.ply")).status, 2);
+  {
+    std::ofstream features(path("f.txt"));
+    features << "v 3\ne 1 nope\n";
+  }
+  const CliRun malformed = run_cli("maps " + path("s.ply") + " " + path("x.ply") + " --tolerance 0.01 --features " +
+                                   path("f.txt"));
+  EXPECT_EQ(malformed.status, 3);
+  EXPECT_NE(malformed.err.find(":2:"), std::string::npos) << malformed.err;
+}
+
 }  // namespace
 }  // namespace meshlod
