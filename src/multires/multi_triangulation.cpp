@@ -385,8 +385,13 @@ MtCut MultiTriangulation::extract_where(const Needs& needs) const {
       cut.mesh.indices.push_back(vertex_map_[v]);
     }
   };
+  // Sized up front: the cut has at most the base's triangles and the applied tops, and one vertex per split.
+  std::size_t triangles = top_offset_[0];
+  for (const Index w : applied) triangles += top_offset_[w + 1] - top_offset_[w];
+  cut.mesh.indices.reserve(3 * triangles);
+  cut.mesh.positions.reserve(data_.splits.base_vertices + applied.size());
+  cut.vertex_id.reserve(data_.splits.base_vertices + applied.size());
   for (Index t = 0; t < top_offset_[0]; ++t) keep(t);
-  std::sort(applied.begin(), applied.end());  // the cut's face order does not depend on the traversal
   for (const Index w : applied) {
     for (Index t = top_offset_[w]; t < top_offset_[w + 1]; ++t) keep(t);
   }
