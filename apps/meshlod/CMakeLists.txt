@@ -14,6 +14,7 @@ add_executable(meshlod_cli
   cmd_repair.cpp
   cmd_simplify.cpp
   cmd_smooth.cpp
+  cmd_solid.cpp
   cmd_subdivide.cpp
   cmd_terrain.cpp)
 set_target_properties(meshlod_cli PROPERTIES OUTPUT_NAME meshlod)

@@ -520,5 +520,54 @@ TEST_F(Cli, MapsRejectsNonManifoldInputAndMissingModes) {
   EXPECT_NE(malformed.err.find(":2:"), std::string::npos) << malformed.err;
 }
 
+TEST_F(Cli, SolidWritesEveryLevelWithTheContractKeysAndABoxAsSixFaces) {
+  write_mesh(generate::cube(2), path("box.off"));
+  const CliRun run =
+      run_cli("solid --json --depth 4 --levels 4,2 --method planar " + path("box.off") + " " + path("p.off"));
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  ASSERT_EQ(j["levels"].size(), 2u);
+  for (const auto& level : j["levels"]) {
+    for (const char* key : {"level", "octree_nodes", "faces", "error_bound", "max_error", "genus", "components",
+                            "manifold"}) {
+      EXPECT_TRUE(level.contains(key)) << key;
+    }
+    EXPECT_EQ(level["faces"], 6);
+    EXPECT_EQ(level["genus"], 0);
+    EXPECT_EQ(level["components"], 1);
+    EXPECT_EQ(level["manifold"], true);
+    EXPECT_LE(level["max_error"].get<double>(), level["error_bound"].get<double>());
+    const int k = level["level"].get<int>();
+    const IndexedMesh written = read_mesh(path("p_" + std::to_string(k) + ".off"), {.keep_polygons = true});
+    EXPECT_EQ(written.face_count(), 6u);
+  }
+  EXPECT_EQ(j["levels"][0]["level"], 2);
+  EXPECT_DOUBLE_EQ(j["levels"][0]["error_bound"].get<double>(), 4 * j["levels"][1]["error_bound"].get<double>());
+}
+
+TEST_F(Cli, SolidWritesOneLevelToOutAndKeepsTheGenus) {
+  write_mesh(generate::torus(48, 24, 1.0, 0.4), path("torus.ply"));
+  const CliRun run = run_cli("solid --json --depth 5 --method mc " + path("torus.ply") + " " + path("mc.ply"));
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  ASSERT_EQ(j["levels"].size(), 1u);
+  EXPECT_EQ(j["levels"][0]["level"], 5);
+  EXPECT_EQ(j["levels"][0]["genus"], 1);
+  EXPECT_LE(j["levels"][0]["max_error"].get<double>(), j["levels"][0]["error_bound"].get<double>());
+  EXPECT_EQ(read_mesh(path("mc.ply")).face_count(), j["levels"][0]["faces"].get<std::size_t>());
+}
+
+TEST_F(Cli, SolidRefusesAnOpenMeshWithExitCode4AndBadLevelsWithExitCode2) {
+  write_mesh(generate::grid(4, 4), path("grid.obj"));
+  const CliRun open = run_cli("solid --depth 3 " + path("grid.obj") + " " + path("x.off"));
+  EXPECT_EQ(open.status, 4);
+  EXPECT_NE(open.err.find("not a closed solid"), std::string::npos) << open.err;
+  EXPECT_FALSE(fs::exists(path("x.off")));
+  write_mesh(generate::cube(1), path("box.off"));
+  EXPECT_EQ(run_cli("solid --depth 3 --levels 4 " + path("box.off") + " " + path("x.off")).status, 2);
+  EXPECT_EQ(run_cli("solid --depth 3 --method voxels " + path("box.off") + " " + path("x.off")).status, 2);
+  EXPECT_EQ(run_cli("solid " + path("box.off") + " " + path("x.off")).status, 2);  // --depth is required
+}
+
 }  // namespace
 }  // namespace meshlod
