@@ -223,6 +223,10 @@ IndexedMesh dual_triangles(const LevelSurface& surface, std::vector<Vec3> positi
   return mesh;
 }
 
+/// Corners of a merged polygon at most: readers and metrics triangulate longer polygons as fans (core's
+/// triangulate()), which is only right for convex ones.
+constexpr std::size_t kMaxCorners = 256;
+
 /// Coplanar regions of a closed triangle mesh, each written as one polygon: its boundary loop.
 class CoplanarMerger {
  public:
@@ -232,7 +236,8 @@ class CoplanarMerger {
 
   /// Each region is the whole connected coplanar patch of its seed when that is a topological disk; otherwise it
   /// is grown again from the seed keeping it a disk (a triangle joins when it shares one edge and brings a new
-  /// vertex, or shares two edges), and the rest of the patch seeds further regions.
+  /// vertex, or shares two edges) of at most kMaxCorners boundary edges, and the rest of the patch seeds further
+  /// regions.
   std::vector<std::vector<Index>> polygons() {
     // Largest triangles first: a sliver's normal is too inaccurate to define its region's plane.
     std::vector<std::pair<double, Index>> by_area(mesh_.face_count());
@@ -270,6 +275,7 @@ class CoplanarMerger {
     if (!(normal_vector.norm() > tolerance_ * tolerance_)) return;  // no plane: a region of its own
     const Vec3 normal = normal_vector.normalized();
     const double offset = normal.dot(p[a]);
+    std::size_t boundary = 3;  // edges on the region's boundary loop, while it is kept a disk
     const auto on_plane = [&](Index v) { return std::abs(normal.dot(p[v]) - offset) <= tolerance_; };
     std::vector<Index> queue{seed};
     while (!queue.empty()) {
@@ -289,7 +295,8 @@ class CoplanarMerger {
             shared += o != kInvalidIndex && region_[Connectivity::face(o)] == id;
           }
           const Index apex = corners[(h % 3 + 2) % 3];
-          if (shared == 3 || (shared == 1 && vertex_stamp_[apex] == stamp_)) continue;
+          if (shared == 3 || (shared == 1 && (vertex_stamp_[apex] == stamp_ || boundary + 1 > kMaxCorners))) continue;
+          boundary += shared == 1 ? 1 : -1;
         }
         region_[g] = id;
         members_.push_back(g);
@@ -328,7 +335,7 @@ class CoplanarMerger {
       if (it->second == loop.front()) break;
       loop.push_back(it->second);
     }
-    if (loop.size() != boundary.size()) return {};  // several loops
+    if (loop.size() != boundary.size() || loop.size() > kMaxCorners) return {};  // several loops, or too long
     return loop;
   }
 
