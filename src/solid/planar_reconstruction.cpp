@@ -227,6 +227,12 @@ IndexedMesh dual_triangles(const LevelSurface& surface, std::vector<Vec3> positi
 /// triangulate()), which is only right for convex ones.
 constexpr std::size_t kMaxCorners = 256;
 
+/// A coplanar region: its boundary loop and its triangles.
+struct Region {
+  std::vector<Index> loop;
+  std::vector<Index> triangles;
+};
+
 /// Coplanar regions of a closed triangle mesh, each written as one polygon: its boundary loop.
 class CoplanarMerger {
  public:
@@ -236,9 +242,8 @@ class CoplanarMerger {
 
   /// Each region is the whole connected coplanar patch of its seed when that is a topological disk; otherwise it
   /// is grown again from the seed keeping it a disk (a triangle joins when it shares one edge and brings a new
-  /// vertex, or shares two edges) of at most kMaxCorners boundary edges, and the rest of the patch seeds further
-  /// regions.
-  std::vector<std::vector<Index>> polygons() {
+  /// vertex, or shares two edges), and the rest of the patch seeds further regions.
+  std::vector<Region> regions() {
     // Largest triangles first: a sliver's normal is too inaccurate to define its region's plane.
     std::vector<std::pair<double, Index>> by_area(mesh_.face_count());
     for (Index f = 0; f < mesh_.face_count(); ++f) {
@@ -247,10 +252,10 @@ class CoplanarMerger {
       by_area[f] = {-(p[b] - p[a]).cross(p[c] - p[a]).squaredNorm(), f};
     }
     std::sort(by_area.begin(), by_area.end());
-    std::vector<std::vector<Index>> out;
+    std::vector<Region> out;
     for (const auto& [area, seed] : by_area) {
       if (region_[seed] != kInvalidIndex) continue;
-      const Index id = static_cast<Index>(out.size());
+      const Index id = next_id_++;
       grow(seed, id, /*keep_disk=*/false);
       std::vector<Index> loop = boundary_loop(id);
       if (loop.empty()) {
@@ -258,13 +263,40 @@ class CoplanarMerger {
         grow(seed, id, /*keep_disk=*/true);
         loop = boundary_loop(id);
       }
-      out.push_back(std::move(loop));
+      out.push_back({std::move(loop), members_});
+    }
+    return out;
+  }
+
+  /// Splits a region's triangles into disks of at most kMaxCorners boundary edges, each as its boundary loop.
+  std::vector<std::vector<Index>> split(const std::vector<Index>& triangles) {
+    std::vector<std::pair<double, Index>> by_area;
+    for (Index f : triangles) {
+      region_[f] = kInvalidIndex;
+      const auto [a, b, c] = mesh_.triangle(f);
+      const auto& p = mesh_.positions;
+      by_area.emplace_back(-(p[b] - p[a]).cross(p[c] - p[a]).squaredNorm(), f);
+    }
+    std::sort(by_area.begin(), by_area.end());
+    std::vector<std::vector<Index>> out;
+    for (const auto& [area, seed] : by_area) {
+      if (region_[seed] != kInvalidIndex) continue;
+      grow(seed, next_id_, /*keep_disk=*/true, /*capped=*/true);
+      std::vector<Index> loop = boundary_loop(next_id_++);
+      if (!loop.empty()) {
+        out.push_back(std::move(loop));
+        continue;
+      }
+      for (Index f : members_) {  // not reached for a disk grown as above; kept as the safe answer
+        const auto corners = mesh_.triangle(f);
+        out.emplace_back(corners.begin(), corners.end());
+      }
     }
     return out;
   }
 
  private:
-  void grow(Index seed, Index id, bool keep_disk) {
+  void grow(Index seed, Index id, bool keep_disk, bool capped = false) {
     const auto& p = mesh_.positions;
     const auto [a, b, c] = mesh_.triangle(seed);
     region_[seed] = id;
@@ -275,7 +307,7 @@ class CoplanarMerger {
     if (!(normal_vector.norm() > tolerance_ * tolerance_)) return;  // no plane: a region of its own
     const Vec3 normal = normal_vector.normalized();
     const double offset = normal.dot(p[a]);
-    std::size_t boundary = 3;  // edges on the region's boundary loop, while it is kept a disk
+    std::size_t boundary = 3;  // edges of the boundary loop, while the region is kept a disk
     const auto on_plane = [&](Index v) { return std::abs(normal.dot(p[v]) - offset) <= tolerance_; };
     std::vector<Index> queue{seed};
     while (!queue.empty()) {
@@ -295,7 +327,8 @@ class CoplanarMerger {
             shared += o != kInvalidIndex && region_[Connectivity::face(o)] == id;
           }
           const Index apex = corners[(h % 3 + 2) % 3];
-          if (shared == 3 || (shared == 1 && (vertex_stamp_[apex] == stamp_ || boundary + 1 > kMaxCorners))) continue;
+          if (shared == 3 || (shared == 1 && vertex_stamp_[apex] == stamp_)) continue;
+          if (capped && shared == 1 && boundary + 1 > kMaxCorners) continue;
           boundary += shared == 1 ? 1 : -1;
         }
         region_[g] = id;
@@ -335,7 +368,7 @@ class CoplanarMerger {
       if (it->second == loop.front()) break;
       loop.push_back(it->second);
     }
-    if (loop.size() != boundary.size() || loop.size() > kMaxCorners) return {};  // several loops, or too long
+    if (loop.size() != boundary.size()) return {};  // several loops
     return loop;
   }
 
@@ -345,25 +378,29 @@ class CoplanarMerger {
   std::vector<Index> region_;
   std::vector<Index> vertex_stamp_;
   Index stamp_ = 0;
+  Index next_id_ = 0;
   std::vector<Index> members_;
 };
 
-/// Drops the vertices that two polygons share on a straight edge: the surface does not change.
-void drop_straight_vertices(const std::vector<Vec3>& positions, std::vector<std::vector<Index>>& polygons,
-                            double tolerance) {
+/// Drops the vertices that two polygons share on a straight edge: the surface does not change. A polygon that would
+/// keep fewer than three corners keeps them all; one left with more than kMaxCorners keeps its corners too and is
+/// split into smaller disks (a vertex must go from both of its polygons or from neither).
+/// Returns which regions are to be split.
+std::vector<bool> drop_straight_vertices(const std::vector<Vec3>& positions, std::vector<Region>& regions,
+                                         double tolerance) {
   std::vector<Index> valence(positions.size(), 0);
-  for (const auto& polygon : polygons) {
-    for (Index v : polygon) ++valence[v];
+  for (const Region& region : regions) {
+    for (Index v : region.loop) ++valence[v];
   }
   std::vector<bool> dropped(positions.size(), false);
-  // Decide per vertex once (the same answer for both of its polygons), then rebuild each polygon.
-  for (const auto& polygon : polygons) {
-    const std::size_t n = polygon.size();
+  for (const Region& region : regions) {
+    const auto& loop = region.loop;
+    const std::size_t n = loop.size();
     for (std::size_t i = 0; i < n; ++i) {
-      const Index v = polygon[i];
+      const Index v = loop[i];
       if (valence[v] != 2 || dropped[v]) continue;
-      const Vec3& u = positions[polygon[(i + n - 1) % n]];
-      const Vec3& w = positions[polygon[(i + 1) % n]];
+      const Vec3& u = positions[loop[(i + n - 1) % n]];
+      const Vec3& w = positions[loop[(i + 1) % n]];
       const Vec3 direction = w - u;
       const double length = direction.norm();
       if (!(length > 0)) continue;
@@ -372,20 +409,23 @@ void drop_straight_vertices(const std::vector<Vec3>& positions, std::vector<std:
       if (off_line <= tolerance && along > 0 && along < 1) dropped[v] = true;
     }
   }
-  // A polygon that would keep fewer than three corners keeps them all, and so does its neighbour (the same vertex
-  // must go from both polygons or from neither).
+  std::vector<bool> to_split(regions.size(), false);
   for (bool changed = true; changed;) {
     changed = false;
-    for (const auto& polygon : polygons) {
-      const auto kept = std::count_if(polygon.begin(), polygon.end(), [&](Index v) { return !dropped[v]; });
-      if (kept >= 3) continue;
-      for (Index v : polygon) {
+    for (std::size_t r = 0; r < regions.size(); ++r) {
+      const auto& loop = regions[r].loop;
+      const auto kept = static_cast<std::size_t>(std::count_if(loop.begin(), loop.end(), [&](Index v) { return !dropped[v]; }));
+      const bool too_long = kept > kMaxCorners;
+      if (kept >= 3 && !too_long) continue;
+      if (too_long) to_split[r] = true;
+      for (Index v : loop) {
         changed = changed || dropped[v];
         dropped[v] = false;
       }
     }
   }
-  for (auto& polygon : polygons) std::erase_if(polygon, [&](Index v) { return dropped[v]; });
+  for (Region& region : regions) std::erase_if(region.loop, [&](Index v) { return dropped[v]; });
+  return to_split;
 }
 
 }  // namespace
@@ -398,8 +438,17 @@ IndexedMesh planar_mesh(const SolidOctree& octree, const LevelSurface& surface) 
     for (std::size_t t = 0; t < triangles.face_count(); ++t) std::swap(triangles.indices[3 * t + 1], triangles.indices[3 * t + 2]);
   }
   const double tolerance = 1e-7 * surface.cell_side;
-  std::vector<std::vector<Index>> polygons = CoplanarMerger(triangles, tolerance).polygons();
-  drop_straight_vertices(triangles.positions, polygons, tolerance);
+  CoplanarMerger merger(triangles, tolerance);
+  std::vector<Region> regions = merger.regions();
+  const std::vector<bool> to_split = drop_straight_vertices(triangles.positions, regions, tolerance);
+  std::vector<std::vector<Index>> polygons;
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    if (!to_split[r]) {
+      polygons.push_back(std::move(regions[r].loop));
+      continue;
+    }
+    for (auto& piece : merger.split(regions[r].triangles)) polygons.push_back(std::move(piece));
+  }
 
   IndexedMesh mesh;
   std::vector<Index> remap(triangles.vertex_count(), kInvalidIndex);

@@ -92,8 +92,9 @@ INSTANTIATE_TEST_SUITE_P(Methods, ReconstructSolid,
 
 TEST(ReconstructSolidPlanar, AxisAlignedBoxHasSixFacesAtEveryLevel) {
   const IndexedMesh cube = box(Vec3(0.1, 0.2, 0.3), Vec3(1.1, 1.7, 0.8));
-  const SolidOctree octree(cube, {.depth = 6});
-  for (int level = 1; level <= 6; ++level) {
+  // Depth 7: a face's merged region then has a boundary of more than 256 vertices before the straight ones go.
+  const SolidOctree octree(cube, {.depth = 7});
+  for (int level = 1; level <= 7; ++level) {
     SCOPED_TRACE(level);
     const SolidLevel p = reconstruct_solid(octree, level, {.method = SolidMethod::planar});
     EXPECT_EQ(p.mesh.face_count(), 6u);
