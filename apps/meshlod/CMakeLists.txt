@@ -6,6 +6,7 @@ add_executable(meshlod_cli
   cmd_generate.cpp
   cmd_info.cpp
   cmd_lod.cpp
+  cmd_maps.cpp
   cmd_mt.cpp
   cmd_curvature.cpp
   cmd_param.cpp

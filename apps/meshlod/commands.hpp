@@ -21,6 +21,7 @@ Action add_curvature_command(CLI::App& app);
 Action add_smooth_command(CLI::App& app);
 Action add_subdivide_command(CLI::App& app);
 Action add_pm_command(CLI::App& app);
+Action add_maps_command(CLI::App& app);
 Action add_solid_command(CLI::App& app);
 Action add_param_command(CLI::App& app);
 Action add_register_command(CLI::App& app);

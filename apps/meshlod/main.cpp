@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "meshlod 0.1.0");
   std::map<const CLI::App*, Action> actions;
   for (auto add : {add_simplify_command, add_solid_command, add_info_command, add_compare_command, add_repair_command,
-                   add_convert_command, add_generate_command, add_terrain_command, add_pm_command,
+                   add_convert_command, add_generate_command, add_terrain_command, add_pm_command, add_maps_command,
                    add_curvature_command, add_smooth_command, add_subdivide_command, add_param_command,
                    add_register_command, add_lod_command, add_mt_command}) {
     const std::size_t before = app.get_subcommands({}).size();

@@ -1,0 +1,164 @@
+#include <chrono>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "meshlod/core/error.hpp"
+#include "meshlod/io/atomic_file.hpp"
+#include "meshlod/maps/dk_hierarchy.hpp"
+#include "meshlod/maps/remesh.hpp"
+#include "meshlod/metrics/compare.hpp"
+
+namespace meshlod::cli {
+namespace {
+
+// The --features file: "e A B" tags the mesh edge between vertices A and B, "v A" tags vertex A (0-based);
+// '#' starts a comment. Throws IoError naming the line of a malformed entry.
+void read_features(const std::string& path, maps::HierarchySettings& settings) {
+  std::ifstream in(path);
+  if (!in) throw IoError(path, {}, "cannot open the features file");
+  std::string line;
+  std::uint64_t number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    std::istringstream fields(line);
+    std::string kind;
+    if (!(fields >> kind)) continue;
+    long long a = -1, b = -1;
+    const bool ok = kind == "e" ? static_cast<bool>(fields >> a >> b) : kind == "v" && static_cast<bool>(fields >> a);
+    std::string rest;
+    if (!ok || (fields >> rest) || a < 0 || a > 0xfffffffe || (kind == "e" && (b < 0 || b > 0xfffffffe))) {
+      throw IoError(path, {.line = number, .byte_offset = std::nullopt}, "expected 'e A B' or 'v A' with vertex indices");
+    }
+    if (kind == "e") {
+      settings.feature_edges.push_back({static_cast<Index>(a), static_cast<Index>(b)});
+    } else {
+      settings.feature_vertices.push_back(static_cast<Index>(a));
+    }
+  }
+}
+
+// Π as text: one line per original vertex, "base_face b0 b1 b2" (-1 0 0 0 for a vertex no face uses).
+std::string parameter_text(const maps::Hierarchy& h) {
+  std::string text = "# meshlod maps parameterization: per original vertex, base_face b0 b1 b2\n";
+  for (const maps::DomainPoint& p : h.parameter) {
+    if (p.face == kInvalidIndex) {
+      text += "-1 0 0 0\n";
+    } else {
+      text += fmt::format("{} {:.17g} {:.17g} {:.17g}\n", p.face, p.barycentric[0], p.barycentric[1], p.barycentric[2]);
+    }
+  }
+  return text;
+}
+
+}  // namespace
+
+Action add_maps_command(CLI::App& app) {
+  struct Options {
+    CommonOptions common;
+    std::string input, output, features, base_output, param_output;
+    double tolerance = 0;
+    int uniform_levels = -1;
+    int max_level = 12;
+    maps::HierarchySettings settings;
+    WriteOptions write;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* command = app.add_subcommand(
+      "maps", "MAPS: parameterize over a coarse base domain and remesh with subdivision connectivity");
+  command->add_option("IN", options->input, "Input mesh file (a closed or bounded manifold)")->required();
+  command->add_option("OUT", options->output, "Output remesh file")->required();
+  auto* tolerance = command->add_option("--tolerance", options->tolerance,
+                                        "Adaptive remesh: the bound on the distance of the original vertices to the "
+                                        "remesh, relative to the largest side of the bounding box")
+                        ->check(CLI::PositiveNumber);
+  auto* uniform = command->add_option("--uniform-levels", options->uniform_levels,
+                                      "Uniform remesh: 1:4 subdivision levels of the base domain instead")
+                      ->check(CLI::Range(0, 10));
+  (void)tolerance;
+  (void)uniform;
+  command->add_option("--max-level", options->max_level, "Adaptive remesh: deepest subdivision level")
+      ->check(CLI::Range(0, 16));
+  command->add_option("--feature-angle", options->settings.feature_angle_degrees,
+                      "Edges whose face normals differ by more than this many degrees are features (0: none)")
+      ->check(CLI::Range(0.0, 180.0));
+  command->add_option("--features", options->features,
+                      "File of user features: lines 'e A B' (edge) and 'v A' (vertex), 0-based vertex indices");
+  command->add_option("--base", options->base_output, "Also write the base domain to this mesh file");
+  command->add_option("--param", options->param_output,
+                      "Also write the parameterization: one line per original vertex, base_face b0 b1 b2");
+  add_write_flags(*command, options->write);
+  add_common_flags(*command, options->common);
+  return [options] {
+    const bool is_uniform = options->uniform_levels >= 0;
+    if (!is_uniform && !(options->tolerance > 0)) {
+      std::fputs("meshlod maps: give --tolerance EPS (adaptive) or --uniform-levels M\n", stderr);
+      return static_cast<int>(kUsageError);
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const IndexedMesh mesh = read_input(options->input, options->common);
+    if (!options->features.empty()) read_features(options->features, options->settings);
+    const maps::Hierarchy h = maps::build_hierarchy(mesh, options->settings);
+    const maps::RemeshResult r =
+        is_uniform ? maps::uniform_remesh(mesh, h, options->uniform_levels)
+                   : maps::adaptive_remesh(mesh, h, {.tolerance = options->tolerance, .max_level = options->max_level});
+    const double time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    write_mesh(r.mesh, options->output, options->write);
+    if (!options->base_output.empty()) write_mesh(h.base, options->base_output, options->write);
+    if (!options->param_output.empty()) write_file_atomically(options->param_output, parameter_text(h));
+
+    // Measured, not estimated: Metro distances between the input and the remesh, relative to B.
+    const CompareResult c = compare(mesh, r.mesh, {.threads = 0, .per_vertex_error = true});
+    const double b = maps::largest_box_side(mesh);
+    float vertex_max = 0;
+    for (const float d : c.a_vertex_distance) vertex_max = std::max(vertex_max, d);
+    const double max_error = b > 0 ? c.hausdorff / b : 0;
+    const double vertex_error = b > 0 ? vertex_max / b : 0;
+    if (options->common.json) {
+      Json j;
+      j["input"] = options->input;
+      j["output"] = options->output;
+      j["mode"] = is_uniform ? "uniform" : "adaptive";
+      j["input_vertices"] = mesh.vertex_count();
+      j["input_faces"] = mesh.face_count();
+      j["levels"] = h.levels;
+      j["base_vertices"] = h.base.vertex_count();
+      j["base_faces"] = h.base.face_count();
+      j["feature_edges"] = h.feature_edges;
+      j["fixed_vertices"] = h.fixed_vertices;
+      j["folded_triangles"] = h.folded_triangles;
+      j["output_vertices"] = r.mesh.vertex_count();
+      j["output_faces"] = r.mesh.face_count();
+      j["subdivision_levels"] = r.max_level;
+      if (is_uniform) {
+        j["tolerance"] = nullptr;
+      } else {
+        j["tolerance"] = options->tolerance;
+      }
+      j["bound_met"] = r.is_bound_met;
+      j["max_error"] = max_error;
+      j["max_vertex_error"] = vertex_error;
+      j["hausdorff"] = c.hausdorff;
+      j["box_side"] = b;
+      j["approximate_points"] = r.approximate_points;
+      j["hierarchy_ms"] = h.seconds * 1000;
+      j["remesh_ms"] = r.seconds * 1000;
+      j["time_ms"] = time_ms;
+      print_json(j);
+    }
+    print_line(options->common,
+               fmt::format("{} -> {}: {} levels, base {} faces, remesh {} faces ({}), max error {:.4g} of B "
+                           "(vertices {:.4g}), {:.0f} ms",
+                           options->input, options->output, h.levels, h.base.face_count(), r.mesh.face_count(),
+                           is_uniform ? fmt::format("uniform x{}", options->uniform_levels)
+                                      : fmt::format("tolerance {:g}", options->tolerance),
+                           max_error, vertex_error, time_ms));
+    return static_cast<int>(kSuccess);
+  };
+}
+
+}  // namespace meshlod::cli
