@@ -72,15 +72,13 @@ Action add_maps_command(CLI::App& app) {
       "maps", "MAPS: parameterize over a coarse base domain and remesh with subdivision connectivity");
   command->add_option("IN", options->input, "Input mesh file (a closed or bounded manifold)")->required();
   command->add_option("OUT", options->output, "Output remesh file")->required();
-  auto* tolerance = command->add_option("--tolerance", options->tolerance,
+  command->add_option("--tolerance", options->tolerance,
                                         "Adaptive remesh: the bound on the distance of the original vertices to the "
                                         "remesh, relative to the largest side of the bounding box")
                         ->check(CLI::PositiveNumber);
-  auto* uniform = command->add_option("--uniform-levels", options->uniform_levels,
+  command->add_option("--uniform-levels", options->uniform_levels,
                                       "Uniform remesh: 1:4 subdivision levels of the base domain instead")
                       ->check(CLI::Range(0, 10));
-  (void)tolerance;
-  (void)uniform;
   command->add_option("--max-level", options->max_level, "Adaptive remesh: deepest subdivision level")
       ->check(CLI::Range(0, 16));
   command->add_option("--feature-angle", options->settings.feature_angle_degrees,
