@@ -153,7 +153,7 @@ TEST(MultiTriangulation, ErrorsNeverGrowTowardsTheLeavesAndSpheresNest) {
 }
 
 TEST(MultiTriangulation, ViewCutIsFinerNearTheEye) {
-  IndexedMesh bumpy = generate::grid(40, 40);
+  IndexedMesh bumpy = generate::grid(24, 24);
   const BoundingBox box = bumpy.bounding_box();
   const Vec3 center = 0.5 * (box.min + box.max);
   const double size = box.diagonal();
