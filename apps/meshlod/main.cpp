@@ -14,10 +14,11 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "meshlod 0.1.0");
   std::map<const CLI::App*, Action> actions;
-  for (auto add : {add_simplify_command, add_solid_command, add_info_command, add_compare_command, add_repair_command,
-                   add_convert_command, add_generate_command, add_terrain_command, add_pm_command, add_maps_command,
-                   add_curvature_command, add_smooth_command, add_subdivide_command, add_param_command,
-                   add_register_command, add_lod_command, add_mt_command}) {
+  // Grouped for --help: simplification and multiresolution, measurement and file handling, the other methods.
+  for (auto add : {add_simplify_command, add_lod_command, add_pm_command, add_mt_command, add_info_command,
+                   add_compare_command, add_repair_command, add_convert_command, add_generate_command,
+                   add_terrain_command, add_solid_command, add_maps_command, add_curvature_command, add_smooth_command,
+                   add_subdivide_command, add_param_command, add_register_command}) {
     const std::size_t before = app.get_subcommands({}).size();
     Action action = add(app);
     actions[app.get_subcommands({})[before]] = std::move(action);
