@@ -42,6 +42,31 @@ std::size_t count_flipped_faces(const IndexedMesh& mesh, const IndexedMesh& refe
   return flipped;
 }
 
+// A triangulation of a polygon mesh with the polygons' own topology: each polygon becomes a fan around a new centre
+// vertex. χ, fans, boundaries and components are unchanged (each polygon stays a disk), and no edge between two
+// input vertices is added, whereas an ear-clipping diagonal may coincide with an existing edge and fake a
+// non-manifold one. Triangle faces are copied as they are. The centre vertices are the last ones.
+IndexedMesh topological_triangulation(const IndexedMesh& mesh) {
+  IndexedMesh out;
+  out.positions = mesh.positions;
+  out.indices.reserve(3 * mesh.indices.size());
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    const auto face = mesh.face(f);
+    if (face.size() == 3) {
+      out.indices.insert(out.indices.end(), face.begin(), face.end());
+      continue;
+    }
+    const auto centre = static_cast<Index>(out.positions.size());
+    Vec3 sum = Vec3::Zero();
+    for (const Index v : face) sum += mesh.positions[v];
+    out.positions.push_back(sum / static_cast<double>(face.size()));
+    for (std::size_t k = 0; k < face.size(); ++k) {
+      out.indices.insert(out.indices.end(), {centre, face[k], face[(k + 1) % face.size()]});
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 MeshInfo mesh_info(const IndexedMesh& input, const IndexedMesh* reference) {
@@ -55,24 +80,37 @@ MeshInfo mesh_info(const IndexedMesh& input, const IndexedMesh* reference) {
   info.triangles = mesh->face_count();
   info.bbox = mesh->bounding_box();
 
-  // Topology of the faces that have three distinct corners; the others are reported as degenerate.
+  // Topology of the faces that have three distinct corners; the others are reported as degenerate. Polygons are
+  // counted on their own edges (see topological_triangulation), geometry below on the triangulation.
+  const IndexedMesh polygon_topology = mesh == &input ? IndexedMesh{} : topological_triangulation(input);
+  const IndexedMesh& topology_mesh = mesh == &input ? input : polygon_topology;
+  const std::size_t centres = topology_mesh.vertex_count() - input.vertex_count();
   bool has_repeated_vertex = false;
-  for (std::size_t f = 0; f < mesh->face_count() && !has_repeated_vertex; ++f) {
-    const auto [a, b, c] = mesh->triangle(f);
+  for (std::size_t f = 0; f < topology_mesh.face_count() && !has_repeated_vertex; ++f) {
+    const auto [a, b, c] = topology_mesh.triangle(f);
     has_repeated_vertex = a == b || b == c || c == a;
   }
   IndexedMesh proper;
   if (has_repeated_vertex) {
-    proper.positions = mesh->positions;
-    proper.indices = mesh->indices;
+    proper.positions = topology_mesh.positions;
+    proper.indices = topology_mesh.indices;
     remove_degenerate_faces(proper);
   }
-  const Connectivity topology(has_repeated_vertex ? proper : *mesh);
-  info.unreferenced_vertices = info.vertices - topology.referenced_vertex_count();
-  info.edges = topology.edge_count();
+  const Connectivity topology(has_repeated_vertex ? proper : topology_mesh);
+  std::size_t spokes = 0;  // edges to a polygon's centre vertex: not edges of the input
+  if (centres > 0) {
+    for (Index e = 0; e < topology.edge_count(); ++e) {
+      const Index h = topology.edge_halfedge(e);
+      spokes += std::max(topology.source(h), topology.target(h)) >= input.vertex_count() ? 1 : 0;
+    }
+  }
+  std::size_t referenced = 0;
+  for (Index v = 0; v < input.vertex_count(); ++v) referenced += topology.is_isolated(v) ? 0 : 1;
+  info.unreferenced_vertices = info.vertices - referenced;
+  info.edges = topology.edge_count() - spokes;
   info.components = topology.face_components().count;
   for (Index e = 0; e < topology.edge_count(); ++e) {
-    info.boundary_edges += topology.is_boundary_edge(e) ? 1 : 0;
+    info.boundary_edges += topology.is_boundary_edge(e) ? 1 : 0;  // a spoke always has two faces
     info.nonmanifold_edges += topology.is_nonmanifold_edge(e) ? 1 : 0;
     info.inconsistent_edges += topology.is_inconsistent_edge(e) ? 1 : 0;
   }

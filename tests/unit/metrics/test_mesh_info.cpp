@@ -58,6 +58,47 @@ TEST(MeshInfo, FaceRepeatingAVertexDoesNotBreakTheTopologyOfTheRest) {
   EXPECT_EQ(info.genus, 0);
 }
 
+// A closed pillow: the top is the triangles ABC and ACD, the bottom the quad ADCB. Triangulating the quad from A
+// puts a diagonal on the existing edge AC; the topology must be the polygons' own (5 edges, χ = 2, manifold).
+TEST(MeshInfo, PolygonTopologyIsNotFooledByATriangulationDiagonalOnAnExistingEdge) {
+  IndexedMesh pillow;
+  pillow.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)};
+  pillow.indices = {0, 1, 2, 0, 2, 3, 0, 3, 2, 1};
+  pillow.face_offsets = {0, 3, 6, 10};
+  ASSERT_FALSE(pillow.is_triangle_mesh());
+  const MeshInfo info = mesh_info(pillow);
+  EXPECT_EQ(info.faces, 3u);
+  EXPECT_EQ(info.polygons, 1u);
+  EXPECT_EQ(info.edges, 5u);
+  EXPECT_EQ(info.nonmanifold_edges, 0u);
+  EXPECT_TRUE(info.manifold);
+  EXPECT_TRUE(info.closed);
+  EXPECT_TRUE(info.oriented);
+  EXPECT_EQ(info.euler_characteristic, 2);
+  EXPECT_EQ(info.components, 1u);
+  EXPECT_EQ(info.unreferenced_vertices, 0u);
+  EXPECT_EQ(info.genus, 0);
+}
+
+// Six quads: the polygon counts, not those of a triangulation.
+TEST(MeshInfo, QuadCubeCountsItsOwnEdges) {
+  IndexedMesh cube;
+  for (int v = 0; v < 8; ++v) {
+    cube.positions.emplace_back(static_cast<double>(v & 1), static_cast<double>((v >> 1) & 1),
+                                static_cast<double>((v >> 2) & 1));
+  }
+  cube.indices = {0, 2, 3, 1, 4, 5, 7, 6, 0, 1, 5, 4, 2, 6, 7, 3, 0, 4, 6, 2, 1, 3, 7, 5};
+  cube.face_offsets = {0, 4, 8, 12, 16, 20, 24};
+  const MeshInfo info = mesh_info(cube);
+  EXPECT_EQ(info.faces, 6u);
+  EXPECT_EQ(info.edges, 12u);
+  EXPECT_EQ(info.euler_characteristic, 2);
+  EXPECT_EQ(info.genus, 0);
+  EXPECT_TRUE(info.manifold);
+  ASSERT_TRUE(info.volume.has_value());
+  EXPECT_NEAR(*info.volume, 1.0, 1e-12);
+}
+
 TEST(MeshInfo, DefectsAreCounted) {
   auto mesh = generate::icosphere(1);
   mesh.add_triangle(mesh.indices[0], mesh.indices[1], mesh.indices[2]);  // a duplicate of face 0
