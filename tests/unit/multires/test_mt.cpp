@@ -13,17 +13,15 @@
 #include "meshlod/metrics/compare.hpp"
 #include "meshlod/metrics/mesh_info.hpp"
 #include "meshlod/multires/mt_format.hpp"
+#include "multires/face_sets.hpp"
 #include "test_meshes.hpp"
 
 namespace meshlod {
 namespace {
 
-using Tri = std::array<Index, 3>;
-
-Tri canonical(Tri t) {
-  while (t[0] != std::min({t[0], t[1], t[2]})) t = {t[1], t[2], t[0]};
-  return t;
-}
+using test::canonical;
+using test::face_set;
+using test::Tri;
 
 // The cut's faces in input vertex ids.
 std::multiset<Tri> input_faces(const MtCut& cut, const std::vector<Index>& origin) {
@@ -32,12 +30,6 @@ std::multiset<Tri> input_faces(const MtCut& cut, const std::vector<Index>& origi
     const Tri t = cut.mesh.triangle(f);
     out.insert(canonical({origin[cut.vertex_id[t[0]]], origin[cut.vertex_id[t[1]]], origin[cut.vertex_id[t[2]]]}));
   }
-  return out;
-}
-
-std::multiset<Tri> faces_of(const IndexedMesh& m) {
-  std::multiset<Tri> out;
-  for (std::size_t f = 0; f < m.face_count(); ++f) out.insert(canonical(m.triangle(f)));
   return out;
 }
 
@@ -67,7 +59,7 @@ TEST_P(MultiTriangulationSuite, FullCutIsTheInputAndCoarsestIsTheBase) {
   const MultiTriangulation mt = MultiTriangulation::build(known.mesh);
   const MtCut full = mt.extract(-1.0);
   EXPECT_EQ(full.nodes_applied, mt.node_count());
-  EXPECT_EQ(input_faces(full, mt.vertex_origin()), faces_of(known.mesh));
+  EXPECT_EQ(input_faces(full, mt.vertex_origin()), face_set(known.mesh));
   EXPECT_EQ(full.error_bound, 0.0);
   const MtCut coarsest = mt.extract(1e300);
   EXPECT_EQ(coarsest.nodes_applied, 0u);

@@ -7,23 +7,15 @@
 
 #include "meshlod/core/error.hpp"
 #include "meshlod/metrics/mesh_info.hpp"
+#include "multires/face_sets.hpp"
 #include "test_meshes.hpp"
 
 namespace meshlod {
 namespace {
 
-using Tri = std::array<Index, 3>;
-
-Tri canonical(Tri t) {
-  while (t[0] != std::min({t[0], t[1], t[2]})) t = {t[1], t[2], t[0]};
-  return t;
-}
-
-std::multiset<Tri> face_set(const IndexedMesh& m) {
-  std::multiset<Tri> out;
-  for (std::size_t f = 0; f < m.face_count(); ++f) out.insert(canonical(m.triangle(f)));
-  return out;
-}
+using test::canonical;
+using test::face_set;
+using test::Tri;
 
 class PmFormatSuite : public ::testing::TestWithParam<test::KnownMesh> {};
 

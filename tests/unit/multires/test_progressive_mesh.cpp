@@ -8,28 +8,15 @@
 #include "meshlod/core/error.hpp"
 
 #include "meshlod/metrics/mesh_info.hpp"
+#include "multires/face_sets.hpp"
 #include "test_meshes.hpp"
 
 namespace meshlod {
 namespace {
 
-using Tri = std::array<Index, 3>;
-
-// A triangle up to cyclic rotation (same orientation).
-Tri canonical(Tri t) {
-  while (t[0] != std::min({t[0], t[1], t[2]})) t = {t[1], t[2], t[0]};
-  return t;
-}
-
-std::multiset<Tri> face_set(const IndexedMesh& m, const std::vector<Index>* vmap = nullptr) {
-  std::multiset<Tri> out;
-  for (std::size_t f = 0; f < m.face_count(); ++f) {
-    Tri t = m.triangle(f);
-    if (vmap) t = {(*vmap)[t[0]], (*vmap)[t[1]], (*vmap)[t[2]]};
-    out.insert(canonical(t));
-  }
-  return out;
-}
+using test::canonical;
+using test::face_set;
+using test::Tri;
 
 class ProgressiveMeshSuite : public ::testing::TestWithParam<test::KnownMesh> {};
 
