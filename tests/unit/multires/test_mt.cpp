@@ -13,6 +13,7 @@
 #include "meshlod/metrics/compare.hpp"
 #include "meshlod/metrics/mesh_info.hpp"
 #include "meshlod/multires/mt_format.hpp"
+#include "multires/corrupt_bytes.hpp"
 #include "multires/face_sets.hpp"
 #include "test_meshes.hpp"
 
@@ -202,12 +203,7 @@ TEST(MtFormat, MalformedFilesGiveIoErrorNeverACrash) {
   std::uint32_t state = 777;
   for (int trial = 0; trial < 300; ++trial) {
     bad = good;
-    for (int k = 0; k < 1 + trial % 4; ++k) {
-      state = state * 1664525u + 1013904223u;
-      const std::size_t at = state % bad.size();
-      state = state * 1664525u + 1013904223u;
-      bad[at] = static_cast<std::byte>(state >> 24);
-    }
+    test::corrupt_bytes(bad, 1 + trial % 4, state);
     try {
       const MultiTriangulation m = decode_multi_triangulation(bad, "bad.mt");
       (void)m.extract(0.01);

@@ -7,6 +7,7 @@
 
 #include "meshlod/core/error.hpp"
 #include "meshlod/metrics/mesh_info.hpp"
+#include "multires/corrupt_bytes.hpp"
 #include "multires/face_sets.hpp"
 #include "test_meshes.hpp"
 
@@ -96,12 +97,7 @@ TEST(PmFormat, MalformedFilesGiveIoErrorNeverACrash) {
   std::uint32_t state = 12345;
   for (int trial = 0; trial < 300; ++trial) {
     bad = good;
-    for (int k = 0; k < 1 + trial % 4; ++k) {
-      state = state * 1664525u + 1013904223u;
-      const std::size_t at = state % bad.size();
-      state = state * 1664525u + 1013904223u;
-      bad[at] = static_cast<std::byte>(state >> 24);
-    }
+    test::corrupt_bytes(bad, 1 + trial % 4, state);
     expect_io_error(bad);
   }
 }
