@@ -60,11 +60,14 @@ Action add_simplify_command(CLI::App& app) {
   (void)error;
   command->add_flag("--absolute-error", options->settings.error_is_absolute, "--max-error is in mesh units");
   command->add_option("--method", options->method, "Simplification method")
-      ->check(CLI::IsMember({"qem", "halfedge", "cluster"}));
+      ->check(CLI::IsMember({"qem", "halfedge", "vertex-removal", "triangle-collapse", "cluster"}));
   command->add_option("--cluster-representative", options->representative,
                       "Output vertex of a cluster cell: quadric (Lindstrom's optimal point) or graded (Rossignac-"
                       "Borrel's most important input vertex)")
       ->check(CLI::IsMember({"quadric", "graded"}));
+  command->add_option("--feature-angle", options->settings.feature_angle,
+                      "vertex-removal: dihedral angle in degrees above which an edge is a feature (180: none)")
+      ->check(CLI::Range(0.0, 180.0));
   command->add_flag("--preserve-boundary", options->settings.preserve_boundary,
                     "Never move or remove boundary vertices");
   command->add_option("--boundary-weight", options->settings.boundary_weight,
@@ -79,9 +82,11 @@ Action add_simplify_command(CLI::App& app) {
   return [options] {
     IndexedMesh mesh = read_input(options->input, options->common);
     SimplifySettings settings = options->settings;
-    settings.method = options->method == "halfedge" ? SimplifyMethod::halfedge
-                      : options->method == "cluster" ? SimplifyMethod::cluster
-                                                     : SimplifyMethod::qem;
+    settings.method = options->method == "halfedge"            ? SimplifyMethod::halfedge
+                      : options->method == "vertex-removal"    ? SimplifyMethod::vertex_removal
+                      : options->method == "triangle-collapse" ? SimplifyMethod::triangle_collapse
+                      : options->method == "cluster"           ? SimplifyMethod::cluster
+                                                               : SimplifyMethod::qem;
     settings.cluster_representative =
         options->representative == "graded" ? ClusterRepresentative::graded : ClusterRepresentative::quadric;
     const IndexedMesh original = options->measure ? mesh : IndexedMesh{};

@@ -76,6 +76,10 @@ class Recorder final : public SimplifyObserver {
 }  // namespace
 
 ProgressiveMesh ProgressiveMesh::build(const IndexedMesh& input, const ProgressiveMeshSettings& settings) {
+  if (settings.simplify.method == SimplifyMethod::vertex_removal) {
+    throw InvalidInput("progressive mesh: vertex removal is not a sequence of edge collapses (use qem, halfedge or "
+                       "triangle_collapse)");
+  }
   IndexedMesh work = input;
   triangulate(work);
   const IndexedMesh triangles = work;  // the faces the recorder's ids refer to

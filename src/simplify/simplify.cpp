@@ -8,7 +8,9 @@
 
 #include "meshlod/core/error.hpp"
 #include "simplify/detail/edge_collapse.hpp"
+#include "simplify/detail/triangle_collapse.hpp"
 #include "simplify/detail/vertex_clustering.hpp"
+#include "simplify/detail/vertex_removal.hpp"
 
 namespace meshlod {
 namespace {
@@ -24,6 +26,9 @@ void validate(const IndexedMesh& mesh, const SimplifySettings& s) {
   }
   if (!(s.min_triangle_quality >= 0.0 && s.min_triangle_quality < 1.0)) {
     throw InvalidInput(fmt::format("min_triangle_quality must be in [0, 1), got {}", s.min_triangle_quality));
+  }
+  if (!(s.feature_angle >= 0.0 && s.feature_angle <= 180.0)) {
+    throw InvalidInput(fmt::format("feature_angle must be in [0, 180] degrees, got {}", s.feature_angle));
   }
   if (!s.locked_vertices.empty() && s.locked_vertices.size() != mesh.vertex_count()) {
     throw InvalidInput(fmt::format("locked_vertices has {} entries, expected 0 or one per vertex ({})",
@@ -130,6 +135,12 @@ SimplifyResult simplify(IndexedMesh& mesh, const SimplifySettings& settings, Sim
       break;
     case SimplifyMethod::cluster:
       detail::cluster_vertices(mesh, settings, rule, result);  // compacts its own output
+      break;
+    case SimplifyMethod::vertex_removal:
+      detail::remove_vertices(mesh, settings, rule, observer, result);
+      break;
+    case SimplifyMethod::triangle_collapse:
+      detail::collapse_triangles(mesh, settings, rule, observer, result);
       break;
   }
   if (settings.method != SimplifyMethod::cluster) compact(mesh, result);

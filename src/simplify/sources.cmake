@@ -2,4 +2,8 @@ list(APPEND MESHLOD_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/simplify.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/edge_collapse.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/vertex_clustering.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/mutable_triangles.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/loop_splitting.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/vertex_removal.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/triangle_collapse.cpp
 )

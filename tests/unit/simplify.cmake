@@ -3,5 +3,6 @@ meshlod_add_test(test_simplify
   ${CMAKE_CURRENT_LIST_DIR}/simplify/test_simplify.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simplify/test_quadric.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simplify/test_vertex_clustering.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/simplify/test_decimation.cpp
 )
 target_include_directories(test_simplify PRIVATE ${CMAKE_CURRENT_LIST_DIR})

@@ -50,7 +50,8 @@ class ProgressiveMesh {
 
   /// Builds a progressive mesh by recording simplify(input). Polygon meshes are triangulated first.
   /// Per-vertex attributes (normals, colors, uvs) are kept per vertex in the input's values. The current level is
-  /// the full resolution. Throws InvalidInput like simplify(). O(F log F) time, O(V + F) memory.
+  /// the full resolution. Throws InvalidInput like simplify(), and for SimplifyMethod::vertex_removal (not a
+  /// sequence of edge collapses). O(F log F) time, O(V + F) memory.
   [[nodiscard]] static ProgressiveMesh build(const IndexedMesh& input, const ProgressiveMeshSettings& settings = {});
 
   /// Assembles a progressive mesh from raw arrays (what the .pm reader produces). See the member docs below for

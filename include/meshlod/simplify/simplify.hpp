@@ -47,6 +47,15 @@ enum class SimplifyMethod {
   /// averaged per cell; preserve_boundary and the observer's per-collapse callbacks are not used. O(V + F) per
   /// search pass (usually fewer than 10 passes).
   cluster,
+  /// Schroeder–Zarge–Lorensen decimation (1992): vertices are classified (simple, boundary, interior edge,
+  /// corner, complex) and removed in order of their distance to the average plane of their ring (simple) or to
+  /// the line of their two boundary or feature neighbours (boundary, interior edge); the hole is retriangulated by
+  /// recursive loop splitting. Corner and complex vertices stay. See SimplifySettings::feature_angle.
+  vertex_removal,
+  /// Triangle collapse (Hamann 1994): a whole triangle merges into one point (the minimiser of its three
+  /// vertices' summed quadrics), smallest curvature-weighted area first; removes two vertices and four faces
+  /// (fewer at a boundary) per operation.
+  triangle_collapse,
 };
 
 /// How SimplifyMethod::cluster places each cell's representative vertex.
@@ -115,6 +124,11 @@ struct SimplifySettings {
   /// (StopReason::cancelled) with a valid, partly simplified mesh. May be empty.
   std::function<bool(double)> progress{};
 
+  /// SimplifyMethod::vertex_removal only: an interior edge whose faces' normals differ by more than this many
+  /// degrees is a feature edge (a vertex on two is an interior-edge vertex, on one or more than two a corner,
+  /// which is never removed). Range [0, 180]; 180 = no feature edges.
+  double feature_angle = 30.0;
+
   /// SimplifyMethod::cluster only: how each cell's representative is chosen.
   ClusterRepresentative cluster_representative = ClusterRepresentative::quadric;
 
@@ -129,7 +143,9 @@ struct SimplifyResult {
   std::size_t input_faces = 0;
   std::size_t output_vertices = 0;
   std::size_t output_faces = 0;
-  std::size_t collapses = 0;  ///< collapses applied
+  /// Operations applied: collapses; for vertex_removal, vertices removed; for triangle_collapse, two per triangle
+  /// (it is reported as two edge collapses).
+  std::size_t collapses = 0;
   /// Candidate collapses refused, by RejectReason. A candidate may be refused once per pass (it is re-examined in
   /// the next pass, when its neighbourhood may have changed). Refusals by vertex kind
   /// (locked, boundary: permanent) are counted once per edge.
@@ -149,7 +165,9 @@ struct SimplifyResult {
 };
 
 /// One applied edge collapse, in input indices (vertex and face ids are stable during the run: the kept vertex
-/// keeps its input index, surviving faces keep theirs).
+/// keeps its input index, surviving faces keep theirs). A triangle collapse (a, b, c) → p is reported as the two
+/// collapses b → a and c → a. A vertex removal has kept = kInvalidIndex and new_position = removed_position; its
+/// retriangulated faces reuse the ids of the ring's faces, and removed_faces are the ids left over.
 struct CollapseRecord {
   Index kept = kInvalidIndex;     ///< the vertex that stays
   Index removed = kInvalidIndex;  ///< the vertex that disappears
