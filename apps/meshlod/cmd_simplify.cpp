@@ -28,6 +28,7 @@ const char* reject_reason_name(RejectReason reason) {
     case RejectReason::boundary: return "boundary";
     case RejectReason::locked: return "locked";
     case RejectReason::observer: return "observer";
+    case RejectReason::seam: return "seam";
     case RejectReason::count_: break;
   }
   return "unknown";

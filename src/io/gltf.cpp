@@ -13,6 +13,8 @@
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
 #include <set>
 #include <sstream>
 #include <type_traits>
@@ -479,15 +481,52 @@ tinygltf::Model new_model() {
   return model;
 }
 
+/// glTF attributes are per vertex: every distinct (vertex, corner UV, corner normal) of a triangle mesh becomes a
+/// vertex of its own, so UV seams and normal creases survive. Vertices are numbered in first-use order.
+IndexedMesh split_wedges(const IndexedMesh& in) {
+  const bool has_uv = !in.corner_uvs.empty(), has_n = !in.corner_normals.empty();
+  const std::size_t corners = in.indices.size();
+  std::vector<std::array<Index, 4>> keys(corners);  // vertex, uv, normal, corner
+  for (std::size_t c = 0; c < corners; ++c) {
+    keys[c] = {in.indices[c], has_uv ? in.corner_uvs.indices[c] : 0, has_n ? in.corner_normals.indices[c] : 0,
+               static_cast<Index>(c)};
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<Index> first(corners);  // the first corner of each corner's group
+  for (std::size_t i = 0; i < corners; ++i) {
+    const bool same = i > 0 && std::equal(keys[i].begin(), keys[i].begin() + 3, keys[i - 1].begin());
+    first[keys[i][3]] = same ? first[keys[i - 1][3]] : keys[i][3];
+  }
+  IndexedMesh out;
+  out.face_materials = in.face_materials;
+  out.material_names = in.material_names;
+  std::vector<Index> vertex_of_group(corners, kInvalidIndex);
+  for (std::size_t c = 0; c < corners; ++c) {
+    Index& id = vertex_of_group[first[c]];
+    if (id == kInvalidIndex) {
+      id = static_cast<Index>(out.positions.size());
+      const Index v = in.indices[c];
+      out.positions.push_back(in.positions[v]);
+      if (has_uv || !in.uvs.empty()) out.uvs.push_back(has_uv ? in.corner_uvs.at_corner(c) : in.uvs[v]);
+      if (has_n || !in.normals.empty()) out.normals.push_back(has_n ? in.corner_normals.at_corner(c) : in.normals[v]);
+      if (!in.colors.empty()) out.colors.push_back(in.colors[v]);
+    }
+    out.indices.push_back(id);
+  }
+  return out;
+}
+
 /// Appends `input` as one triangle primitive of a new glTF mesh; returns the mesh's index.
 int add_gltf_mesh(tinygltf::Model& model, const IndexedMesh& input) {
   IndexedMesh triangulated;
   const IndexedMesh* mesh = &input;
   if (!input.is_triangle_mesh()) {
     triangulated = input;
-    triangulated.corner_normals = {};
-    triangulated.corner_uvs = {};
     triangulate(triangulated);
+    mesh = &triangulated;
+  }
+  if (!mesh->corner_uvs.empty() || !mesh->corner_normals.empty()) {
+    triangulated = split_wedges(*mesh);
     mesh = &triangulated;
   }
   tinygltf::Primitive prim;

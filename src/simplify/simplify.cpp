@@ -67,8 +67,22 @@ void gather(std::vector<T>& values, const std::vector<Index>& origin) {
   values.swap(out);
 }
 
-// Removes deleted faces and unused vertices; fills the birth indices; carries per-vertex and per-face attributes.
-void compact(IndexedMesh& mesh, SimplifyResult& result) {
+// The corners of the surviving faces (an attribute whose values the method kept current), else nothing.
+template <typename T>
+void gather_corners(CornerAttribute<T>& a, const std::vector<Index>& face_origin, bool keep) {
+  if (!keep || a.empty()) {
+    a = {};
+    return;
+  }
+  std::vector<Index> out;
+  out.reserve(3 * face_origin.size());
+  for (const Index f : face_origin) out.insert(out.end(), a.indices.begin() + 3 * f, a.indices.begin() + 3 * f + 3);
+  a.indices.swap(out);
+}
+
+// Removes deleted faces and unused vertices; fills the birth indices; carries per-vertex and per-face attributes,
+// and the corner attributes when the method maintained them (else they are dropped).
+void compact(IndexedMesh& mesh, SimplifyResult& result, bool keep_corners) {
   const std::size_t nv = mesh.vertex_count();
   const std::size_t nf = mesh.indices.size() / 3;
   std::vector<Index> remap(nv, kInvalidIndex);
@@ -97,8 +111,8 @@ void compact(IndexedMesh& mesh, SimplifyResult& result) {
   gather(mesh.uvs, result.vertex_origin);
   for (NamedChannel& c : mesh.channels) gather(c.values, result.vertex_origin);
   gather(mesh.face_materials, result.face_origin);
-  mesh.corner_normals = {};
-  mesh.corner_uvs = {};
+  gather_corners(mesh.corner_uvs, result.face_origin, keep_corners);
+  gather_corners(mesh.corner_normals, result.face_origin, keep_corners);
 
   result.output_vertices = mesh.vertex_count();
   result.output_faces = mesh.face_count();
@@ -143,7 +157,8 @@ SimplifyResult simplify(IndexedMesh& mesh, const SimplifySettings& settings, Sim
       detail::collapse_triangles(mesh, settings, rule, observer, result);
       break;
   }
-  if (settings.method != SimplifyMethod::cluster) compact(mesh, result);
+  const bool keeps_corners = settings.method == SimplifyMethod::qem || settings.method == SimplifyMethod::halfedge;
+  if (settings.method != SimplifyMethod::cluster) compact(mesh, result, keeps_corners);
   result.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   if (observer) observer->on_finish(result);
   return result;

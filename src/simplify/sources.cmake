@@ -1,6 +1,7 @@
 list(APPEND MESHLOD_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/simplify.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/edge_collapse.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/wedges.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/vertex_clustering.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/mutable_triangles.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/loop_splitting.cpp

@@ -6,3 +6,5 @@ meshlod_add_test(test_simplify
   ${CMAKE_CURRENT_LIST_DIR}/simplify/test_decimation.cpp
 )
 target_include_directories(test_simplify PRIVATE ${CMAKE_CURRENT_LIST_DIR})
+meshlod_add_test(test_simplify_seams ${CMAKE_CURRENT_LIST_DIR}/simplify/test_simplify_seams.cpp)
+target_include_directories(test_simplify_seams PRIVATE ${CMAKE_CURRENT_LIST_DIR})

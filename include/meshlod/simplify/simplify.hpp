@@ -80,12 +80,13 @@ enum class StopReason {
 
 /// The kind of filter that refused a candidate collapse (index into SimplifyResult::rejected).
 enum class RejectReason {
-  flip,            ///< a face would turn over (against its current normal or the input surface's normal)
+  flip,            ///< a face would turn over (against its current normal or the input surface's normal, or in UV)
   degenerate,      ///< a face would become a sliver below SimplifySettings::min_triangle_quality
   link_condition,  ///< the collapse would change the topology (pinch, close a hole, create a non-manifold edge)
   boundary,        ///< preserve_boundary forbids moving a boundary vertex
   locked,          ///< both endpoints are locked (or non-manifold, which the engine treats as locked)
   observer,        ///< SimplifyObserver::allow_collapse returned false
+  seam,            ///< the collapse would move a UV or normal seam or a material border off its polyline
   count_,
 };
 
@@ -195,7 +196,11 @@ struct SimplifyObserver {
 /// Simplifies a triangle mesh in place.
 ///
 /// Polygon meshes are triangulated first. Per-vertex attributes (normals, colors, uvs, channels) and face materials
-/// are carried to the surviving vertices and faces; corner (wedge) attributes are dropped in this version.
+/// are carried to the surviving vertices and faces. Corner (wedge) attributes — corner_uvs, corner_normals — are
+/// carried by qem and halfedge: seams (edges where the corners of the two faces differ, or the materials do) are
+/// kept like a boundary (a seam vertex moves only along its seam, seam corners never move), no UV triangle turns
+/// over, and where qem moves a vertex its corners get the attributes interpolated at the new position (halfedge
+/// keeps input values); the other methods drop them.
 /// Vertices no face uses are dropped. Non-manifold vertices are kept fixed; the topology of the manifold part
 /// (Euler characteristic, genus, boundary loops, no new non-manifold edge) is preserved. Deterministic.
 ///

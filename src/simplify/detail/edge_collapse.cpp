@@ -5,13 +5,16 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "meshlod/metrics/point_triangle_distance.hpp"
 #include "meshlod/simplify/quadric.hpp"
+#include "simplify/detail/wedges.hpp"
 
 // Data layout. The engine does not use core's Connectivity: a collapse rewrites the faces around the removed
 // vertex, which a static half-edge structure cannot follow, and the collapse loop only ever needs "faces around a
@@ -38,6 +41,16 @@
 //   r complex/locked no          no         no         no
 // (*) through the link condition with a virtual vertex joined to every boundary vertex: a boundary edge's link
 // holds the virtual vertex, an interior edge's does not, so pinches and hole closures are refused.
+//
+// Seams (meshes with corner UVs or normals, or face materials; see wedges.hpp), on top of that table:
+//                 k no seam   k seam      k seam corner
+//   r no seam        yes         p = k (*)   p = k (*)
+//   r seam           no          along a seam edge only (**)
+//   r seam corner    no          no          no
+// A seam vertex has exactly two edges whose faces differ at it (in a wedge or a material) and is not on the
+// boundary; any other vertex with such an edge is a seam corner and never moves. (*) not for a boundary r, nor
+// across an edge whose faces differ at k. (**) an edge whose faces differ at both ends, p = k also for qem: seam
+// vertices stay input seam vertices with their input values, so a seam keeps its polyline and stays closed.
 
 namespace meshlod::detail {
 namespace {
@@ -48,6 +61,9 @@ constexpr std::uint8_t kLocked = 4;        // SimplifySettings::locked_vertices
 constexpr std::uint8_t kBorderLocked = 8;  // SimplifySettings::preserve_boundary on a boundary vertex
 constexpr std::uint8_t kFixed = kComplex | kLocked | kBorderLocked;
 constexpr std::uint8_t kDead = 16;  // collapsed away
+constexpr std::uint8_t kSeam = 32;        // two edges whose faces differ at it: moves only along them
+constexpr std::uint8_t kSeamCorner = 64;  // any other vertex with such an edge: never moves
+constexpr std::uint8_t kSeamAny = kSeam | kSeamCorner;
 
 // Reference-normal guard: a changed face must keep dot(n, reference) > kNormalMargin · |n| · |reference|.
 constexpr double kNormalMargin = 1e-3;
@@ -94,7 +110,8 @@ class Engine {
  public:
   Engine(IndexedMesh& mesh, const SimplifySettings& settings, const StopRule& stop, Placement placement,
          SimplifyObserver* observer, SimplifyResult& result)
-      : pos_(mesh.positions),
+      : mesh_(mesh),
+        pos_(mesh.positions),
         indices_(mesh.indices),
         settings_(settings),
         stop_(stop),
@@ -118,6 +135,12 @@ class Engine {
   [[nodiscard]] bool check_link(Index r, Index k, std::array<Index, 2>& removed_faces, int& removed_count);
   [[nodiscard]] bool check_faces(Index moving, Index replacement, const Vec3& p, Index skip_vertex,
                                  RejectReason& why) const;
+  [[nodiscard]] bool seam_allows(Index r, Index k) const;
+  [[nodiscard]] int seam_mask(Index a, Index b) const;
+  void sector(Index v, Index start, std::vector<Index>& out) const;
+  [[nodiscard]] bool plan_wedges(const Choice& c, const std::array<Index, 2>& removed_faces, int removed_count,
+                                 RejectReason& why);
+  void commit_wedges(const Choice& c);
   void apply(const Choice& c, const std::array<Index, 2>& removed_faces, int removed_count);
   void erase_face(Index v, Index f);
   void compact_pool(std::size_t extra);
@@ -126,6 +149,7 @@ class Engine {
 
   [[nodiscard]] std::span<const Index> faces_of(Index v) const { return {pool_.data() + slot_[v].begin, slot_[v].size}; }
 
+  IndexedMesh& mesh_;             // its corner attributes are written back at the end
   std::vector<Vec3>& pos_;        // the caller's, written back at the end
   std::vector<Index>& indices_;   // the caller's, written back at the end
   // The engine works on its own copy, vertices in Morton order and faces by their first vertex: scanned meshes
@@ -163,6 +187,19 @@ class Engine {
   std::vector<Index> order_;
   std::vector<Index> bucket_start_;
   std::vector<Index> ring_;
+
+  Wedges wedges_;
+  // The wedge update planned for the collapse being checked (plan_wedges), applied by commit_wedges: per side of
+  // the collapsed edge (1 or 2), the wedge that r's corners and, when it changes, k's corners of that side get.
+  struct WedgePlan {
+    int sides = 1;
+    bool k_changes = false;
+    std::array<Index, 2> wedge{};
+    std::array<bool, 2> fresh{};
+    std::array<WedgeValue, 2> value{};
+    std::array<std::vector<Index>, 2> r_faces, k_faces;
+  } plan_;
+  std::vector<Index> sector_;
 };
 
 std::uint32_t Engine::next_stamp() {
@@ -224,6 +261,7 @@ void Engine::reorder() {
 }
 
 void Engine::write_back() {
+  wedges_.write_back(mesh_, face_old_, tri_);
   for (std::size_t n = 0; n < vertex_count_; ++n) pos_[vertex_old_[n]] = vx_[n].p;
   const std::size_t nf = tri_.size() / 3;
   for (std::size_t n = 0; n < nf; ++n) {
@@ -237,6 +275,7 @@ void Engine::write_back() {
 
 void Engine::build_adjacency() {
   reorder();
+  wedges_.build(mesh_, face_old_);
   const std::size_t nf = tri_.size() / 3;
   slot_.assign(vertex_count_, Slot{});
   // Faces that repeat a vertex carry no surface: drop them up front.
@@ -309,12 +348,28 @@ void Engine::classify_and_build_quadrics() {
       return static_cast<int>(std::count(side.begin(), side.end(), w));
     };
     bool complex = false;
-    int boundary_out = 0, boundary_in = 0;
+    int boundary_out = 0, boundary_in = 0, seams = 0;
     std::size_t start = 0;
     for (std::size_t i = 0; i < d && !complex; ++i) {
       // Edge v → nxt[i]: the same direction count (out) must be 1, the reverse (in) 0 or 1.
       const int out_n = count(nxt, nxt[i]), in_n = count(prv, nxt[i]);
       if (out_n != 1 || in_n > 1) complex = true;
+      if (in_n == 1 && wedges_.is_active()) {
+        // A seam edge gets the boundary's perpendicular plane, about the mean normal of its two faces (the same
+        // plane at both ends); it makes v a seam vertex where the faces differ at v.
+        const Index g = face[static_cast<std::size_t>(std::find(prv.begin(), prv.end(), nxt[i]) - prv.begin())];
+        const bool at_v = !wedges_.same_at(tri_, face[i], g, v);
+        if (at_v || !wedges_.same_at(tri_, face[i], g, nxt[i])) {
+          seams += at_v ? 1 : 0;
+          const Vec3 e = vx_[nxt[i]].p - vx_[v].p;
+          const Vec3 nb = e.cross(face_normal[face[i]] + face_normal[g]);
+          const double len = nb.norm();
+          if (len > 0) {
+            const Vec3 u = nb / len;
+            q += Quadric::plane(u, -u.dot(vx_[v].p), settings_.boundary_weight * e.squaredNorm(), 0.0);
+          }
+        }
+      }
       if (in_n == 0) {
         ++boundary_out;
         const Vec3 e = vx_[nxt[i]].p - vx_[v].p;
@@ -360,6 +415,7 @@ void Engine::classify_and_build_quadrics() {
       vx_[v].flags |= kBoundary;
       if (settings_.preserve_boundary) vx_[v].flags |= kBorderLocked;
     }
+    if (!complex && seams > 0) vx_[v].flags |= (seams == 2 && boundary_out == 0) ? kSeam : kSeamCorner;
     if (!settings_.locked_vertices.empty() && settings_.locked_vertices[vertex_old_[v]]) vx_[v].flags |= kLocked;
     vx_[v].q = q;
     const double len = ref.norm();
@@ -380,15 +436,26 @@ Vec3 Engine::optimal_position(const Quadric& q, const Vec3& pa, const Vec3& pb) 
 bool Engine::choose(Index a, Index b, Choice& c, RejectReason& why) const {
   const std::uint8_t fa = vx_[a].flags, fb = vx_[b].flags;
   // a may go into b if a is free, and b is not complex unless a is interior.
-  const bool a_into_b = !(fa & kFixed) && (!(fb & kComplex) || !(fa & kBoundary));
-  const bool b_into_a = !(fb & kFixed) && (!(fa & kComplex) || !(fb & kBoundary));
+  bool a_into_b = !(fa & kFixed) && (!(fb & kComplex) || !(fa & kBoundary));
+  bool b_into_a = !(fb & kFixed) && (!(fa & kComplex) || !(fb & kBoundary));
   if (!a_into_b && !b_into_a) {
     why = ((fa | fb) & (kLocked | kComplex)) ? RejectReason::locked : RejectReason::boundary;
     return false;
   }
+  const bool on_seam = ((fa | fb) & kSeamAny) != 0;
+  if (on_seam) {
+    a_into_b = a_into_b && seam_allows(a, b);
+    b_into_a = b_into_a && seam_allows(b, a);
+    if (!a_into_b && !b_into_a) {
+      why = RejectReason::seam;
+      return false;
+    }
+  }
   const Quadric q = vx_[a].q + vx_[b].q;
   if (a_into_b && b_into_a) {
-    if (placement_ == Placement::endpoint) {
+    // Two seam vertices of one seam edge: one goes into the other, so seam vertices stay input seam vertices and
+    // the seam keeps its polyline (a position on the edge would drift off it collapse after collapse).
+    if (placement_ == Placement::endpoint || on_seam) {
       const double cost_keep_b = q.mean_squared_distance(vx_[b].p);
       const double cost_keep_a = q.mean_squared_distance(vx_[a].p);
       const bool keep_b = cost_keep_b < cost_keep_a || (cost_keep_b == cost_keep_a && b < a);
@@ -418,6 +485,147 @@ bool Engine::choose(Index a, Index b, Choice& c, RejectReason& why) const {
   c.position = vx_[c.kept].p;  // the kept vertex is fixed
   c.cost = q.mean_squared_distance(c.position);
   return true;
+}
+
+// The seam rows of the legality table at the top of this file (r into k).
+bool Engine::seam_allows(Index r, Index k) const {
+  const std::uint8_t fr = vx_[r].flags, fk = vx_[k].flags;
+  if (fr & kSeamCorner) return false;
+  if (fr & kSeam) return (fk & kSeamAny) && seam_mask(r, k) == 3;  // an edge of this seam at both ends
+  if (!(fk & kSeamAny)) return true;
+  // A vertex off the seams joins a seam vertex (which stays) across an edge where k's wedge is continuous.
+  return !(fr & kBoundary) && seam_mask(r, k) == 0;
+}
+
+// Where the two faces of edge a–b differ: bit 0 at a, bit 1 at b (a material border: both); 0 on a boundary or
+// non-manifold edge.
+int Engine::seam_mask(Index a, Index b) const {
+  std::array<Index, 2> f{};
+  int n = 0;
+  for (const Index g : faces_of(a)) {
+    const Index* t = &tri_[3 * g];
+    if (t[0] == b || t[1] == b || t[2] == b) {
+      if (n == 2) return 0;  // non-manifold: never a seam edge the engine moves along
+      f[n++] = g;
+    }
+  }
+  if (n != 2) return 0;
+  return (wedges_.same_at(tri_, f[0], f[1], a) ? 0 : 1) | (wedges_.same_at(tri_, f[0], f[1], b) ? 0 : 2);
+}
+
+// The faces around v reachable from `start` without crossing a seam edge (v's side of its seams holding start).
+void Engine::sector(Index v, Index start, std::vector<Index>& out) const {
+  out.clear();
+  out.push_back(start);
+  const auto faces = faces_of(v);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const Index g = out[i];
+    const Index* t = &tri_[3 * g];
+    for (int j = 0; j < 3; ++j) {
+      const Index u = t[j];
+      if (u == v) continue;
+      for (const Index h : faces) {  // the face across edge v–u
+        if (h == g || std::find(out.begin(), out.end(), h) != out.end()) continue;
+        const Index* s = &tri_[3 * h];
+        if ((s[0] == u || s[1] == u || s[2] == u) && wedges_.same_at(tri_, g, h, v)) out.push_back(h);
+      }
+    }
+  }
+}
+
+// Decides the wedges after collapsing c.removed (r) into c.kept (k), and refuses a collapse that would fold a seam
+// onto itself or turn a UV triangle over. Sides: the removed faces f1, f2; r's corners on f_i's side take k's
+// wedge of f_i. k moves (qem) only when neither vertex is on a seam: its one wedge then gets the attributes of the
+// current face nearest to the new position, interpolated barycentrically there.
+bool Engine::plan_wedges(const Choice& c, const std::array<Index, 2>& removed_faces, int removed_count,
+                         RejectReason& why) {
+  const Index r = c.removed, k = c.kept;
+  const bool r_seam = (vx_[r].flags & kSeam) != 0;
+  WedgePlan& plan = plan_;
+  plan.sides = r_seam ? 2 : 1;
+  plan.k_changes = c.position != vx_[k].p;
+  if (r_seam) {
+    if (removed_count != 2) {
+      why = RejectReason::seam;
+      return false;
+    }
+    // r's other seam edge must not be an edge of a removed face: the collapse would fold the seam onto k's.
+    for (int i = 0; i < removed_count; ++i) {
+      const Index* t = &tri_[3 * removed_faces[i]];
+      const Index w = t[0] != r && t[0] != k ? t[0] : (t[1] != r && t[1] != k ? t[1] : t[2]);
+      if (seam_mask(r, w) != 0) {
+        why = RejectReason::seam;
+        return false;
+      }
+    }
+  }
+  if (!wedges_.has_values()) return true;  // material borders only: nothing to carry
+  const auto is_removed = [&](Index f) {
+    return f == removed_faces[0] || (removed_count == 2 && f == removed_faces[1]);
+  };
+  for (int s = 0; s < 2; ++s) plan.r_faces[s].clear(), plan.k_faces[s].clear();
+  // r's faces by side.
+  if (r_seam) sector(r, removed_faces[0], sector_);
+  for (const Index f : faces_of(r)) {
+    if (is_removed(f)) continue;
+    const bool first = !r_seam || std::find(sector_.begin(), sector_.end(), f) != sector_.end();
+    plan.r_faces[first ? 0 : 1].push_back(f);
+  }
+  if (plan.k_changes) {
+    for (const Index f : faces_of(k)) {
+      if (!is_removed(f)) plan.k_faces[0].push_back(f);
+    }
+  }
+  for (int s = 0; s < plan.sides; ++s) {
+    const Index f = removed_faces[s];
+    plan.wedge[s] = wedges_.at(tri_, f, k);
+    plan.fresh[s] = plan.k_changes;
+    if (!plan.k_changes) continue;
+    double best = std::numeric_limits<double>::infinity();
+    for (const Index v : {r, k}) {
+      for (const Index g : faces_of(v)) {
+        const Index* t = &tri_[3 * g];
+        const TrianglePoint cp = closest_point_on_triangle(c.position, vx_[t[0]].p, vx_[t[1]].p, vx_[t[2]].p);
+        if (cp.squared_distance < best) {
+          best = cp.squared_distance;
+          plan.value[s] = blend(wedges_.value(wedges_.at(tri_, g, t[0])), wedges_.value(wedges_.at(tri_, g, t[1])),
+                                wedges_.value(wedges_.at(tri_, g, t[2])), cp.barycentric);
+        }
+      }
+    }
+  }
+  if (!wedges_.has_uvs()) return true;
+  // No UV triangle may turn over (or collapse) where it had an orientation.
+  const auto keeps_orientation = [&](Index f, Index v, const Vec2& uv) {
+    const double before = wedges_.uv_area(tri_, f, kInvalidIndex, uv);
+    const double after = wedges_.uv_area(tri_, f, v, uv);
+    return before > 0 ? after > 0 : (before < 0 ? after < 0 : true);
+  };
+  for (int s = 0; s < plan.sides; ++s) {
+    const Vec2 uv = plan.fresh[s] ? plan.value[s].uv : wedges_.value(plan.wedge[s]).uv;
+    for (const Index f : plan.r_faces[s]) {
+      if (!keeps_orientation(f, r, uv)) {
+        why = RejectReason::flip;
+        return false;
+      }
+    }
+    for (const Index f : plan.k_faces[s]) {
+      if (!keeps_orientation(f, k, uv)) {
+        why = RejectReason::flip;
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+void Engine::commit_wedges(const Choice& c) {
+  WedgePlan& plan = plan_;
+  for (int s = 0; s < plan.sides; ++s) {
+    const Index w = plan.fresh[s] ? wedges_.add(plan.value[s]) : plan.wedge[s];
+    for (const Index f : plan.r_faces[s]) wedges_.set(tri_, f, c.removed, w);
+    for (const Index f : plan.k_faces[s]) wedges_.set(tri_, f, c.kept, w);
+  }
 }
 
 bool Engine::has_halfedge(Index from, Index to) const {
@@ -593,6 +801,7 @@ void Engine::compact_pool(std::size_t extra) {
 
 void Engine::apply(const Choice& c, const std::array<Index, 2>& removed_faces, int removed_count) {
   const Index r = c.removed, k = c.kept;
+  if (wedges_.has_values()) commit_wedges(c);
   for (int i = 0; i < removed_count; ++i) {
     const Index f = removed_faces[i];
     for (int j = 0; j < 3; ++j) {
@@ -726,6 +935,10 @@ void Engine::run() {
       }
       if (!check_faces(c.removed, c.kept, c.position, c.kept, why) ||
           (c.position != vx_[c.kept].p && !check_faces(c.kept, c.kept, c.position, c.removed, why))) {
+        refuse(why);
+        continue;
+      }
+      if (wedges_.is_active() && !plan_wedges(c, removed_faces, removed_count, why)) {
         refuse(why);
         continue;
       }

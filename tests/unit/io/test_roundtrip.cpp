@@ -217,6 +217,19 @@ TEST(ObjRoundTrip, UvAndNormalSeamsSurviveAsCornerAttributes) {
       EXPECT_EQ(tri.corner_uvs.at_corner(c), right_quad ? Vec2(0.5, 0) : Vec2(1, 0));
     }
   }
+
+  // glTF has per-vertex attributes only: the seam's two vertices are written twice, once per side.
+  for (const bool binary : {false, true}) {
+    const IndexedMesh gltf = parse(write_gltf(tri, binary), binary ? FileFormat::glb : FileFormat::gltf);
+    ASSERT_EQ(gltf.indices.size(), tri.indices.size());
+    EXPECT_EQ(gltf.vertex_count(), 8u);
+    for (std::size_t c = 0; c < tri.indices.size(); ++c) {
+      const Index v = gltf.indices[c];
+      EXPECT_LE((gltf.positions[v] - tri.positions[tri.indices[c]]).norm(), 1e-6) << "corner " << c;
+      EXPECT_LE((gltf.uvs[v] - tri.corner_uvs.at_corner(c)).norm(), 1e-6) << "corner " << c;
+      EXPECT_LE((gltf.normals[v] - tri.corner_normals.at_corner(c)).norm(), 1e-6) << "corner " << c;
+    }
+  }
 }
 
 TEST(ObjRoundTrip, MaterialsColorsAndVertexUvs) {
