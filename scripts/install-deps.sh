@@ -4,8 +4,9 @@
 set -euo pipefail
 level=${1:-build}
 
+# libgdal-dev: GeoTIFF and the other GDAL rasters for `meshlod terrain` (optional at configure time; ~70 s to install)
 build_pkgs=(cmake g++ make pkg-config libeigen3-dev libcli11-dev libfmt-dev libtinygltf-dev nlohmann-json3-dev
-            libstb-dev libtbb-dev)
+            libstb-dev libtbb-dev libgdal-dev)
 test_pkgs=(libgtest-dev libgmock-dev clang libclang-rt-14-dev libcgal-demo assimp-testmodels libcgal-dev libopenmesh-dev)
 bench_pkgs=(libbenchmark-dev libassimp-dev libmeshoptimizer-dev libcgal-dev libopenmesh-dev libopenmesh-apps meshlab xvfb xauth time
             nodejs npm libnanoflann-dev)

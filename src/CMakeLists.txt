@@ -15,3 +15,4 @@ target_include_directories(meshlod PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR
 target_link_libraries(meshlod PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads TBB::tbb
                               PRIVATE TinyGLTF::TinyGLTF $<BUILD_INTERFACE:meshlod_warnings>
                                       $<BUILD_INTERFACE:meshlod_sanitizers>)
+include(${CMAKE_CURRENT_SOURCE_DIR}/terrain/dependencies.cmake)  # optional GDAL

@@ -7,6 +7,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "meshlod/core/error.hpp"
 #include "meshlod/geometry/delaunay_2d.hpp"
@@ -71,18 +72,20 @@ class GreedyBuilder {
       for (Index t : dt_.changed_triangles()) refresh(t, static_cast<std::uint32_t>(level));
       ++result_.insertions;
     }
-    result_.max_error = seq.level_error.back();
     result_.level = level;
     result_.stop_reason = reason;
 
     // The mesh: the live triangles (grid counter-clockwise), optionally thinned, then in world coordinates.
+    // Triangles holding a no-data sample are left out: the mesh has holes where the raster has no data.
     std::vector<std::array<Index, 3>> triangles;
     std::vector<double> errors;
     triangles.reserve(dt_.triangle_count());
     for (Index t = 0; t < dt_.triangle_count(); ++t) {
+      if (has_nodata_[t]) continue;
       triangles.push_back(dt_.triangle(t));
       errors.push_back(errors_[t]);
     }
+    result_.max_error = errors.empty() ? 0.0 : *std::max_element(errors.begin(), errors.end());
     if (settings_.remove_redundant_vertices && reason != TerrainStopReason::max_faces) {
       std::vector<terrain_detail::GridVertex> grid;
       grid.reserve(seq.vertices.size());
@@ -107,7 +110,6 @@ class GreedyBuilder {
     }
     mesh.indices.reserve(triangles.size() * 3);
     for (auto tri : triangles) {
-      if (!is_valid_vertex(tri[0]) || !is_valid_vertex(tri[1]) || !is_valid_vertex(tri[2])) continue;
       if (flip) std::swap(tri[1], tri[2]);
       mesh.add_triangle(remap[tri[0]], remap[tri[1]], remap[tri[2]]);
     }
@@ -117,11 +119,6 @@ class GreedyBuilder {
   }
 
  private:
-  [[nodiscard]] bool is_valid_vertex(Index v) const {
-    const auto& p = result_.sequence.vertices[v];
-    return field_.is_valid(p.column, p.row);
-  }
-
   void add_vertex(std::uint32_t x, std::uint32_t y, Index hint = kInvalidIndex) {
     const Index v = dt_.insert(Vec2(x, y), hint);
     if (v != static_cast<Index>(result_.sequence.vertices.size())) {
@@ -136,6 +133,7 @@ class GreedyBuilder {
       errors_.resize(static_cast<std::size_t>(t) + 1, 0.0);
       candidate_.resize(static_cast<std::size_t>(t) + 1, kInvalidIndex);
       record_.resize(static_cast<std::size_t>(t) + 1, kInvalidIndex);
+      has_nodata_.resize(static_cast<std::size_t>(t) + 1, 0);
     }
     const auto tri = dt_.triangle(t);
     const auto& vs = result_.sequence.vertices;
@@ -146,15 +144,26 @@ class GreedyBuilder {
         field_.heights().data(), field_.is_complete() ? nullptr : field_.valid_mask().data(),
         static_cast<std::int64_t>(field_.width()), a.column, a.row, a.height, b.column, b.row, b.height, c.column,
         c.row, c.height);
-    errors_[t] = scan.error;
-    candidate_[t] = scan.x < 0 ? kInvalidIndex : static_cast<Index>(scan.y * static_cast<std::int64_t>(field_.width()) + scan.x);
+    const auto sample_index = [&](std::int64_t x, std::int64_t y) {
+      return x < 0 ? kInvalidIndex : static_cast<Index>(y * static_cast<std::int64_t>(field_.width()) + x);
+    };
+    has_nodata_[t] = scan.has_invalid ? 1 : 0;
+    if (scan.has_invalid) {
+      // Split first, whatever the tolerance, while it holds a valid sample that is not a corner: the triangles
+      // left with no-data samples then hold nothing but no-data and corners, and are dropped from the mesh.
+      candidate_[t] = sample_index(scan.split_x, scan.split_y);
+      errors_[t] = candidate_[t] == kInvalidIndex ? 0.0 : std::numeric_limits<double>::infinity();
+    } else {
+      errors_[t] = scan.error;
+      candidate_[t] = sample_index(scan.x, scan.y);
+    }
     heap_.update(t);
 
     if (!settings_.keep_sequence) return;
     auto& records = result_.sequence.triangles;
     if (record_[t] != kInvalidIndex) records[record_[t]].died = level;
     record_[t] = kInvalidIndex;
-    if (is_valid_vertex(tri[0]) && is_valid_vertex(tri[1]) && is_valid_vertex(tri[2])) {
+    if (!scan.has_invalid) {
       TerrainSequence::Triangle rec;
       rec.v = tri;
       if (field_.geo.cell_x * field_.geo.cell_y < 0) std::swap(rec.v[1], rec.v[2]);
@@ -171,6 +180,7 @@ class GreedyBuilder {
   std::vector<double> errors_;
   std::vector<Index> candidate_;
   std::vector<Index> record_;
+  std::vector<std::uint8_t> has_nodata_;  // per triangle: it holds a no-data sample
   terrain_detail::TriangleHeap heap_;
   GreedyResult result_;
 };

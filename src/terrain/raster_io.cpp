@@ -15,6 +15,7 @@
 #include "io/detail/file_buffer.hpp"
 #include "meshlod/io/atomic_file.hpp"
 #include "meshlod/terrain/height_field.hpp"
+#include "terrain/detail/raster_gdal.hpp"
 
 // stb_image's functions are made static to this file so that another module defining STB_IMAGE_IMPLEMENTATION
 // cannot collide with it at link time.
@@ -301,7 +302,13 @@ HeightField read_height_field(const std::filesystem::path& path, const RasterRea
     } else if (ext == ".png" || has_png_magic(buffer.bytes())) {
       resolved.encoding = RasterEncoding::gray;
     } else {
-      throw IoError(path.string(), {}, "unknown raster format (expected .png or .asc)");
+#ifdef MESHLOD_HAVE_GDAL
+      return terrain_detail::read_gdal_raster(path, options);
+#else
+      throw IoError(path.string(), {},
+                    "unknown raster format (expected .png or .asc; GeoTIFF and other GDAL rasters need meshlod "
+                    "built with GDAL: install libgdal-dev and reconfigure)");
+#endif
     }
   }
   return read_height_field_from_memory(buffer.bytes(), path.string(), resolved);

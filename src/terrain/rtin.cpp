@@ -34,10 +34,13 @@ RtinModel::RtinModel(const HeightField& field) : field_(&field), size_(field.wid
   const std::uint8_t* valid = field.is_complete() ? nullptr : field.valid_mask().data();
   auto height = [&](std::int64_t x, std::int64_t y) { return static_cast<double>(h[y * n + x]); };
   auto is_valid = [&](std::int64_t x, std::int64_t y) { return valid == nullptr || valid[y * n + x] != 0; };
+  // A triangle holding a no-data sample gets an infinite error: it is split down to the finest level, where
+  // extract() drops the triangles with a no-data corner, so the mesh has holes exactly at the no-data samples.
+  constexpr double kNoData = std::numeric_limits<double>::infinity();
   // Error at the midpoint of segment p-q (the plane of any triangle with that edge is the edge's average there).
   auto mid_error = [&](std::int64_t px, std::int64_t py, std::int64_t qx, std::int64_t qy) {
     const std::int64_t mx = (px + qx) / 2, my = (py + qy) / 2;
-    if (!is_valid(mx, my)) return 0.0;
+    if (!is_valid(mx, my) || !is_valid(px, py) || !is_valid(qx, qy)) return kNoData;
     return std::abs(height(mx, my) - 0.5 * (height(px, py) + height(qx, qy)));
   };
 
@@ -74,14 +77,14 @@ RtinModel::RtinModel(const HeightField& field) : field_(&field), size_(field.wid
     double exact;
     if (leg == 2 && ax != cx && ay != cy) {
       // Legs are unit diagonals, hypotenuse of length 2: samples a, b, c, m; only m is not a vertex.
-      exact = mid_error(ax, ay, bx, by);
+      exact = is_valid(cx, cy) ? mid_error(ax, ay, bx, by) : kNoData;
     } else if (leg == 2) {
       // Legs of length 2 along the axes: samples are the vertices and the three edge midpoints.
       exact = std::max({mid_error(ax, ay, bx, by), mid_error(ax, ay, cx, cy), mid_error(bx, by, cx, cy)});
     } else {
-      exact = terrain_detail::scan_triangle(h, valid, n, ax, ay, height(ax, ay), bx, by, height(bx, by), cx, cy,
-                                            height(cx, cy))
-                  .error;
+      const terrain_detail::TriangleScan scan = terrain_detail::scan_triangle(
+          h, valid, n, ax, ay, height(ax, ay), bx, by, height(bx, by), cx, cy, height(cx, cy));
+      exact = scan.has_invalid ? kNoData : scan.error;
     }
     double e = std::max(errors_[my * n + mx], exact);
     // Children (c, a, m) and (b, c, m) have their hypotenuse midpoints at (a + c) / 2 and (b + c) / 2, grid points

@@ -56,8 +56,11 @@ struct GreedyResult {
   double time_ms = 0.0;
 };
 
-/// Builds a terrain mesh by greedy insertion (then, by default, removes redundant vertices). No-data samples are excluded from every error (never pulled
-/// towards 0) and triangles with a no-data corner are left out of the mesh (holes at no-data grid corners).
+/// Builds a terrain mesh by greedy insertion (then, by default, removes redundant vertices). No-data samples are
+/// excluded from every error (never pulled towards 0) and the mesh has holes where they are: a triangle holding a
+/// no-data sample is split first, whatever the tolerance, at a valid sample beside the no-data ones, until it holds
+/// only no-data samples and its corners; such triangles are left out of the mesh. Valid samples left uncovered are
+/// then only vertices on the no-data border (isolated valid samples, or corners of cells cut by the diagonal).
 /// Throws InvalidInput if the field is smaller than 2 x 2 or max_error < 0.
 /// Complexity: O(samples * log(vertices)) typical, O(samples) memory plus the triangulation.
 [[nodiscard]] GreedyResult greedy_insertion(const HeightField& field, const GreedySettings& settings = {});

@@ -25,6 +25,9 @@ struct GeoReference {
   double origin_y = 0.0;  ///< y of sample (column 0, row 0)
   double cell_x = 1.0;    ///< x step from one column to the next (> 0)
   double cell_y = 1.0;    ///< y step from one row to the next (negative for a north-up raster)
+  /// x, y are WGS84 longitude and latitude in degrees (a geographic raster: GDAL's spatial reference says so, or
+  /// the caller declares it); false for projected and unreferenced rasters.
+  bool is_geographic = false;
 
   [[nodiscard]] double x(double column) const { return origin_x + column * cell_x; }
   [[nodiscard]] double y(double row) const { return origin_y + row * cell_y; }
@@ -91,7 +94,7 @@ class HeightField {
 
 /// How the samples of a raster file encode heights.
 enum class RasterEncoding {
-  automatic,  ///< from the extension: .asc -> ascii_grid; .png -> gray
+  automatic,  ///< from the extension: .asc -> ascii_grid; .png -> gray; anything else -> GDAL (when built with it)
   gray,       ///< 8- or 16-bit grayscale (or the first channel of a colour PNG): h = value * z_scale + z_offset
   mapbox,     ///< Mapbox terrain-RGB: h = -10000 + (R*65536 + G*256 + B) * 0.1
   terrarium,  ///< Mapzen/Tilezen Terrarium: h = R*256 + G + B/256 - 32768
@@ -117,6 +120,9 @@ struct RasterReadOptions {
 /// alpha is 0 is no-data; the georeference is the identity (x = column, y = -row, so the mesh is seen from above
 /// the right way round). ESRI ASCII grid: NODATA_value samples are no-data; the georeference is taken from the
 /// header (xllcorner/xllcenter, yllcorner/yllcenter, cellsize or dx/dy), row 0 being the northernmost.
+/// Any other file (GeoTIFF, ...), when meshlod was built with GDAL (libgdal-dev): band 1 times the band's scale plus
+/// its offset, the geotransform as georeference (sample centres), a geographic spatial reference sets
+/// geo.is_geographic, the band's no-data value and NaN are no-data; a rotated geotransform is an IoError.
 /// Throws IoError(path, line or byte offset, reason) for a missing file, an unknown format and any malformed
 /// content (bad header, truncated data, non-numeric sample, size above max_samples). O(file size).
 [[nodiscard]] HeightField read_height_field(const std::filesystem::path& path, const RasterReadOptions& options = {});

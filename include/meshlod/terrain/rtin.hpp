@@ -26,7 +26,8 @@ class RtinModel {
  public:
   /// Precomputes the per-midpoint errors. Precondition: a square grid of (2^k + 1)^2 samples, k >= 1, else
   /// InvalidInput (other sizes: use greedy_insertion, or HeightField::extended() to back-fill). No-data samples
-  /// are excluded from the errors. O(samples * log(samples)) time, one double per sample.
+  /// are excluded from the errors; a triangle holding one is split to the finest level, where those with a
+  /// no-data corner are left out (holes exactly at the no-data samples). O(samples * log(samples)) time, one double per sample.
   explicit RtinModel(const HeightField& field);
 
   /// The mesh whose every triangle has an exact max vertical error <= max_error (height units), crack-free.

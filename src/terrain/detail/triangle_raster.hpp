@@ -25,6 +25,11 @@ inline std::int64_t floor_div(std::int64_t a, std::int64_t b) {
 struct TriangleScan {
   double error = 0.0;
   std::int64_t x = -1, y = -1;  ///< sample of the largest error (-1: none above 0)
+  /// With a mask: the triangle holds a no-data sample (inside, on an edge or at a corner), and then a valid
+  /// sample that is not a corner, preferably one beside a no-data sample in its row (-1: none). Splitting at it
+  /// shrinks the no-data part of the triangulation towards the no-data cells themselves.
+  bool has_invalid = false;
+  std::int64_t split_x = -1, split_y = -1;
 };
 
 /// Scans triangle (x0,y0,z0), (x1,y1,z1), (x2,y2,z2) in either orientation. `valid` is null (all valid) or one
@@ -52,6 +57,7 @@ TriangleScan scan_triangle(const Height* heights, const std::uint8_t* valid, std
   const std::int64_t ymin = std::min({y0, y1, y2}), ymax = std::max({y0, y1, y2});
   const std::int64_t xmin = std::min({x0, x1, x2}), xmax = std::max({x0, x1, x2});
   const std::int64_t xs[3] = {x0, x1, x2}, ys[3] = {y0, y1, y2};
+  bool boundary_split = false;
   // Inside edge a->b: (bx - ax) * (y - ay) - (by - ay) * (x - ax) >= 0, i.e. dy * (x - ax) <= dx * (y - ay).
   // With rhs = dx * (y - ay) and D = |dy| > 0 the bound is x <= ax + floor(rhs / D) when dy > 0 and
   // x >= ax - floor(rhs / D) when dy < 0 (ceil(-t) = -floor(t)). f = floor(rhs / D) is stepped from row to row
@@ -136,7 +142,19 @@ TriangleScan scan_triangle(const Height* heights, const std::uint8_t* valid, std
     } else {
       const std::uint8_t* vrow = valid + y * stride;
       for (std::int64_t x = lo; x <= hi; ++x) {
-        if (!vrow[x]) continue;
+        if (!vrow[x]) {
+          best.has_invalid = true;
+          continue;
+        }
+        const bool is_corner = (x == x0 && y == y0) || (x == x1 && y == y1) || (x == x2 && y == y2);
+        if (!is_corner && (best.split_x < 0 || !boundary_split)) {
+          const bool beside_invalid = (x > lo && !vrow[x - 1]) || (x < hi && !vrow[x + 1]);
+          if (best.split_x < 0 || beside_invalid) {
+            best.split_x = x;
+            best.split_y = y;
+            boundary_split = beside_invalid;
+          }
+        }
         const double err = std::abs(static_cast<double>(row[x]) - (base + static_cast<double>(x) * dzdx));
         if (err > best.error) {
           best.error = err;
@@ -148,7 +166,10 @@ TriangleScan scan_triangle(const Height* heights, const std::uint8_t* valid, std
   }
   // A vertex can only win through rounding (the plane passes through it): no candidate then.
   for (int i = 0; i < 3; ++i) {
-    if (best.x == xs[i] && best.y == ys[i]) return TriangleScan{};
+    if (best.x == xs[i] && best.y == ys[i]) {
+      best.error = 0.0;
+      best.x = best.y = -1;
+    }
   }
   return best;
 }

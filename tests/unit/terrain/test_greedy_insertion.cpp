@@ -169,6 +169,26 @@ TEST(GreedyInsertion, NoDataIsExcludedNotZero) {
   }
 }
 
+TEST(GreedyInsertion, NoDataHoleAndBorderFromAnAsciiGridAreHolesInTheMesh) {
+  const HeightField f = terrain_test::holed_field(23);
+  ASSERT_GT(f.invalid_count(), 700u);
+  for (double tolerance : {0.5, 2.0}) {
+    const GreedyResult r = greedy_insertion(f, {.max_error = tolerance});
+    const TerrainErrorReport report = measure_terrain_error(r.mesh, f);
+    EXPECT_LE(report.max_error, tolerance + 1e-9);
+    EXPECT_LE(r.max_error, tolerance + 1e-9);
+    EXPECT_EQ(report.nodata_samples, f.invalid_count());
+    const std::size_t uncovered = terrain_test::expect_holes_respected(r.mesh, f);
+    EXPECT_EQ(uncovered, report.uncovered_samples);
+    // Only samples on the no-data border can be lost (vertices of cells the diagonal cut off).
+    EXPECT_LT(uncovered, terrain_test::nodata_border_samples(f) / 4) << tolerance;
+  }
+  const GreedyResult budget = greedy_insertion(f, {.max_faces = 500});
+  EXPECT_LE(budget.mesh.face_count(), 500u);
+  (void)terrain_test::expect_holes_respected(budget.mesh, f);
+  EXPECT_NEAR(measure_terrain_error(budget.mesh, f).max_error, budget.max_error, 1e-9);
+}
+
 TEST(GreedyInsertion, RealTileMatchesThePeersTriangleCounts) {
   const auto tile = terrain_test::real_tile();
   if (!tile) GTEST_SKIP() << "shared terrain tile not found";

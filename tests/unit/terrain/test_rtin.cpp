@@ -63,6 +63,23 @@ TEST(Rtin, TrueBoundOnRandomFields) {
   }
 }
 
+TEST(Rtin, NoDataHoleAndBorderAreHolesInTheMesh) {
+  const HeightField f = terrain_test::holed_field(29);
+  const RtinModel model(f);
+  for (double tolerance : {0.5, 2.0}) {
+    double bound = 0.0;
+    const IndexedMesh mesh = model.extract(tolerance, &bound);
+    const TerrainErrorReport report = measure_terrain_error(mesh, f);
+    EXPECT_LE(report.max_error, tolerance + 1e-9);
+    EXPECT_LE(bound, tolerance);
+    const std::size_t uncovered = terrain_test::expect_holes_respected(mesh, f);
+    EXPECT_EQ(uncovered, report.uncovered_samples);
+    // Split to the finest level at the border: a valid sample is lost only if every half-cell around it has a
+    // no-data corner, i.e. some 8-neighbour is no-data.
+    EXPECT_LE(uncovered, terrain_test::nodata_border_samples(f));
+  }
+}
+
 TEST(Rtin, RejectsOtherGridSizes) {
   EXPECT_THROW(RtinModel(HeightField(10, 10)), InvalidInput);
   EXPECT_THROW(RtinModel(HeightField(17, 33)), InvalidInput);
