@@ -41,3 +41,17 @@ if(NANOFLANN_INCLUDE_DIR)
   meshlod_add_bench(meshlod_bench_kd_tree SOURCES kd_tree_bench.cpp)
   target_include_directories(meshlod_bench_kd_tree SYSTEM PRIVATE ${NANOFLANN_INCLUDE_DIR})
 endif()
+
+# geometry (issue 5): each beside its peers in the same process. subdivision: OpenMesh's LoopT and CGAL's
+# Loop_subdivision; smoothing: OpenMesh's JacobiLaplaceSmootherT; icp: Open3D's RegistrationICP when libopen3d-dev is
+# installed (without it, meshlod alone).
+find_package(OpenMesh CONFIG REQUIRED)
+meshlod_add_bench(meshlod_bench_subdivision SOURCES subdivision_bench.cpp LIBS OpenMeshCore OpenMeshTools CGAL::CGAL)
+meshlod_add_bench(meshlod_bench_smoothing SOURCES smoothing_bench.cpp LIBS OpenMeshCore OpenMeshTools)
+find_package(Open3D CONFIG QUIET)
+if(TARGET Open3D::Open3D)
+  meshlod_add_bench(meshlod_bench_icp SOURCES icp_bench.cpp LIBS Open3D::Open3D)
+  target_compile_definitions(meshlod_bench_icp PRIVATE MESHLOD_HAVE_OPEN3D=1)
+else()
+  meshlod_add_bench(meshlod_bench_icp SOURCES icp_bench.cpp)
+endif()

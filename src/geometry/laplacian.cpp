@@ -13,11 +13,11 @@ double cotangent(const Vec3& at, const Vec3& a, const Vec3& b) {
   return u.dot(v) / std::max(sine, floor > 0 ? floor : 1e-300);
 }
 
-std::vector<double> edge_weights(const IndexedMesh& mesh, const Connectivity& topology, LaplacianWeight weight,
-                                 bool clamp_negative) {
+void edge_weights(const IndexedMesh& mesh, const Connectivity& topology, LaplacianWeight weight, bool clamp_negative,
+                  std::vector<double>& w) {
   if (topology.face_count() != mesh.face_count()) throw InvalidInput("edge_weights: connectivity of another mesh");
-  std::vector<double> w(topology.edge_count(), weight == LaplacianWeight::uniform ? 1.0 : 0.0);
-  if (weight == LaplacianWeight::uniform) return w;
+  w.assign(topology.edge_count(), weight == LaplacianWeight::uniform ? 1.0 : 0.0);
+  if (weight == LaplacianWeight::uniform) return;
   for (Index h = 0; h < topology.halfedge_count(); ++h) {
     // The angle opposite half-edge h sits at the third corner of its face.
     const Vec3& c = mesh.positions[topology.source(Connectivity::prev(h))];
@@ -26,6 +26,12 @@ std::vector<double> edge_weights(const IndexedMesh& mesh, const Connectivity& to
   if (clamp_negative) {
     for (double& x : w) x = std::max(x, 0.0);
   }
+}
+
+std::vector<double> edge_weights(const IndexedMesh& mesh, const Connectivity& topology, LaplacianWeight weight,
+                                 bool clamp_negative) {
+  std::vector<double> w;
+  edge_weights(mesh, topology, weight, clamp_negative, w);
   return w;
 }
 

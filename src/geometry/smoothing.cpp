@@ -35,23 +35,39 @@ void validate(const IndexedMesh& mesh, const SmoothingSettings& s) {
   }
 }
 
-/// One explicit step x ← x + factor·(normalized Laplacian of x) over the free vertices.
+/// Buffers of the explicit steps, kept from step to step: a fresh multi-megabyte buffer per step costs more in page
+/// faults than the step's arithmetic (docs/BENCHMARKS.md, smoothing).
+struct ExplicitScratch {
+  std::vector<Vec3> sum;
+  std::vector<double> weight_sum;
+  std::vector<double> w;  ///< cotangent weights only (uniform weights are 1)
+};
+
+/// One explicit step x ← x + factor·(normalized Laplacian of x) over the free vertices. The uniform weight sums (the
+/// valences) are counted at the first step only; cotangent weights at every step (they follow the moving positions).
 void explicit_step(IndexedMesh& mesh, const Connectivity& topology, LaplacianWeight weight, double factor,
-                   const std::vector<bool>& fixed, std::vector<Vec3>& sum, std::vector<double>& weight_sum) {
-  const std::vector<double> w = edge_weights(mesh, topology, weight, /*clamp_negative=*/true);
-  std::fill(sum.begin(), sum.end(), Vec3::Zero());
-  std::fill(weight_sum.begin(), weight_sum.end(), 0.0);
+                   const std::vector<bool>& fixed, ExplicitScratch& s) {
+  const std::size_t nv = mesh.vertex_count();
+  const bool is_uniform = weight == LaplacianWeight::uniform;
+  const bool reweigh = !is_uniform || s.weight_sum.size() != nv;
+  if (!is_uniform) edge_weights(mesh, topology, weight, /*clamp_negative=*/true, s.w);
+  if (reweigh) s.weight_sum.assign(nv, 0.0);
+  s.sum.assign(nv, Vec3::Zero());
+  const Vec3* p = mesh.positions.data();
   for (Index e = 0; e < topology.edge_count(); ++e) {
     const Index h = topology.edge_halfedge(e);
-    const Index s = topology.source(h), t = topology.target(h);
-    const Vec3 d = w[e] * (mesh.positions[t] - mesh.positions[s]);
-    sum[s] += d;
-    sum[t] -= d;
-    weight_sum[s] += w[e];
-    weight_sum[t] += w[e];
+    const Index a = topology.source(h), b = topology.target(h);
+    const double w = is_uniform ? 1.0 : s.w[e];
+    const Vec3 d = w * (p[b] - p[a]);
+    s.sum[a] += d;
+    s.sum[b] -= d;
+    if (reweigh) {
+      s.weight_sum[a] += w;
+      s.weight_sum[b] += w;
+    }
   }
-  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
-    if (!fixed[v] && weight_sum[v] > 0) mesh.positions[v] += factor * sum[v] / weight_sum[v];
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (!fixed[v] && s.weight_sum[v] > 0) mesh.positions[v] += factor * s.sum[v] / s.weight_sum[v];
   }
 }
 
@@ -153,8 +169,6 @@ SmoothingResult smooth(IndexedMesh& mesh, const SmoothingSettings& settings) {
   const std::vector<Vec3> original = mesh.positions;
   const double diagonal = mesh.bounding_box().diagonal();
 
-  std::vector<Vec3> sum(nv);
-  std::vector<double> weight_sum(nv);
   if (settings.method == SmoothingMethod::implicit) {
     std::vector<Index> free_index(nv, kInvalidIndex);
     Eigen::Index free_count = 0;
@@ -181,10 +195,11 @@ SmoothingResult smooth(IndexedMesh& mesh, const SmoothingSettings& settings) {
       ++result.iterations;
     }
   } else {
+    ExplicitScratch scratch;
     for (int i = 0; i < settings.iterations; ++i) {
-      explicit_step(mesh, topology, settings.weight, settings.lambda, fixed, sum, weight_sum);
+      explicit_step(mesh, topology, settings.weight, settings.lambda, fixed, scratch);
       if (settings.method == SmoothingMethod::taubin) {
-        explicit_step(mesh, topology, settings.weight, settings.mu, fixed, sum, weight_sum);
+        explicit_step(mesh, topology, settings.weight, settings.mu, fixed, scratch);
       }
       ++result.iterations;
     }

@@ -42,20 +42,26 @@ double loop_beta(std::size_t n) {
   return (5.0 / 8 - c * c) / static_cast<double>(n);
 }
 
-/// Resizes a vector whose every element will be overwritten. A fresh buffer is asked to be backed by transparent
-/// huge pages: filling tens of megabytes then costs hundreds of page faults instead of tens of thousands, which on a
-/// virtual machine is most of the time of a Loop step (trefoil ×3, 2.46 M output triangles: 0.9 s without the
-/// advice and the in-place accumulation below, 0.2 s with them; docs/GEOMETRY.md).
+/// Resizes a vector whose every element will be overwritten. Faulting in fresh pages one by one is most of the time
+/// of a Loop step on a virtual machine (~14 µs a 4 KiB page here: 2 164 faults were 30 of the 32 ms of icosphere(4)
+/// ×3; docs/GEOMETRY.md), so a fresh buffer is asked to be backed by transparent huge pages where it spans whole
+/// ones, and all its pages are then populated by one madvise call instead of one fault each (Linux ≥ 5.14; older
+/// kernels refuse the advice and the pages fault in as before). Both are hints: the contents are unaffected.
 template <typename Vector>
 void resize_for_overwrite(Vector& v, std::size_t n) {
   using T = typename Vector::value_type;
   if (v.capacity() < n) {
     Vector fresh;
     fresh.reserve(n);
-    constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
     const auto data = reinterpret_cast<std::uintptr_t>(fresh.data());
-    const std::uintptr_t begin = (data + kHuge - 1) & ~(kHuge - 1), end = (data + n * sizeof(T)) & ~(kHuge - 1);
-    if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+    auto advise = [&](std::uintptr_t unit, int advice) {
+      const std::uintptr_t begin = (data + unit - 1) & ~(unit - 1), end = (data + n * sizeof(T)) & ~(unit - 1);
+      if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, advice);
+    };
+    advise(std::uintptr_t{2} << 20, MADV_HUGEPAGE);
+#ifdef MADV_POPULATE_WRITE
+    advise(std::uintptr_t{4} << 10, MADV_POPULATE_WRITE);
+#endif
     v.swap(fresh);
   }
   v.resize(n);

@@ -7,12 +7,14 @@ meshlod_add_test(test_geometry
   ${CMAKE_CURRENT_LIST_DIR}/geometry/test_curvature.cpp
   ${CMAKE_CURRENT_LIST_DIR}/geometry/test_smoothing.cpp
   ${CMAKE_CURRENT_LIST_DIR}/geometry/test_subdivision.cpp)
-# Cross-checks against CGAL and OpenMesh (one file: their headers are slow to compile), when both are installed.
-# Not in the sanitizer build: it checks results, which the release build already does, and costs minutes there.
+# Cross-checks against CGAL and OpenMesh (subdivision in one file: their headers are slow to compile; smoothing
+# against OpenMesh's smoother alone), when both are installed. Not in the sanitizer build: they check results, which
+# the release build already does, and cost minutes there.
 find_package(OpenMesh CONFIG QUIET)
 find_package(CGAL QUIET)
 if(TARGET OpenMeshCore AND TARGET CGAL::CGAL AND NOT MESHLOD_SANITIZE)
-  target_sources(test_geometry PRIVATE ${CMAKE_CURRENT_LIST_DIR}/geometry/test_subdivision_reference.cpp)
+  target_sources(test_geometry PRIVATE ${CMAKE_CURRENT_LIST_DIR}/geometry/test_subdivision_reference.cpp
+                                       ${CMAKE_CURRENT_LIST_DIR}/geometry/test_smoothing_reference.cpp)
   target_link_libraries(test_geometry PRIVATE OpenMeshCore OpenMeshTools CGAL::CGAL)
 endif()
 meshlod_add_test(test_parameterization ${CMAKE_CURRENT_LIST_DIR}/geometry/test_parameterization.cpp)

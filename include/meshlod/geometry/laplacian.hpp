@@ -30,6 +30,11 @@ enum class LaplacianWeight {
 [[nodiscard]] std::vector<double> edge_weights(const IndexedMesh& mesh, const Connectivity& topology,
                                                LaplacianWeight weight, bool clamp_negative = false);
 
+/// The same weights written into `out` (resized to the edge count), reusing its memory: for callers that recompute
+/// them every iteration. O(F).
+void edge_weights(const IndexedMesh& mesh, const Connectivity& topology, LaplacianWeight weight, bool clamp_negative,
+                  std::vector<double>& out);
+
 /// The V × V matrix L above (off-diagonal w_ij, diagonal −Σ_j w_ij). Precondition: `topology` was built from `mesh`.
 /// O(V + E).
 [[nodiscard]] Eigen::SparseMatrix<double> laplacian_matrix(const IndexedMesh& mesh, const Connectivity& topology,

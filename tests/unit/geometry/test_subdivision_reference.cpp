@@ -3,7 +3,7 @@
 // modified butterfly, Catmull–Clark, √3). The output vertex orders differ, so vertices are matched by position
 // (a bijection within 1e-9) and faces are then compared as vertex cycles through that matching, which checks the
 // connectivity and the orientation too. OpenMesh's subdividers run in double: RealType = double and a double Normal
-// type (LoopT accumulates in it). All CGAL and OpenMesh code of the test suite lives in this one file.
+// type (LoopT accumulates in it). All CGAL and OpenMesh subdivision code of the test suite lives in this one file.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,9 +1,11 @@
 // Loop subdivision throughput of meshlod beside OpenMesh's LoopT and CGAL's Loop_subdivision, in one process.
 // Each benchmark subdivides a copy of the input on its library's own mesh structure; the copy (and for the peers
-// the conversion from IndexedMesh) is made outside the timed region. The counter "tris/s" is output triangles per
-// second of wall time.
+// the conversion from IndexedMesh) is made outside the timed region. CPU time is the process's (all threads: meshlod
+// splits faces on TBB's workers), and the counter "tris/s" is output triangles per second of that CPU time, which
+// on a loaded machine is steadier than wall time and never favours the parallel code.
 //
-// Build and run: bench/geometry_bench.sh  (see that script for the exact commands)
+// Build and run (docs/BENCHMARKS.md): cmake --preset bench && cmake --build build/bench --target
+//   meshlod_bench_subdivision && build/bench/bench/meshlod_bench_subdivision
 
 #include <benchmark/benchmark.h>
 
@@ -17,6 +19,7 @@
 
 #include "meshlod/core/generators.hpp"
 #include "meshlod/geometry/subdivision.hpp"
+#include "openmesh_conversion.hpp"
 
 namespace {
 
@@ -42,17 +45,6 @@ CgalMesh to_cgal(const IndexedMesh& mesh) {
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     const auto t = mesh.triangle(f);
     out.add_face(CgalMesh::Vertex_index(t[0]), CgalMesh::Vertex_index(t[1]), CgalMesh::Vertex_index(t[2]));
-  }
-  return out;
-}
-
-OmMesh to_openmesh(const IndexedMesh& mesh) {
-  OmMesh out;
-  std::vector<OmMesh::VertexHandle> v;
-  for (const auto& p : mesh.positions) v.push_back(out.add_vertex(OmMesh::Point(p.x(), p.y(), p.z())));
-  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-    const auto t = mesh.triangle(f);
-    out.add_face(v[t[0]], v[t[1]], v[t[2]]);
   }
   return out;
 }
@@ -88,7 +80,7 @@ void BM_openmesh_loop(benchmark::State& state) {
   std::size_t triangles = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    OmMesh mesh = to_openmesh(source);
+    OmMesh mesh = meshlod::bench::to_openmesh<OmMesh>(source);
     OpenMesh::Subdivider::Uniform::LoopT<OmMesh> loop;
     state.ResumeTiming();
     loop.attach(mesh);
@@ -120,7 +112,8 @@ void BM_cgal_loop(benchmark::State& state) {
 }
 
 // Arguments: {input (0: icosphere(4), 1: trefoil(400, 48)), levels}.
-#define MESHLOD_LOOP_ARGS ->Args({0, 3})->Args({0, 4})->Args({1, 2})->Args({1, 3})->Unit(benchmark::kMillisecond)
+#define MESHLOD_LOOP_ARGS \
+  ->Args({0, 3})->Args({0, 4})->Args({1, 2})->Args({1, 3})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()
 BENCHMARK(BM_meshlod_loop) MESHLOD_LOOP_ARGS;
 BENCHMARK(BM_openmesh_loop) MESHLOD_LOOP_ARGS;
 BENCHMARK(BM_cgal_loop) MESHLOD_LOOP_ARGS;
