@@ -102,8 +102,9 @@ Action add_curvature_command(CLI::App& app) {
       }
     }
     for (const auto& [channel_name, values] : outputs) {
-      std::erase_if(mesh.channels, [&](const NamedChannel& c) { return c.name == channel_name; });
-      NamedChannel channel{channel_name, {}};
+      const std::string& output_name = channel_name;  // clang 14 cannot capture a structured binding
+      std::erase_if(mesh.channels, [&](const NamedChannel& c) { return c.name == output_name; });
+      NamedChannel channel{output_name, {}};
       channel.values.assign(values.begin(), values.end());
       mesh.channels.push_back(std::move(channel));
     }
