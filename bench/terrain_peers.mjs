@@ -1,8 +1,9 @@
-// Peers of `meshlod terrain` on one terrain-RGB tile: delatin (greedy insertion) and martini (RTIN), run from
-// bench/terrain_peers.sh. Decodes the PNG itself (node's zlib; 8-bit RGB/RGBA, non-interlaced), back-fills it to
+// Peers of `meshlod terrain` on one terrain-RGB tile or ESRI ASCII grid (.asc without no-data): delatin (greedy
+// insertion) and martini (RTIN), run from bench/terrain_peers.sh. Decodes the PNG itself (node's zlib; 8-bit
+// RGB/RGBA, non-interlaced) or parses the grid's header and heights, back-fills it to
 // (2^k+1)^2 like martini's test helper, writes the grid as an ESRI ASCII grid (x = column, y = -row, the
 // georeference meshlod gives PNGs) and every peer mesh as OBJ in the same coordinates, and prints one JSON line
-// per run. Usage: node terrain_peers.mjs TILE.png OUTDIR NODE_MODULES_DIR
+// per run. Usage: node terrain_peers.mjs TILE.png|GRID.asc OUTDIR NODE_MODULES_DIR
 import fs from 'node:fs';
 import path from 'node:path';
 import zlib from 'node:zlib';
@@ -48,18 +49,32 @@ function decodePng(buf) {
   return {width, height, channels, pixels: out};
 }
 
-const png = decodePng(fs.readFileSync(tilePath));
+// {width, height, at(x, y)}: a terrain-RGB PNG, or an ESRI ASCII grid (its six-or-fewer header lines, then rows).
+function loadRaster(file) {
+  if (file.endsWith('.asc')) {
+    const tokens = fs.readFileSync(file, 'utf8').split(/\s+/).filter((t) => t.length);
+    const header = {};
+    let i = 0;
+    while (i < tokens.length && /^[a-z_]+$/i.test(tokens[i])) header[tokens[i].toLowerCase()] = Number(tokens[i + 1]), i += 2;
+    if ('nodata_value' in header) throw new Error('grids with no-data are not supported by the peers');
+    const width = header.ncols, height = header.nrows, values = tokens.slice(i).map(Number);
+    return {width, height, at: (x, y) => values[y * width + x]};
+  }
+  const png = decodePng(fs.readFileSync(file));
+  const p = png.pixels;
+  return {width: png.width, height: png.height, at: (x, y) => {
+    const k = (y * png.width + x) * png.channels;
+    return -10000 + (p[k] * 65536 + p[k + 1] * 256 + p[k + 2]) * 0.1;
+  }};
+}
+
+const raster = loadRaster(tilePath);
 let side = 2;
-while (side + 1 < Math.max(png.width, png.height)) side *= 2;
+while (side + 1 < Math.max(raster.width, raster.height)) side *= 2;
 const n = side + 1;
 const heights = new Float64Array(n * n);
 for (let y = 0; y < n; y++) {
-  for (let x = 0; x < n; x++) {
-    const sx = Math.min(x, png.width - 1), sy = Math.min(y, png.height - 1);
-    const k = (sy * png.width + sx) * png.channels;
-    const p = png.pixels;
-    heights[y * n + x] = -10000 + (p[k] * 65536 + p[k + 1] * 256 + p[k + 2]) * 0.1;
-  }
+  for (let x = 0; x < n; x++) heights[y * n + x] = raster.at(Math.min(x, raster.width - 1), Math.min(y, raster.height - 1));
 }
 fs.mkdirSync(outDir, {recursive: true});
 const gridPath = path.join(outDir, 'grid.asc');

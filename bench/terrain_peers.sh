@@ -2,7 +2,7 @@
 # meshlod terrain against delatin and martini (node, from the npm registry) on the same tile at 1 / 5 / 20 m.
 # Every mesh, the peers' included, is verified by `meshlod terrain --check` (rasterised back onto the grid).
 #
-# Usage: bench/terrain_peers.sh [MESHLOD_BINARY] [TILE.png]
+# Usage: bench/terrain_peers.sh [MESHLOD_BINARY] [TILE.png | GRID.asc]   (a grid is back-filled to (2^k+1)^2 too)
 #   PEERS_DIR (default /tmp/terrain-peers) holds node_modules with @mapbox/martini and delatin:
 #     mkdir -p /tmp/terrain-peers && cd /tmp/terrain-peers && npm init -y && npm install @mapbox/martini delatin
 #   REPS (default 7): timing repetitions (best of) for the peers and for meshlod.

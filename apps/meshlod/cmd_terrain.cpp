@@ -3,6 +3,8 @@
 #include <chrono>
 #include <ctime>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <optional>
 
 #include <fmt/format.h>
@@ -10,7 +12,9 @@
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "meshlod/core/error.hpp"
+#include "meshlod/io/atomic_file.hpp"
 #include "meshlod/terrain/greedy_insertion.hpp"
+#include "meshlod/terrain/quantized_mesh.hpp"
 #include "meshlod/terrain/rtin.hpp"
 #include "meshlod/terrain/terrain_error.hpp"
 
@@ -29,7 +33,18 @@ struct TerrainOptions {
   double z_offset = 0.0;
   bool backfill = false;
   std::string sequence;
+  std::string format;  // empty: by OUT's extension (.terrain -> quantized-mesh)
+  bool normals = false;
+  bool lon_lat = false;
 };
+
+bool is_quantized_mesh_path(const std::string& path) {
+  return std::filesystem::path(path).extension() == ".terrain";
+}
+
+Json rectangle_json(const TileRectangle& r) {
+  return {{"west", r.west}, {"south", r.south}, {"east", r.east}, {"north", r.north}, {"geographic", r.is_geographic}};
+}
 
 RasterReadOptions raster_options(const TerrainOptions& o) {
   RasterReadOptions r;
@@ -43,6 +58,7 @@ RasterReadOptions raster_options(const TerrainOptions& o) {
 
 HeightField read_field(const std::string& path, const TerrainOptions& o) {
   HeightField field = read_height_field(path, raster_options(o));
+  if (o.lon_lat) field.geo.is_geographic = true;
   if (o.backfill) {
     std::size_t side = 2;
     while (side + 1 < std::max(field.width(), field.height())) side *= 2;
@@ -59,8 +75,11 @@ Json error_json(const TerrainErrorReport& r) {
 }
 
 int run_check(const TerrainOptions& o) {
-  const IndexedMesh mesh = read_input(o.first, o.common);
   const HeightField field = read_field(o.second, o);
+  // A quantized-mesh tile carries no rectangle: it is taken to cover the raster's extent.
+  const IndexedMesh mesh = is_quantized_mesh_path(o.first)
+                               ? quantized_mesh_to_mesh(read_quantized_mesh(o.first), raster_rectangle(field))
+                               : read_input(o.first, o.common);
   const TerrainErrorReport r = measure_terrain_error(mesh, field);
   const bool failed = o.max_error && r.max_error > *o.max_error;
   Json j;
@@ -94,7 +113,14 @@ double rtin_tolerance_for_faces(const RtinModel& model, std::size_t faces) {
 
 int run_build(const TerrainOptions& o) {
   if (o.max_error.has_value() == o.faces.has_value()) {
-    throw CLI::ValidationError("terrain", "give exactly one of --max-error and --faces");
+    std::fputs("meshlod terrain: give exactly one of --max-error and --faces\n", stderr);
+    return static_cast<int>(kUsageError);
+  }
+  const bool quantized = o.format == "quantized-mesh" || (o.format.empty() && is_quantized_mesh_path(o.second));
+  if (o.normals && !quantized) {
+    std::fputs("meshlod terrain: --normals is for quantized-mesh output (a .terrain OUT or --format quantized-mesh)\n",
+               stderr);
+    return static_cast<int>(kUsageError);
   }
   const HeightField field = read_field(o.first, o);
   const std::clock_t cpu_start = std::clock();
@@ -121,13 +147,26 @@ int run_build(const TerrainOptions& o) {
     stop_reason = o.faces ? "max_faces" : "max_error";
   }
   const double cpu_ms = 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-  write_mesh(mesh, o.second);
+  const TileRectangle rectangle = raster_rectangle(field);
+  if (quantized) {
+    const auto [lo, hi] = field.height_range();
+    const std::string bytes = encode_quantized_mesh(
+        mesh, {.rectangle = rectangle, .min_height = lo, .max_height = hi, .vertex_normals = o.normals});
+    write_file_atomically(o.second, bytes);
+    // What is verified is what was written: the decoded tile, quantization included.
+    mesh = quantized_mesh_to_mesh(
+        decode_quantized_mesh({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, o.second), rectangle);
+  } else {
+    write_mesh(mesh, o.second);
+  }
   const TerrainErrorReport r = measure_terrain_error(mesh, field);
 
   Json j;
   j["input"] = o.first;
   j["output"] = o.second;
   j["method"] = o.method;
+  j["format"] = quantized ? "quantized-mesh" : "mesh";
+  if (quantized) j["rectangle"] = rectangle_json(rectangle);
   j["width"] = field.width();
   j["height"] = field.height();
   j["faces"] = mesh.face_count();
@@ -173,6 +212,12 @@ Action add_terrain_command(CLI::App& app) {
   command->add_flag("--backfill", o->backfill,
                     "Extend the grid to the next (2^k+1)^2 square by repeating the last row and column");
   command->add_option("--sequence", o->sequence, "delaunay: also save the multiresolution insertion sequence here");
+  command->add_option("--format", o->format, "mesh (any meshlod format, by extension) or quantized-mesh (Cesium "
+                                              "terrain tile; the default for a .terrain OUT)")
+      ->check(CLI::IsMember({"mesh", "quantized-mesh"}));
+  command->add_flag("--normals", o->normals, "quantized-mesh: add the oct-encoded vertex normals extension");
+  command->add_flag("--lon-lat", o->lon_lat,
+                    "The raster's x, y are WGS84 longitude/latitude degrees (quantized-mesh header on the globe)");
   add_common_flags(*command, o->common);
   return [o] { return o->check ? run_check(*o) : run_build(*o); };
 }

@@ -2,6 +2,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -567,6 +568,45 @@ TEST_F(Cli, SolidRefusesAnOpenMeshWithExitCode4AndBadLevelsWithExitCode2) {
   EXPECT_EQ(run_cli("solid --depth 3 --levels 4 " + path("box.off") + " " + path("x.off")).status, 2);
   EXPECT_EQ(run_cli("solid --depth 3 --method voxels " + path("box.off") + " " + path("x.off")).status, 2);
   EXPECT_EQ(run_cli("solid " + path("box.off") + " " + path("x.off")).status, 2);  // --depth is required
+}
+
+TEST_F(Cli, TerrainWritesAQuantizedMeshTileThatCheckVerifiesAndKeepsNoDataHoles) {
+  // A 33 x 33 ASCII grid in degrees with a no-data block.
+  std::ofstream asc(path("dem.asc"));
+  asc << "ncols 33\nnrows 33\nxllcenter 10\nyllcenter 45\ncellsize 0.01\nNODATA_value -9999\n";
+  for (int y = 0; y < 33; ++y) {
+    for (int x = 0; x < 33; ++x) {
+      const bool hole = x >= 10 && x < 16 && y >= 12 && y < 20;
+      asc << (hole ? -9999.0 : 50.0 + 10.0 * std::sin(x / 5.0) * std::cos(y / 7.0)) << (x < 32 ? " " : "\n");
+    }
+  }
+  asc.close();
+  const CliRun build = run_cli("terrain " + path("dem.asc") + " " + path("tile.terrain") +
+                               " --max-error 0.5 --lon-lat --normals --json");
+  ASSERT_EQ(build.status, 0) << build.err;
+  const auto j = nlohmann::json::parse(build.out);
+  for (const char* key : {"faces", "vertices", "max_error", "rms_error", "time_ms", "rectangle"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["format"], "quantized-mesh");
+  EXPECT_DOUBLE_EQ(j["rectangle"]["west"].get<double>(), 10.0);
+  EXPECT_NEAR(j["rectangle"]["north"].get<double>(), 45.32, 1e-9);
+  EXPECT_TRUE(j["rectangle"]["geographic"].get<bool>());
+  // The tile as written: the tolerance plus quantization (heights in 20 m / 32767 steps, x, y within
+  // 0.32 deg / 65534, on slopes of at most 2 m per sample: well under 0.01 m together).
+  EXPECT_LE(j["max_error"].get<double>(), 0.51);
+  const CliRun check = run_cli("terrain --check " + path("tile.terrain") + " " + path("dem.asc") + " --json");
+  ASSERT_EQ(check.status, 0) << check.err;
+  const auto c = nlohmann::json::parse(check.out);
+  EXPECT_DOUBLE_EQ(c["max_error"].get<double>(), j["max_error"].get<double>());
+  EXPECT_EQ(c["faces"], j["faces"]);
+  EXPECT_EQ(c["nodata_samples"], 48);
+  EXPECT_EQ(run_cli("terrain " + path("dem.asc") + " " + path("x.obj") + " --max-error 1 --normals").status, 2);
+  EXPECT_EQ(run_cli("terrain " + path("dem.asc") + " " + path("x.obj")).status, 2);  // neither --max-error nor --faces
+  std::ofstream(path("bad.terrain")) << "short";
+  const CliRun bad = run_cli("terrain --check " + path("bad.terrain") + " " + path("dem.asc"));
+  EXPECT_EQ(bad.status, 3);
+  EXPECT_NE(bad.err.find("bad.terrain"), std::string::npos) << bad.err;
 }
 
 }  // namespace
