@@ -34,7 +34,9 @@ void put(std::string& out, T value) {
   out.append(bytes, sizeof(T));
 }
 
-std::uint16_t zigzag(int delta) { return static_cast<std::uint16_t>((delta << 1) ^ (delta >> 31)); }
+std::uint16_t zigzag(int delta) {
+  return static_cast<std::uint16_t>((static_cast<unsigned>(delta) << 1) ^ static_cast<unsigned>(delta >> 31));
+}
 int unzigzag(std::uint16_t value) { return (value >> 1) ^ -(value & 1); }
 
 double sign_not_zero(double x) { return x < 0.0 ? -1.0 : 1.0; }
