@@ -3,6 +3,7 @@
 // Height fields for the terrain tests: smooth random relief with noise, and the shared real tile.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 #include <vector>
 #include <filesystem>
@@ -103,6 +104,18 @@ inline std::size_t nodata_border_samples(const HeightField& f) {
     }
   }
   return n;
+}
+
+/// The USGS Jacksboro fault DEM that scripts/fetch-data.sh converts into $MESHLOD_DATA_CACHE/terrain/ (403 x 344,
+/// WGS84 degrees), or nothing when MESHLOD_DATA_CACHE is unset or the file is absent.
+inline std::optional<HeightField> jacksboro_dem() {
+  const char* cache = std::getenv("MESHLOD_DATA_CACHE");
+  if (cache == nullptr) return std::nullopt;
+  const auto path = std::filesystem::path(cache) / "terrain" / "jacksboro_fault_dem.asc";
+  if (!std::filesystem::exists(path)) return std::nullopt;
+  HeightField f = read_height_field(path);
+  f.geo.is_geographic = true;
+  return f;
 }
 
 inline std::filesystem::path tile_path() {

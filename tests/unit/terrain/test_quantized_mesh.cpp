@@ -10,6 +10,7 @@
 
 #include "meshlod/core/error.hpp"
 #include "meshlod/terrain/greedy_insertion.hpp"
+#include "meshlod/terrain/terrain_error.hpp"
 #include "terrain_test_support.hpp"
 
 namespace meshlod {
@@ -258,6 +259,21 @@ TEST(QuantizedMesh, TruncatedAndCorruptTilesGiveIoErrorsNotCrashes) {
     } catch (const IoError&) {
     }
   }
+}
+
+TEST(QuantizedMesh, RealDemTileRoundTripsAndStaysNearItsBound) {
+  const auto dem = terrain_test::jacksboro_dem();
+  if (!dem) GTEST_SKIP() << "MESHLOD_DATA_CACHE/terrain/jacksboro_fault_dem.asc not found (scripts/fetch-data.sh)";
+  const GreedyResult r = greedy_insertion(*dem, {.max_error = 20.0});
+  EXPECT_LE(measure_terrain_error(r.mesh, *dem).max_error, 20.0 + 1e-9);
+  const TileRectangle rect = raster_rectangle(*dem);
+  EXPECT_TRUE(rect.is_geographic);
+  const QuantizedMesh q = decode_quantized_mesh(bytes_of(encode_quantized_mesh(r.mesh, {.rectangle = rect})));
+  expect_round_trip(r.mesh, q, rect);
+  // Quantization moves a vertex by at most half a step of 1/32767 of the extent (0.006 sample here) and its height
+  // by half of 840 m / 32767; on slopes of up to 89 m per sample that is about 0.6 m a vertex, so the tile may
+  // exceed the mesh's bound by about twice that (measured with `meshlod terrain ... .terrain`: 20.17 m).
+  EXPECT_LE(measure_terrain_error(quantized_mesh_to_mesh(q, rect), *dem).max_error, 20.0 + 2 * 0.0062 * 89 + 0.013);
 }
 
 TEST(QuantizedMesh, RejectsVerticesOutsideTheRectangle) {
