@@ -45,7 +45,9 @@ fi
 # row 0 is north). Converted with python3's standard library only.
 if [[ ! -f $cache/terrain/jacksboro_fault_dem.asc ]]; then
   mkdir -p "$cache/terrain" && work=$(mktemp -d)
-  if (cd "$work" && apt-get download python-matplotlib-data >/dev/null 2>&1); then
+  if ! command -v python3 >/dev/null; then
+    echo "fetch-data: python3 not found; skipping the DEM" >&2
+  elif (cd "$work" && apt-get download python-matplotlib-data >/dev/null 2>&1); then
     dpkg-deb --fsys-tarfile "$work"/python-matplotlib-data_*.deb |
       tar -x -O --wildcards '*/sample_data/jacksboro_fault_dem.npz' > "$work/dem.npz"
     python3 - "$work/dem.npz" "$cache/terrain/jacksboro_fault_dem.asc" <<'PY'
