@@ -8,6 +8,7 @@
 
 #include "meshlod/simplify/quadric.hpp"
 #include "simplify/detail/mutable_triangles.hpp"
+#include "simplify/detail/progress_meter.hpp"
 
 /* Collapse of triangle t = (a, b, c) into a at p, interior case:
 
@@ -141,7 +142,12 @@ void TriangleCollapse::push(Index f) {
   const Index* t = mesh_.corners(f);
   const double area = 0.5 * mesh_.face_normal(f).norm();
   const double kappa = (curvature_[t[0]] + curvature_[t[1]] + curvature_[t[2]]) / 3.0;
-  queue_.push({area * (kappa + 1.0 / stop_.diagonal), f, ++version_[f]});
+  // Plus the RMS quadric distance at the unconstrained optimum: the curvature estimate alone does not see how far
+  // the point would leave a crease (fandisk at 10 %: Hausdorff 4.1e-2 without this term).
+  const Quadric q = quadric_[t[0]] + quadric_[t[1]] + quadric_[t[2]];
+  Vec3 p = (mesh_.position(t[0]) + mesh_.position(t[1]) + mesh_.position(t[2])) / 3.0;
+  if (!q.minimizer(p)) p = (mesh_.position(t[0]) + mesh_.position(t[1]) + mesh_.position(t[2])) / 3.0;
+  queue_.push({area * (kappa + 1.0 / stop_.diagonal) + std::sqrt(q.mean_squared_distance(p)), f, ++version_[f]});
 }
 
 // Placement by vertex kind (locked and boundary corners pin the point; see the header).
@@ -341,11 +347,8 @@ void TriangleCollapse::run() {
     if (mesh_.is_alive(f)) push(f);
   }
 
-  const std::size_t initial_faces = mesh_.face_count();
   const std::size_t target = stop_.target_faces;
-  const std::size_t work = initial_faces > target ? initial_faces - target : 0;
-  const std::size_t progress_step = std::max<std::size_t>(1, work / 100);
-  std::size_t next_progress = initial_faces > progress_step ? initial_faces - progress_step : 0;
+  ProgressMeter progress(settings_.progress, mesh_.face_count(), target);
   const double max_cost = stop_.max_error_absolute * stop_.max_error_absolute;
   double max_applied = 0;
   bool over_bound = false;
@@ -411,14 +414,9 @@ void TriangleCollapse::run() {
     local_.erase(std::unique(local_.begin(), local_.end()), local_.end());
     for (const Index g : local_) push(g);
 
-    if (settings_.progress && mesh_.face_count() <= next_progress) {
-      const std::size_t faces = mesh_.face_count();
-      next_progress = faces > progress_step ? faces - progress_step : 0;
-      const double done = work > 0 ? static_cast<double>(initial_faces - faces) / static_cast<double>(work) : 1;
-      if (!settings_.progress(std::min(1.0, done))) {
-        reason = StopReason::cancelled;
-        break;
-      }
+    if (!progress.update(mesh_.face_count())) {
+      reason = StopReason::cancelled;
+      break;
     }
   }
   if (queue_.empty() && over_bound) reason = StopReason::max_error;

@@ -11,6 +11,7 @@ namespace meshlod::detail {
 ///     Q[v] = area-weighted plane quadrics of v's faces (+ boundary_weight × perpendicular planes on borders)
 ///     κ[v] = Σ |dihedral angle| · length / 4 over v's edges, divided by a third of v's face area (mean curvature)
 ///     priority(t) = area(t) · (mean κ of t's corners + 1 / diagonal)     // curvature-weighted size
+///                   + RMS distance of Q[a] + Q[b] + Q[c] at its optimum    // so creases are not cut
 ///     while no stop rule holds: pop the triangle (a, b, c) of least priority
 ///         p = the minimiser of Q[a] + Q[b] + Q[c] (a fixed corner's position; on the boundary segment when two
 ///             corners share a boundary edge; the best of corners and centroid when singular)

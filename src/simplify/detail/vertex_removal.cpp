@@ -8,6 +8,7 @@
 
 #include "simplify/detail/loop_splitting.hpp"
 #include "simplify/detail/mutable_triangles.hpp"
+#include "simplify/detail/progress_meter.hpp"
 
 namespace meshlod::detail {
 namespace {
@@ -201,11 +202,8 @@ void VertexRemoval::run() {
     push(v);
   }
 
-  const std::size_t initial_faces = mesh_.face_count();
   const std::size_t target = stop_.target_faces;
-  const std::size_t work = initial_faces > target ? initial_faces - target : 0;
-  const std::size_t progress_step = std::max<std::size_t>(1, work / 100);
-  std::size_t next_progress = initial_faces > progress_step ? initial_faces - progress_step : 0;
+  ProgressMeter progress(settings_.progress, mesh_.face_count(), target);
   double max_applied = 0;
   StopReason reason = StopReason::no_legal_collapse;
   Evaluation e;
@@ -264,14 +262,9 @@ void VertexRemoval::run() {
     const std::vector<Index> neighbours = ring_.vertices;  // push() reuses ring_
     for (const Index w : neighbours) push(w);
 
-    if (settings_.progress && mesh_.face_count() <= next_progress) {
-      const std::size_t faces = mesh_.face_count();
-      next_progress = faces > progress_step ? faces - progress_step : 0;
-      const double done = work > 0 ? static_cast<double>(initial_faces - faces) / static_cast<double>(work) : 1;
-      if (!settings_.progress(std::min(1.0, done))) {
-        reason = StopReason::cancelled;
-        break;
-      }
+    if (!progress.update(mesh_.face_count())) {
+      reason = StopReason::cancelled;
+      break;
     }
   }
   if (mesh_.face_count() <= target && reason != StopReason::cancelled) reason = stop_.target_reason;

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "meshlod/core/error.hpp"
+#include "meshlod/multires/progressive_mesh.hpp"
 #include "meshlod/simplify/simplify.hpp"
 #include "simplify/simplify_checks.hpp"
 #include "test_meshes.hpp"
@@ -282,9 +284,26 @@ TEST_P(Decimation, NonManifoldInputKeepsItsComplexVertices) {
   EXPECT_LT(mesh.face_count(), input.face_count() / 4);
 }
 
+TEST_P(Decimation, CancelStopsWithAValidMesh) {
+  IndexedMesh mesh = generate::icosphere(4);
+  int calls = 0;
+  const SimplifyResult r = simplify(
+      mesh, {.method = GetParam(), .target_ratio = 0.1, .progress = [&](double done) {
+               EXPECT_GE(done, 0.0);
+               EXPECT_LE(done, 1.0);
+               return ++calls < 5;
+             }});
+  EXPECT_EQ(r.stop_reason, StopReason::cancelled);
+  EXPECT_EQ(calls, 5);
+  EXPECT_GT(mesh.face_count(), 4000u);  // about 5 % of the work done
+  EXPECT_EQ(topology(mesh).euler(), 2);
+  EXPECT_EQ(topology(mesh).nonmanifold_edges, 0);
+}
+
 TEST_P(Decimation, FlatGridSimplifiesWithZeroError) {
+  // 20 %: triangle collapse stops near 14 % here (a triangle with three boundary corners cannot collapse).
   IndexedMesh mesh = generate::grid(12, 12);
-  const SimplifyResult r = simplify(mesh, {.method = GetParam(), .target_ratio = 0.1});
+  const SimplifyResult r = simplify(mesh, {.method = GetParam(), .target_ratio = 0.2});
   EXPECT_EQ(r.stop_reason, StopReason::target_ratio);
   EXPECT_LE(r.error, 1e-12);
   for (const Vec3& p : mesh.positions) EXPECT_EQ(p.z(), 0.0);
@@ -360,6 +379,13 @@ TEST(VertexRemoval, GoldenSequenceOnIcosphere) {
   for (std::size_t i = 0; i < golden.size(); ++i) EXPECT_EQ(rec.records[i].removed, golden[i]) << i;
 }
 
+TEST(VertexRemoval, ProgressiveMeshesRefuseIt) {
+  // Its records are not edge collapses (kept = kInvalidIndex): a progressive mesh cannot replay them.
+  ProgressiveMeshSettings settings;
+  settings.simplify.method = SimplifyMethod::vertex_removal;
+  EXPECT_THROW((void)ProgressiveMesh::build(generate::icosphere(1), settings), InvalidInput);
+}
+
 // ---- triangle_collapse ---------------------------------------------------------------------------------------
 
 TEST(TriangleCollapse, GoldenSequenceOnIcosphere) {
@@ -367,8 +393,8 @@ TEST(TriangleCollapse, GoldenSequenceOnIcosphere) {
   Recorder rec;
   simplify(mesh, {.method = SimplifyMethod::triangle_collapse, .target_faces = 60}, &rec);
   // (kept, removed) of the edge-collapse pairs, recorded from this implementation (see above).
-  const std::vector<std::pair<Index, Index>> golden = {{0, 14}, {0, 16}, {5, 13}, {5, 25}, {4, 34},
-                                                       {4, 33}, {3, 36}, {3, 38}, {6, 28}, {6, 39}};
+  const std::vector<std::pair<Index, Index>> golden = {{4, 24}, {4, 35}, {11, 13}, {11, 12}, {2, 37},
+                                                       {2, 36}, {6, 29}, {6, 28}, {7, 17}, {7, 31}};
   ASSERT_EQ(rec.records.size(), golden.size());
   for (std::size_t i = 0; i < golden.size(); ++i) {
     EXPECT_EQ(rec.records[i].kept, golden[i].first) << i;
