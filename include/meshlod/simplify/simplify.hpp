@@ -117,6 +117,12 @@ struct SimplifySettings {
   /// Vertices that must keep their position and stay in the output. Empty, or one entry per input vertex.
   std::vector<bool> locked_vertices{};
 
+  /// qem and halfedge: set each pass limit as if the run went on to no faces, so the collapse order does not depend
+  /// on the target: a run to N faces applies exactly the first collapses of any longer run (the prefix a progressive
+  /// mesh records). Off by default: the limit counted from the target is finer near it (measured on bunny00 at 1 %:
+  /// mean error 2.4 % and Hausdorff 10 % lower with it off, same speed; docs/BENCHMARKS.md).
+  bool target_independent_order = false;
+
   /// A collapse is refused if a changed face's quality 4√3·area / Σ edge² (1 for an equilateral triangle, 0 for a
   /// degenerate one) falls below this and below its quality before the collapse. Range [0, 1).
   double min_triangle_quality = 0.05;

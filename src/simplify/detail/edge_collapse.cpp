@@ -894,8 +894,10 @@ void Engine::run() {
     if (candidates_.empty()) break;
     sort_candidates();
     // Pass limit (meshoptimizer's heuristic): 1.5 × the cost at half the collapses still needed. Past it, costs
-    // are about to be changed by this pass's collapses; they are re-evaluated in the next pass.
-    const std::size_t goal = (face_count_ - target) / 2;
+    // are about to be changed by this pass's collapses; they are re-evaluated in the next pass. With
+    // target_independent_order the collapses are counted as if the run went on to no faces (F / 2), so the order
+    // does not depend on the target.
+    const std::size_t goal = settings_.target_independent_order ? face_count_ / 2 : (face_count_ - target) / 2;
     double limit = max_cost;
     if (!unlimited && goal / 2 < order_.size()) {
       limit = std::min(limit, 1.5 * static_cast<double>(candidates_[order_[goal / 2]].cost));

@@ -317,6 +317,27 @@ TEST(Simplify, GoldenCollapseSequenceOnIcosphere) {
   }
 }
 
+// With target_independent_order a run to N faces applies exactly the first collapses of a run to fewer (so a
+// progressive mesh's prefix is what simplify() gives for that face count).
+TEST(Simplify, RunToNFacesIsThePrefixOfALongerRun) {
+  for (const std::string name : {"trefoil", "torus"}) {
+    for (const SimplifyMethod method : {SimplifyMethod::qem, SimplifyMethod::halfedge}) {
+      SCOPED_TRACE(name + " " + method_name(method));
+      IndexedMesh longer = suite_mesh(name).mesh, shorter = longer;
+      Recorder full, part;
+      simplify(longer, {.method = method, .target_ratio = 0.02, .target_independent_order = true}, &full);
+      simplify(shorter, {.method = method, .target_ratio = 0.3, .target_independent_order = true}, &part);
+      ASSERT_GT(part.records.size(), 10u);
+      ASSERT_GT(full.records.size(), part.records.size());
+      for (std::size_t i = 0; i < part.records.size(); ++i) {
+        ASSERT_EQ(part.records[i].kept, full.records[i].kept) << i;
+        ASSERT_EQ(part.records[i].removed, full.records[i].removed) << i;
+        ASSERT_EQ(part.records[i].new_position, full.records[i].new_position) << i;
+      }
+    }
+  }
+}
+
 // ---- Locks and boundaries ------------------------------------------------------------------------------------
 
 TEST(Simplify, LockedVerticesStayInPlace) {
