@@ -119,6 +119,23 @@ TEST_F(Cli, SimplifyJsonReportsTheContractKeys) {
   EXPECT_LT(j["measured"]["hausdorff"].get<double>(), 0.02);
 }
 
+TEST_F(Cli, SimplifyByVertexRemovalAndTriangleCollapse) {
+  write_mesh(generate::icosphere(4), path("ball.ply"));
+  for (const std::string method : {"vertex-removal", "triangle-collapse"}) {
+    const CliRun run = run_cli("simplify --json --measure --ratio 0.1 --method " + method + " " + path("ball.ply") +
+                               " " + path(method + ".ply"));
+    ASSERT_EQ(run.status, 0) << method << ": " << run.err;
+    const nlohmann::json j = nlohmann::json::parse(run.out);
+    EXPECT_EQ(j["method"], method);
+    EXPECT_EQ(j["stop_reason"], "target_ratio") << method;
+    EXPECT_EQ(j["measured"]["genus"], 0) << method;
+    EXPECT_EQ(j["measured"]["manifold"], true) << method;
+    EXPECT_EQ(j["measured"]["degenerate_faces"], 0) << method;
+    EXPECT_EQ(read_mesh(path(method + ".ply")).face_count(), j["output_faces"].get<std::size_t>());
+  }
+  EXPECT_EQ(run_cli("simplify --method vertex-removal --feature-angle 200 a.ply b.ply").status, 2);
+}
+
 // Rossignac-Borrel's graded representative keeps input positions; Lindstrom's quadric point moves them.
 TEST_F(Cli, ClusterRepresentativeSelectsGradedInputVerticesOrQuadricPoints) {
   const IndexedMesh sphere = generate::icosphere(4);
