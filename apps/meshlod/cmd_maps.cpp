@@ -84,6 +84,10 @@ Action add_maps_command(CLI::App& app) {
   command->add_option("--feature-angle", options->settings.feature_angle_degrees,
                       "Edges whose face normals differ by more than this many degrees are features (0: none)")
       ->check(CLI::Range(0.0, 180.0));
+  command->add_option("--max-normal-cone", options->settings.max_normal_cone_degrees,
+                      "Keep a vertex whose 1-ring bends by more than this many degrees from its mean normal "
+                      "(default 90: no stopping rule; 75 for curved featureless models)")
+      ->check(CLI::Range(1.0, 180.0));
   command->add_option("--features", options->features,
                       "File of user features: lines 'e A B' (edge) and 'v A' (vertex), 0-based vertex indices");
   command->add_option("--base", options->base_output, "Also write the base domain to this mesh file");

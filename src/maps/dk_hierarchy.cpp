@@ -30,6 +30,10 @@ void check_settings(const IndexedMesh& mesh, const HierarchySettings& s) {
   if (!(s.feature_angle_degrees >= 0 && s.feature_angle_degrees <= 180)) {
     throw InvalidInput(fmt::format("maps: feature_angle_degrees must be in [0, 180], got {}", s.feature_angle_degrees));
   }
+  if (!(s.max_normal_cone_degrees > 0 && s.max_normal_cone_degrees <= 180)) {
+    throw InvalidInput(
+        fmt::format("maps: max_normal_cone_degrees must be in (0, 180], got {}", s.max_normal_cone_degrees));
+  }
   for (const Index v : s.feature_vertices) {
     if (v >= mesh.vertex_count()) throw InvalidInput(fmt::format("maps: feature vertex {} out of range", v));
   }
@@ -240,7 +244,7 @@ Hierarchy build_hierarchy(const IndexedMesh& mesh, const HierarchySettings& sett
 
   Hierarchy result;
   const std::unordered_set<std::uint64_t> constrained = constrained_edges(mesh, topology, settings, result.feature_edges);
-  LevelMesh level(mesh, constrained);
+  LevelMesh level(mesh, constrained, settings.max_normal_cone_degrees);
   const std::size_t n = mesh.vertex_count();
   std::vector<std::uint8_t> fixed(n, 0);
   for (const Index v : settings.feature_vertices) fixed[v] = 1;

@@ -42,6 +42,12 @@ struct HierarchySettings {
   double feature_angle_degrees = 0;
   std::vector<std::array<Index, 2>> feature_edges = {};  ///< user-tagged feature edges (vertex pairs of mesh edges)
   std::vector<Index> feature_vertices = {};             ///< user-tagged vertices, never removed
+  /// Stopping rule where the surface bends: a vertex is not removed when a face of its 1-ring (of the side being
+  /// flattened, on a feature path) or a triangle that would replace them has a normal more than this many degrees
+  /// from the side's area-weighted normal. This keeps the base domain larger on curved featureless surfaces, where
+  /// a tiny base folds Π and misses the remesh's bound (75 meets it on cow, cactus and elephant; docs/MAPS.md). In
+  /// (0, 180]; 90 or more (the default, for now) is only the no-fold test on the new triangles.
+  double max_normal_cone_degrees = 90;
 };
 
 /// A point of the base domain: a base triangle and barycentric coordinates of its three corners (each in [0, 1],

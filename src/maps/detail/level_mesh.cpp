@@ -1,7 +1,9 @@
 #include "level_mesh.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "meshlod/geometry/conformal_flattening.hpp"
 #include "meshlod/geometry/predicates.hpp"
@@ -27,8 +29,11 @@ Vec3 barycentric_2d(const Vec2& q, const Vec2& a, const Vec2& b, const Vec2& c) 
 
 }  // namespace
 
-LevelMesh::LevelMesh(const IndexedMesh& mesh, std::unordered_set<std::uint64_t> constrained_edges)
-    : positions_(mesh.positions), constrained_(std::move(constrained_edges)) {
+LevelMesh::LevelMesh(const IndexedMesh& mesh, std::unordered_set<std::uint64_t> constrained_edges,
+                     double max_normal_cone_degrees)
+    : positions_(mesh.positions),
+      constrained_(std::move(constrained_edges)),
+      min_normal_cosine_(std::max(0.0, std::cos(max_normal_cone_degrees * std::numbers::pi / 180))) {
   const std::size_t face_count = mesh.face_count();
   faces_.reserve(2 * face_count);
   face_alive_.assign(face_count, 1);
@@ -144,6 +149,19 @@ bool LevelMesh::retriangulate_side(Index v, const Ring& ring, const Side& side, 
     const Face& f = faces_[ring.faces[(side.first + j) % k]];
     ring_normal += (positions_[f[1]] - positions_[f[0]]).cross(positions_[f[2]] - positions_[f[0]]);
   }
+  // Inside the normal cone: at an angle of at most max_normal_cone_degrees from the ring's normal.
+  auto is_in_cone = [&](const Vec3& normal) {
+    return normal.dot(ring_normal) > min_normal_cosine_ * normal.norm() * ring_normal.norm();
+  };
+  if (min_normal_cosine_ > 0) {
+    // The surface bends too much over this ring for one flattened patch to stand for it.
+    for (std::size_t j = 0; j < side.count; ++j) {
+      const Face& f = faces_[ring.faces[(side.first + j) % k]];
+      if (!is_in_cone((positions_[f[1]] - positions_[f[0]]).cross(positions_[f[2]] - positions_[f[0]]))) {
+        return false;
+      }
+    }
+  }
   const std::size_t first_face = out.faces.size();
   for (const auto& t : *triangles) {
     for (int e = 0; e < 3; ++e) {
@@ -152,8 +170,8 @@ bool LevelMesh::retriangulate_side(Index v, const Ring& ring, const Side& side, 
     }
     const Vec3& p0 = positions_[polygon[t[0]]];
     const Vec3 normal = (positions_[polygon[t[1]]] - p0).cross(positions_[polygon[t[2]]] - p0);
-    // A triangle facing against the ring would fold the surface over.
-    if (!(normal.dot(ring_normal) > 0)) return false;
+    // A triangle facing against the ring would fold the surface over (the cone is at most a half-space).
+    if (!is_in_cone(normal)) return false;
     out.faces.push_back({polygon[t[0]], polygon[t[1]], polygon[t[2]]});
   }
 

@@ -27,7 +27,9 @@ class LevelMesh {
  public:
   /// Takes the finest level. Preconditions: `mesh` is a consistently oriented manifold triangle mesh without
   /// repeated-vertex faces, and `constrained_edges` holds its boundary edges and its feature edges.
-  LevelMesh(const IndexedMesh& mesh, std::unordered_set<std::uint64_t> constrained_edges);
+  /// `max_normal_cone_degrees`: see HierarchySettings.
+  LevelMesh(const IndexedMesh& mesh, std::unordered_set<std::uint64_t> constrained_edges,
+            double max_normal_cone_degrees = 90);
 
   [[nodiscard]] bool is_alive(Index v) const { return !vertex_faces_[v].empty(); }
   [[nodiscard]] std::size_t valence(Index v) const;
@@ -88,6 +90,7 @@ class LevelMesh {
   std::vector<std::vector<Index>> face_points_;  ///< removed original vertices whose Π lies in the face
   std::vector<DomainPoint> parameter_;
   std::unordered_set<std::uint64_t> constrained_;
+  double min_normal_cosine_ = 0;  ///< cos(max_normal_cone_degrees), 0 when the cone is 90° or wider
 };
 
 }  // namespace meshlod::maps::detail

@@ -2,6 +2,8 @@
 #include "meshlod/maps/surface_locator.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -107,6 +109,28 @@ TEST(Hierarchy, CubeCornersStayAndFeaturePathsRunOnBaseEdges) {
   for (Index b = 0; b < h.base.vertex_count(); ++b) EXPECT_TRUE(degree[b] == 0 || degree[b] == 2 || degree[b] == 3);
 }
 
+TEST(Hierarchy, NormalConeStopKeepsALargerBaseOnACurvedSurface) {
+  // Without the stopping rule a featureless sphere coarsens to a tetrahedron; with it the removals stop where a
+  // 1-ring spans more than the cone, so the base keeps enough triangles for the sphere's curvature, and Π stays
+  // one-to-one.
+  const IndexedMesh sphere = generate::icosphere(3);
+  const Hierarchy loose = build_hierarchy(sphere, {.max_normal_cone_degrees = 180});
+  const Hierarchy kept = build_hierarchy(sphere, {.max_normal_cone_degrees = 60});
+  EXPECT_EQ(loose.base.face_count(), 4u);
+  EXPECT_GT(kept.base.face_count(), loose.base.face_count());
+  EXPECT_LT(kept.base.vertex_count() * 4, sphere.vertex_count());
+  EXPECT_EQ(kept.folded_triangles, 0u);
+  // Every base triangle's normal stays within twice the cone of the sphere's normal at its centroid: no base
+  // triangle spans a region the rule would have refused.
+  for (std::size_t f = 0; f < kept.base.face_count(); ++f) {
+    const auto t = kept.base.triangle(f);
+    const Vec3& a = kept.base.positions[t[0]];
+    const Vec3 n = (kept.base.positions[t[1]] - a).cross(kept.base.positions[t[2]] - a).normalized();
+    const Vec3 c = ((a + kept.base.positions[t[1]] + kept.base.positions[t[2]]) / 3).normalized();
+    EXPECT_GT(n.dot(c), std::cos(2 * 60 * std::numbers::pi / 180)) << f;
+  }
+}
+
 TEST(Hierarchy, UserFeatureVerticesAreKept) {
   const IndexedMesh sphere = generate::icosphere(3);
   const Hierarchy h = build_hierarchy(sphere, {.feature_vertices = {5, 77, 300}});
@@ -121,6 +145,7 @@ TEST(Hierarchy, RejectsNonManifoldAndBadSettings) {
   EXPECT_THROW((void)build_hierarchy(sphere, {.max_outdegree = 2}), InvalidInput);
   EXPECT_THROW((void)build_hierarchy(sphere, {.feature_edges = {{0, 0}}}), InvalidInput);
   EXPECT_THROW((void)build_hierarchy(sphere, {.feature_vertices = {100000}}), InvalidInput);
+  EXPECT_THROW((void)build_hierarchy(sphere, {.max_normal_cone_degrees = 0}), InvalidInput);
   IndexedMesh flipped = sphere;
   std::swap(flipped.indices[0], flipped.indices[1]);
   EXPECT_THROW((void)build_hierarchy(flipped), TopologyError);
