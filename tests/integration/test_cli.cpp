@@ -119,6 +119,41 @@ TEST_F(Cli, SimplifyJsonReportsTheContractKeys) {
   EXPECT_LT(j["measured"]["hausdorff"].get<double>(), 0.02);
 }
 
+TEST_F(Cli, SimplifyKeepsCornerUvsAndTheirSeam) {
+  // A planar grid in two UV charts split at a vertex column: u = x left of it, u = x + 10 right of it.
+  IndexedMesh mesh = generate::grid(24, 24);
+  const BoundingBox box = mesh.bounding_box();
+  const double mid = mesh.positions[12].x();  // a vertex of the first row
+  ASSERT_GT(mid, box.min.x());
+  ASSERT_LT(mid, box.max.x());
+  const auto chart_uv = [&](const Vec3& p, bool right) { return Vec2(p.x() + (right ? 10 : 0), p.y()); };
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    const auto t = mesh.triangle(f);
+    const bool right = mesh.positions[t[0]].x() + mesh.positions[t[1]].x() + mesh.positions[t[2]].x() > 3 * mid;
+    for (const Index v : t) {
+      mesh.corner_uvs.indices.push_back(static_cast<Index>(mesh.corner_uvs.values.size()));
+      mesh.corner_uvs.values.push_back(chart_uv(mesh.positions[v], right));
+    }
+  }
+  write_mesh(mesh, path("charts.obj"));
+  const CliRun run = run_cli("simplify --json --ratio 0.2 " + path("charts.obj") + " " + path("out.obj"));
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  EXPECT_TRUE(j["rejected"].contains("seam"));
+  const IndexedMesh out = read_mesh(path("out.obj"));
+  EXPECT_LE(out.face_count(), mesh.face_count() / 4);
+  ASSERT_EQ(out.corner_uvs.indices.size(), out.indices.size());
+  for (std::size_t f = 0; f < out.face_count(); ++f) {
+    const auto t = out.triangle(f);
+    const bool right = out.positions[t[0]].x() + out.positions[t[1]].x() + out.positions[t[2]].x() > 3 * mid;
+    for (int k = 0; k < 3; ++k) {
+      // The grid is flat and each chart's map affine: interpolated UVs must match it (OBJ keeps ~7 digits).
+      EXPECT_LT((out.corner_uvs.at_corner(3 * f + k) - chart_uv(out.positions[t[k]], right)).norm(), 1e-5)
+          << "face " << f << " corner " << k;
+    }
+  }
+}
+
 TEST_F(Cli, SimplifyByVertexRemovalAndTriangleCollapse) {
   write_mesh(generate::icosphere(4), path("ball.ply"));
   for (const std::string method : {"vertex-removal", "triangle-collapse"}) {
