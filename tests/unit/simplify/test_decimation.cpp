@@ -12,6 +12,7 @@
 #include "meshlod/core/error.hpp"
 #include "meshlod/multires/progressive_mesh.hpp"
 #include "meshlod/simplify/simplify.hpp"
+#include "simplify/expect_valid_simplification.hpp"
 #include "simplify/simplify_checks.hpp"
 #include "test_meshes.hpp"
 
@@ -54,14 +55,7 @@ TEST_P(DecimationSuite, KeepsTopologyValidityAndOrientation) {
   const SimplifyResult r = simplify(mesh, {.method = method, .target_ratio = ratio, .feature_angle = 90});
   const test::Topology after = topology(mesh);
 
-  EXPECT_EQ(after.euler(), known.euler_characteristic);
-  EXPECT_EQ(after.boundary_loops, known.boundary_loops);
-  EXPECT_EQ(after.components, known.components);
-  EXPECT_EQ(after.nonmanifold_edges, 0);
-  EXPECT_EQ(after.inconsistent_edges, 0);
-  EXPECT_EQ(after.degenerate_faces, 0);
-  EXPECT_EQ(after.duplicate_faces, 0);
-  EXPECT_EQ(test::flipped_faces(known.mesh, mesh, r.vertex_origin), 0);
+  test::expect_valid_simplification(known, mesh, r.vertex_origin);
 
   EXPECT_EQ(r.output_faces, mesh.face_count());
   EXPECT_EQ(static_cast<long long>(r.output_vertices), after.vertices);

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "meshlod/core/error.hpp"
+#include "simplify/expect_valid_simplification.hpp"
 #include "simplify/simplify_checks.hpp"
 #include "test_meshes.hpp"
 
@@ -50,14 +51,7 @@ TEST_P(SimplifySuite, KeepsTopologyValidityAndOrientation) {
   const SimplifyResult r = simplify(mesh, {.method = method, .target_ratio = ratio});
   const test::Topology after = topology(mesh);
 
-  EXPECT_EQ(after.euler(), known.euler_characteristic);
-  EXPECT_EQ(after.boundary_loops, known.boundary_loops);
-  EXPECT_EQ(after.components, known.components);
-  EXPECT_EQ(after.nonmanifold_edges, 0);
-  EXPECT_EQ(after.inconsistent_edges, 0);
-  EXPECT_EQ(after.degenerate_faces, 0);
-  EXPECT_EQ(after.duplicate_faces, 0);
-  EXPECT_EQ(test::flipped_faces(known.mesh, mesh, r.vertex_origin), 0);
+  test::expect_valid_simplification(known, mesh, r.vertex_origin);
 
   // Counts and bookkeeping.
   EXPECT_EQ(r.input_faces, known.mesh.face_count());
