@@ -111,6 +111,38 @@ double rtin_tolerance_for_faces(const RtinModel& model, std::size_t faces) {
   return hi;
 }
 
+// One triangulation of `field` at `tolerance` (or at --faces), with what the JSON reports about it.
+struct TerrainBuild {
+  IndexedMesh mesh;
+  double tolerance = 0.0, bound = 0.0, time_ms = 0.0;
+  std::string stop_reason;
+};
+
+TerrainBuild build_terrain(const HeightField& field, const TerrainOptions& o, double tolerance) {
+  TerrainBuild b;
+  b.tolerance = tolerance;
+  if (o.method == "delaunay") {
+    GreedySettings settings;
+    settings.max_error = o.max_error ? tolerance : 0.0;
+    settings.max_faces = o.faces.value_or(0);
+    settings.keep_sequence = !o.sequence.empty();
+    GreedyResult result = greedy_insertion(field, settings);
+    if (!o.sequence.empty()) result.sequence.save(o.sequence);
+    b.mesh = std::move(result.mesh);
+    b.time_ms = result.time_ms;
+    b.bound = result.max_error;
+    b.stop_reason = stop_reason_name(result.stop_reason);
+  } else {
+    const auto start = std::chrono::steady_clock::now();
+    const RtinModel model(field);
+    if (o.faces) b.tolerance = rtin_tolerance_for_faces(model, *o.faces);
+    b.mesh = model.extract(b.tolerance, &b.bound);
+    b.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    b.stop_reason = o.faces ? "max_faces" : "max_error";
+  }
+  return b;
+}
+
 int run_build(const TerrainOptions& o) {
   if (o.max_error.has_value() == o.faces.has_value()) {
     std::fputs("meshlod terrain: give exactly one of --max-error and --faces\n", stderr);
@@ -123,42 +155,41 @@ int run_build(const TerrainOptions& o) {
     return static_cast<int>(kUsageError);
   }
   const HeightField field = read_field(o.first, o);
-  const std::clock_t cpu_start = std::clock();
-  IndexedMesh mesh;
-  double time_ms = 0.0, tolerance = o.max_error.value_or(0.0), bound = 0.0;
-  std::string stop_reason;
-  if (o.method == "delaunay") {
-    GreedySettings settings;
-    settings.max_error = o.max_error.value_or(0.0);
-    settings.max_faces = o.faces.value_or(0);
-    settings.keep_sequence = !o.sequence.empty();
-    GreedyResult result = greedy_insertion(field, settings);
-    if (!o.sequence.empty()) result.sequence.save(o.sequence);
-    mesh = std::move(result.mesh);
-    time_ms = result.time_ms;
-    bound = result.max_error;
-    stop_reason = stop_reason_name(result.stop_reason);
-  } else {
-    const auto start = std::chrono::steady_clock::now();
-    const RtinModel model(field);
-    if (o.faces) tolerance = rtin_tolerance_for_faces(model, *o.faces);
-    mesh = model.extract(tolerance, &bound);
-    time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    stop_reason = o.faces ? "max_faces" : "max_error";
-  }
-  const double cpu_ms = 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   const TileRectangle rectangle = raster_rectangle(field);
+  const std::clock_t cpu_start = std::clock();
+  const auto cpu_elapsed_ms = [&] { return 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC; };
+  TerrainBuild b = build_terrain(field, o, o.max_error.value_or(0.0));
+  double time_ms = b.time_ms, cpu_ms = 0.0;
+  IndexedMesh mesh;
   if (quantized) {
+    // Quantization moves every vertex by up to half a step, which on steep slopes adds error the triangulation did
+    // not see. That excess hardly depends on the triangulation, so a tile over the tolerance is built again with
+    // the tolerance lowered by the excess measured (a few rounds at most), and the promise holds for the tile.
     const auto [lo, hi] = field.height_range();
-    const std::string bytes = encode_quantized_mesh(
-        mesh, {.rectangle = rectangle, .min_height = lo, .max_height = hi, .vertex_normals = o.normals});
+    const QuantizedMeshSettings encoding{
+        .rectangle = rectangle, .min_height = lo, .max_height = hi, .vertex_normals = o.normals};
+    std::string bytes;
+    int rounds = 0;
+    for (;;) {
+      bytes = encode_quantized_mesh(b.mesh, encoding);
+      mesh = quantized_mesh_to_mesh(
+          decode_quantized_mesh({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, o.second),
+          rectangle);
+      if (!o.max_error || ++rounds == 4) break;
+      const double excess = measure_terrain_error(mesh, field).max_error - *o.max_error;
+      if (excess <= 0.0 || b.tolerance - excess <= 0.0) break;
+      b = build_terrain(field, o, b.tolerance - excess);
+      time_ms += b.time_ms;
+    }
+    cpu_ms = cpu_elapsed_ms();
     write_file_atomically(o.second, bytes);
-    // What is verified is what was written: the decoded tile, quantization included.
-    mesh = quantized_mesh_to_mesh(
-        decode_quantized_mesh({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, o.second), rectangle);
   } else {
+    mesh = std::move(b.mesh);
+    cpu_ms = cpu_elapsed_ms();
     write_mesh(mesh, o.second);
   }
+  const std::string& stop_reason = b.stop_reason;
+  const double bound = b.bound;
   const TerrainErrorReport r = measure_terrain_error(mesh, field);
 
   Json j;
@@ -176,6 +207,7 @@ int run_build(const TerrainOptions& o) {
   j["mean_error"] = r.mean_error;
   j["uncovered_samples"] = r.uncovered_samples;
   j["tolerance"] = o.max_error ? Json(*o.max_error) : Json(nullptr);
+  j["build_tolerance"] = b.tolerance;  // below `tolerance` where a quantized-mesh tile needed rebuilding
   j["bound"] = bound;
   j["stop_reason"] = stop_reason;
   j["time_ms"] = time_ms;

@@ -644,9 +644,8 @@ TEST_F(Cli, TerrainWritesAQuantizedMeshTileThatCheckVerifiesAndKeepsNoDataHoles)
   EXPECT_DOUBLE_EQ(j["rectangle"]["west"].get<double>(), 10.0);
   EXPECT_NEAR(j["rectangle"]["north"].get<double>(), 45.32, 1e-9);
   EXPECT_TRUE(j["rectangle"]["geographic"].get<bool>());
-  // The tile as written: the tolerance plus quantization (heights in 20 m / 32767 steps, x, y within
-  // 0.32 deg / 65534, on slopes of at most 2 m per sample: well under 0.01 m together).
-  EXPECT_LE(j["max_error"].get<double>(), 0.51);
+  // Verified on the tile as written, quantization included.
+  EXPECT_LE(j["max_error"].get<double>(), 0.5);
   const CliRun check = run_cli("terrain --check " + path("tile.terrain") + " " + path("dem.asc") + " --json");
   ASSERT_EQ(check.status, 0) << check.err;
   const auto c = nlohmann::json::parse(check.out);
@@ -659,6 +658,28 @@ TEST_F(Cli, TerrainWritesAQuantizedMeshTileThatCheckVerifiesAndKeepsNoDataHoles)
   const CliRun bad = run_cli("terrain --check " + path("bad.terrain") + " " + path("dem.asc"));
   EXPECT_EQ(bad.status, 3);
   EXPECT_NE(bad.err.find("bad.terrain"), std::string::npos) << bad.err;
+}
+
+TEST_F(Cli, TerrainQuantizedMeshTileStaysWithinTheToleranceOnSteepSlopes) {
+  // Slopes up to 100 m per sample: moving a vertex by half a quantization step of x, y changes the surface by a
+  // few centimetres, enough to push a tile built at exactly the tolerance over it.
+  std::ofstream asc(path("steep.asc"));
+  asc << "ncols 33\nnrows 33\nxllcenter 10\nyllcenter 45\ncellsize 0.01\nNODATA_value -9999\n";
+  for (int y = 0; y < 33; ++y) {
+    for (int x = 0; x < 33; ++x) asc << 50.0 + 300.0 * std::sin(x / 3.0) * std::cos(y / 4.0) << (x < 32 ? " " : "\n");
+  }
+  asc.close();
+  for (const double tolerance : {1.0, 2.0}) {
+    const CliRun build = run_cli("terrain " + path("steep.asc") + " " + path("steep.terrain") + " --max-error " +
+                                 std::to_string(tolerance) + " --lon-lat --json");
+    ASSERT_EQ(build.status, 0) << build.err;
+    const auto j = nlohmann::json::parse(build.out);
+    EXPECT_LE(j["max_error"].get<double>(), tolerance);
+    EXPECT_LE(j["build_tolerance"].get<double>(), tolerance);
+    const CliRun check = run_cli("terrain --check " + path("steep.terrain") + " " + path("steep.asc") + " --json");
+    ASSERT_EQ(check.status, 0) << check.err;
+    EXPECT_LE(nlohmann::json::parse(check.out)["max_error"].get<double>(), tolerance);
+  }
 }
 
 }  // namespace
