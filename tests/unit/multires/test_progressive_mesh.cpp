@@ -47,6 +47,25 @@ TEST_P(ProgressiveMeshSuite, BaseIsTheSimplifiedMesh) {
   EXPECT_EQ(base.positions, direct.positions);
 }
 
+TEST_P(ProgressiveMeshSuite, EveryLevelIsTheDirectSimplificationToItsSize) {
+  // With the target-independent collapse order, simplifying straight to a level's face count is a prefix of the
+  // run the progressive mesh recorded: the same triangulation of the same input vertices.
+  const auto& known = GetParam();
+  ProgressiveMeshSettings settings;
+  settings.simplify.target_independent_order = true;
+  ProgressiveMesh pm = ProgressiveMesh::build(known.mesh, settings);
+  const std::size_t n = pm.split_count();
+  for (std::size_t k : {n / 7, n / 3, n - n / 5}) {
+    const IndexedMesh level = pm.extract(k);
+    IndexedMesh direct = known.mesh;
+    SimplifySettings to_level = settings.simplify;
+    to_level.target_faces = level.face_count();
+    const SimplifyResult r = simplify(direct, to_level);
+    ASSERT_EQ(direct.face_count(), level.face_count()) << known.name << " level " << k;
+    EXPECT_EQ(face_set(direct, &r.vertex_origin), face_set(level, &pm.vertex_origin())) << known.name << " level " << k;
+  }
+}
+
 TEST_P(ProgressiveMeshSuite, EveryLevelIsValidWithTheInputTopology) {
   const auto& known = GetParam();
   ProgressiveMesh pm = ProgressiveMesh::build(known.mesh);
