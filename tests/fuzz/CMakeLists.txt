@@ -6,12 +6,14 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 # The readers must carry the fuzzer's coverage instrumentation and the sanitizers too, or the fuzzer is blind
-# inside the parsers. Only the modules the readers live in (core, io) are compiled again with those flags, into a
-# library of the fuzzers' own: instrumenting the whole of meshlod would triple the fuzz stage's build time in CI.
+# inside the parsers. Only what the readers need (core, io, the quantized-mesh decoder) is compiled again with
+# those flags, into a library of the fuzzers' own: instrumenting the whole of meshlod would triple the fuzz stage's
+# build time in CI.
 set(MESHLOD_SOURCES)
 foreach(module core io)
   include(${PROJECT_SOURCE_DIR}/src/${module}/sources.cmake)
 endforeach()
+list(APPEND MESHLOD_SOURCES ${PROJECT_SOURCE_DIR}/src/terrain/quantized_mesh.cpp)
 set(MESHLOD_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                        -fno-omit-frame-pointer -g)
 add_library(meshlod_fuzz_readers STATIC ${MESHLOD_SOURCES})
@@ -22,9 +24,13 @@ target_link_libraries(meshlod_fuzz_readers PUBLIC Eigen3::Eigen fmt::fmt Threads
 target_compile_options(meshlod_fuzz_readers PRIVATE ${MESHLOD_FUZZ_FLAGS})
 target_link_options(meshlod_fuzz_readers INTERFACE -fsanitize=address,undefined)
 
-foreach(format obj ply off stl gltf)
-  add_executable(fuzz_${format} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_reader.cpp)
-  target_compile_definitions(fuzz_${format} PRIVATE MESHLOD_FUZZ_FORMAT=${format})
+foreach(format obj ply off stl gltf quantized_mesh)
+  if(format STREQUAL "quantized_mesh")
+    add_executable(fuzz_${format} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_quantized_mesh.cpp)
+  else()
+    add_executable(fuzz_${format} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_reader.cpp)
+    target_compile_definitions(fuzz_${format} PRIVATE MESHLOD_FUZZ_FORMAT=${format})
+  endif()
   target_compile_options(fuzz_${format} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
                                                 -fno-omit-frame-pointer -g)
   target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -9,7 +9,7 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 seconds=${1:-20}
 build=${2:-$root/build-fuzz}
-formats=(obj ply off stl gltf)
+formats=(obj ply off stl gltf quantized_mesh)
 
 if [[ -z ${FUZZ_BIN_DIR:-} ]]; then
   CXX=${CXX:-clang++} cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMESHLOD_BUILD_FUZZERS=ON \
