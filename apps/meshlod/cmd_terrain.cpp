@@ -161,6 +161,7 @@ int run_build(const TerrainOptions& o) {
   TerrainBuild b = build_terrain(field, o, o.max_error.value_or(0.0));
   double time_ms = b.time_ms, cpu_ms = 0.0;
   IndexedMesh mesh;
+  TerrainErrorReport r;  // of the output as written
   if (quantized) {
     // Quantization moves every vertex by up to half a step, which on steep slopes adds error the triangulation did
     // not see. That excess hardly depends on the triangulation, so a tile over the tolerance is built again with
@@ -169,15 +170,14 @@ int run_build(const TerrainOptions& o) {
     const QuantizedMeshSettings encoding{
         .rectangle = rectangle, .min_height = lo, .max_height = hi, .vertex_normals = o.normals};
     std::string bytes;
-    int rounds = 0;
-    for (;;) {
+    for (int round = 0;; ++round) {
       bytes = encode_quantized_mesh(b.mesh, encoding);
       mesh = quantized_mesh_to_mesh(
           decode_quantized_mesh({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, o.second),
           rectangle);
-      if (!o.max_error || ++rounds == 4) break;
-      const double excess = measure_terrain_error(mesh, field).max_error - *o.max_error;
-      if (excess <= 0.0 || b.tolerance - excess <= 0.0) break;
+      r = measure_terrain_error(mesh, field);
+      const double excess = o.max_error ? r.max_error - *o.max_error : 0.0;
+      if (excess <= 0.0 || round == 3 || b.tolerance - excess <= 0.0) break;
       b = build_terrain(field, o, b.tolerance - excess);
       time_ms += b.time_ms;
     }
@@ -187,10 +187,10 @@ int run_build(const TerrainOptions& o) {
     mesh = std::move(b.mesh);
     cpu_ms = cpu_elapsed_ms();
     write_mesh(mesh, o.second);
+    r = measure_terrain_error(mesh, field);
   }
   const std::string& stop_reason = b.stop_reason;
   const double bound = b.bound;
-  const TerrainErrorReport r = measure_terrain_error(mesh, field);
 
   Json j;
   j["input"] = o.first;
