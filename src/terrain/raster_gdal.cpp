@@ -23,16 +23,23 @@ struct DatasetCloser {
   void operator()(void* ds) const { GDALClose(ds); }
 };
 
+// Keeps GDAL quiet for the whole read, whichever way it ends.
+struct QuietGdal {
+  QuietGdal() { CPLPushErrorHandler(quiet_handler); }
+  ~QuietGdal() { CPLPopErrorHandler(); }
+  QuietGdal(const QuietGdal&) = delete;
+  QuietGdal& operator=(const QuietGdal&) = delete;
+};
+
 }  // namespace
 
 HeightField read_gdal_raster(const std::filesystem::path& path, const RasterReadOptions& options) {
   static std::once_flag registered;
   std::call_once(registered, [] { GDALAllRegister(); });
   const std::string name = path.string();
-  CPLPushErrorHandler(quiet_handler);
+  const QuietGdal quiet;
   CPLErrorReset();
   std::unique_ptr<void, DatasetCloser> ds(GDALOpen(name.c_str(), GA_ReadOnly));
-  CPLPopErrorHandler();
   auto fail = [&](const std::string& reason) { throw IoError(name, {}, reason); };
   if (!ds) {
     const std::string message = CPLGetLastErrorMsg();
