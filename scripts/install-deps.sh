@@ -7,12 +7,14 @@ level=${1:-build}
 # libgdal-dev: GeoTIFF and the other GDAL rasters for `meshlod terrain` (optional at configure time; ~70 s to install)
 build_pkgs=(cmake g++ make pkg-config libeigen3-dev libcli11-dev libfmt-dev libtinygltf-dev nlohmann-json3-dev
             libstb-dev libtbb-dev libgdal-dev)
-# python3: scripts/fetch-data.sh converts the USGS DEM (.npz) to .asc with its standard library
+# python3: scripts/fetch-data.sh converts the USGS DEM (.npz) to .asc with its standard library;
+# gdal-bin: tests/integration/real_data.sh converts it to a GeoTIFF (gdal_translate)
 test_pkgs=(libgtest-dev libgmock-dev clang libclang-rt-14-dev libcgal-demo assimp-testmodels libcgal-dev libopenmesh-dev
-           python3)
+           python3 gdal-bin)
 # libopen3d-dev: the ICP peer of bench/icp_bench.cpp (optional at configure time; ~90 s, 49 packages)
+# libembree-dev: the closest-point peer of bench/metrics_bench.cpp (optional at configure time)
 bench_pkgs=(libbenchmark-dev libassimp-dev libmeshoptimizer-dev libcgal-dev libopenmesh-dev libopenmesh-apps meshlab xvfb xauth time
-            nodejs npm libnanoflann-dev libopen3d-dev)
+            nodejs npm libnanoflann-dev libopen3d-dev libembree-dev)
 
 pkgs=("${build_pkgs[@]}")
 [[ $level == test || $level == bench ]] && pkgs+=("${test_pkgs[@]}")

@@ -3,7 +3,8 @@
 #   - every CGAL mesh: info, simplify to 10 %, compare with its simplification; each must exit 0 and print JSON
 #     with the documented keys;
 #   - every assimp test file in a format meshlod reads: info must exit 0, or 3 with a one-line error naming the
-#     file (malformed files) — never a crash, a hang or another status.
+#     file (malformed files) — never a crash, a hang or another status;
+#   - the USGS DEM through `meshlod terrain`, as an ESRI grid and as a GeoTIFF (when gdal-bin is installed).
 # Usage: tests/integration/real_data.sh MESHLOD_BINARY [CACHE_DIR]
 set -euo pipefail
 bin=$1
@@ -53,6 +54,26 @@ while IFS= read -r -d '' file; do
   checked=$((checked + 1))
 done < <(find "$cache/assimp" -type f \( -iname '*.obj' -o -iname '*.ply' -o -iname '*.off' -o -iname '*.stl' \
             -o -iname '*.gltf' -o -iname '*.glb' \) -print0 2>/dev/null)
+
+# The USGS DEM as a GeoTIFF (gdal-bin) must give the same terrain as its ESRI grid: this runs the CLI's GDAL
+# reader, which loads libgdal at run time, in a process that has not linked it.
+dem=$cache/terrain/jacksboro_fault_dem.asc
+if [[ -f $dem ]] && command -v gdal_translate >/dev/null; then
+  gdal_translate -q -of GTiff -a_srs EPSG:4326 "$dem" "$work/dem.tif"
+  : >"$work/dem.faces"
+  for raster in "$dem" "$work/dem.tif"; do
+    if ! timeout 120 "$bin" terrain --json --max-error 5 "$raster" "$work/dem.obj" >"$work/dem.json" 2>"$work/err"; then
+      if grep -q "built with GDAL" "$work/err"; then echo "real_data: meshlod built without GDAL; no GeoTIFF check"
+      else echo "FAIL terrain $raster: $(cat "$work/err")"; fail=1; fi
+      continue
+    fi
+    sed -E 's/.*"faces":([0-9]+).*/\1/' "$work/dem.json" >>"$work/dem.faces"
+  done
+  if [[ $(sort -u "$work/dem.faces" | wc -l) -gt 1 ]]; then
+    echo "FAIL terrain: the ESRI grid and the GeoTIFF of the same DEM gave $(tr '\n' ' ' <"$work/dem.faces")faces"; fail=1
+  fi
+  checked=$((checked + 1))
+fi
 
 if ((checked == 0)); then
   echo "real_data: no meshes in $cache (run scripts/fetch-data.sh)"; exit 1
