@@ -12,6 +12,7 @@
 
 #include "meshlod/core/generators.hpp"
 #include "meshlod/io/mesh_io.hpp"
+#include "skip_under_sanitizers.hpp"
 
 namespace meshlod {
 namespace {
@@ -155,6 +156,7 @@ TEST_F(Cli, SimplifyKeepsCornerUvsAndTheirSeam) {
 }
 
 TEST_F(Cli, SimplifyByVertexRemovalAndTriangleCollapse) {
+  MESHLOD_SKIP_UNDER_SANITIZERS();
   write_mesh(generate::icosphere(4), path("ball.ply"));
   for (const std::string method : {"vertex-removal", "triangle-collapse"}) {
     const CliRun run = run_cli("simplify --json --measure --ratio 0.1 --method " + method + " " + path("ball.ply") +

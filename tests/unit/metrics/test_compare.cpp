@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "meshlod/core/error.hpp"
+#include "skip_under_sanitizers.hpp"
 #include "test_meshes.hpp"
 
 namespace meshlod {
@@ -78,6 +79,7 @@ TEST(Compare, ResultDoesNotDependOnTheThreadCount) {
 }
 
 TEST(Compare, DefaultSampleCountIsStableToOnePercentBetweenSeeds) {
+  MESHLOD_SKIP_UNDER_SANITIZERS();
   const IndexedMesh a = generate::trefoil();
   const IndexedMesh b = generate::trefoil(90, 12);
   std::vector<CompareResult> runs;

@@ -16,6 +16,7 @@
 #include "meshlod/metrics/compare.hpp"
 #include "meshlod/metrics/mesh_info.hpp"
 #include "meshlod/simplify/simplify.hpp"
+#include "skip_under_sanitizers.hpp"
 
 namespace meshlod {
 namespace {
@@ -109,6 +110,7 @@ TEST(Cluster, TargetFacesWithinOnePercent) {
 // ---- Error bound: the cell size comes from max_error ----------------------------------------------------------
 
 TEST(Cluster, MaxErrorSetsTheCellDiagonal) {
+  MESHLOD_SKIP_UNDER_SANITIZERS();
   for (const std::string name : {"icosphere6", "torus", "trefoil"}) {
     const IndexedMesh input = test_mesh(name);
     IndexedMesh mesh = input;
@@ -285,6 +287,7 @@ TEST(Cluster, AttributesAreAveragedPerCell) {
 }
 
 TEST(Cluster, QuadricRepresentativesBeatGradedOnASphere) {
+  MESHLOD_SKIP_UNDER_SANITIZERS();
   const IndexedMesh input = generate::icosphere(6);
   for (const double ratio : {0.1, 0.01}) {
     double mean[2] = {0, 0};
