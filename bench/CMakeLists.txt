@@ -13,7 +13,14 @@ find_package(assimp REQUIRED)
 meshlod_add_bench(meshlod_bench_io SOURCES io_bench.cpp LIBS assimp::assimp)
 
 # metrics: BVH closest-point queries and compare() throughput; compare_tool drives bench/compare_vs_meshlab.sh.
-meshlod_add_bench(meshlod_bench_metrics SOURCES metrics_bench.cpp)
+# Embree's point query is the peer when libembree-dev is installed (without it, meshlod alone).
+find_package(embree 3 CONFIG QUIET)
+if(TARGET embree)
+  meshlod_add_bench(meshlod_bench_metrics SOURCES metrics_bench.cpp LIBS embree)
+  target_compile_definitions(meshlod_bench_metrics PRIVATE MESHLOD_HAVE_EMBREE=1)
+else()
+  meshlod_add_bench(meshlod_bench_metrics SOURCES metrics_bench.cpp)
+endif()
 add_executable(meshlod_compare_tool compare_tool.cpp)
 target_link_libraries(meshlod_compare_tool PRIVATE meshlod::meshlod meshlod_warnings)
 

@@ -1,9 +1,11 @@
-// Binned SAH build and branch-and-bound closest-point query. See the header for the algorithm and the layout.
+// Binned SAH build, collapse to a 4-wide tree, and branch-and-bound closest-point query. See the header for the
+// algorithm and the layout.
 #include "meshlod/metrics/triangle_bvh.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 
 #include <fmt/format.h>
@@ -15,7 +17,8 @@ namespace meshlod {
 namespace {
 
 constexpr int kMaxSahDepth = 48;  // below this depth, median splits: bounds the tree depth to 48 + 32 levels
-constexpr int kStackSize = 128;
+constexpr int kStackSize = 256;  // >= 3 pushes per level of a tree at most 80 levels deep
+constexpr float kFloatMax = std::numeric_limits<float>::max();
 
 double half_area(const BoundingBox& b) {
   if (b.is_empty()) return 0.0;
@@ -155,6 +158,87 @@ class Builder {
   std::vector<std::uint32_t>& order_;
 };
 
+
+/// Writes child c of a 4-wide node: its box (rounded outwards, relative to `origin`) and reference. A template over
+/// the node type, which is private to TriangleBvh.
+template <class Node4>
+void set_child(Node4& node, std::uint32_t c, const ChildRef& child, std::uint32_t ref, const Vec3& origin) {
+  for (int k = 0; k < 3; ++k) {
+    node.lo[k][c] = round_down(child.box.min[k] - origin[k]);
+    node.hi[k][c] = round_up(child.box.max[k] - origin[k]);
+  }
+  node.ref[c] = ref;
+  node.count[c] = static_cast<std::uint16_t>(child.count);
+}
+
+/// Collapses binary node `b` of `binary` and its subtree into 4-wide nodes appended to `out` (parents before their
+/// children); returns its index.
+template <class Node4>
+std::uint32_t collapse(const std::vector<std::array<ChildRef, 2>>& binary, std::uint32_t b, const Vec3& origin,
+                       std::vector<Node4>& out) {
+  std::array<ChildRef, 4> kids{binary[b][0], binary[b][1]};
+  std::uint32_t n = 2;
+  while (n < 4) {
+    int pick = -1;
+    double area = -1;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      if (kids[i].count == 0 && half_area(kids[i].box) > area) {
+        area = half_area(kids[i].box);
+        pick = static_cast<int>(i);
+      }
+    }
+    if (pick < 0) break;
+    const std::array<ChildRef, 2>& opened = binary[kids[pick].ref];
+    kids[pick] = opened[0];
+    kids[n++] = opened[1];
+  }
+  const auto index = static_cast<std::uint32_t>(out.size());
+  out.emplace_back();
+  Node4 node{};
+  node.size = n;
+  for (std::uint32_t c = 0; c < n; ++c)
+    set_child(node, c, kids[c], kids[c].count > 0 ? kids[c].ref : collapse(binary, kids[c].ref, origin, out), origin);
+  out[index] = node;
+  return index;
+}
+
+/// Four floats in one vector register (GCC/Clang vector extension: SSE on x86-64, NEON on ARM, without intrinsics).
+using Float4 = float __attribute__((vector_size(16)));
+
+Float4 load4(const float (&v)[4]) {
+  Float4 r;
+  std::memcpy(&r, v, sizeof r);
+  return r;
+}
+
+Float4 max4(Float4 a, Float4 b) { return a > b ? a : b; }
+
+/// Squared distances from (qx, qy, qz) to four boxes given as lo[axis][box], hi[axis][box], saturated at kFloatMax.
+Float4 box_distance2(const float (&lo)[3][4], const float (&hi)[3][4], float qx, float qy, float qz) {
+  const Float4 zero{};
+  const float q[3] = {qx, qy, qz};
+  Float4 sum{};
+  for (int k = 0; k < 3; ++k) {
+    const Float4 d = max4(max4(load4(lo[k]) - q[k], q[k] - load4(hi[k])), zero);
+    sum += d * d;
+  }
+  const Float4 cap = zero + kFloatMax;
+  return sum < cap ? sum : cap;
+}
+
+/// The largest float box distance² a child may have and still hold a triangle within sqrt(best2) of the query.
+/// A box distance computed in float differs from the exact one (of the double query to the double box) by at most
+/// `slack` (rounding of the query to float; of the box and query offsets from the origin in double) plus a relative
+/// 2^-22 of the float arithmetic; the bound adds both, and the factor 1 + 2e-6 also covers its own rounding to float
+/// (2^-24), so pruning never loses a closer triangle. Infinite best2: everything is entered (kFloatMax also admits
+/// distances that overflowed float).
+float entry_bound(double best2, double slack) {
+  if (!(best2 < std::numeric_limits<double>::infinity())) return kFloatMax;
+  const double r = std::sqrt(best2) + slack;
+  const double t = r * r * (1 + 2e-6);
+  return t >= kFloatMax ? kFloatMax : static_cast<float>(t);
+}
+
 }  // namespace
 
 TriangleBvh::TriangleBvh(const IndexedMesh& mesh, const TriangleBvhSettings& settings) {
@@ -185,30 +269,20 @@ TriangleBvh::TriangleBvh(const IndexedMesh& mesh, const TriangleBvhSettings& set
 
   std::vector<std::uint32_t> order(tri_count);
   std::iota(order.begin(), order.end(), 0u);
-  std::vector<std::array<ChildRef, 2>> tmp;
-  tmp.reserve(2 * tri_count / static_cast<std::size_t>(settings.max_leaf_size) + 1);
+  std::vector<std::array<ChildRef, 2>> binary;
+  binary.reserve(2 * tri_count / static_cast<std::size_t>(settings.max_leaf_size) + 1);
   Builder builder(boxes, centroids, settings, order);
-  const ChildRef root = builder.build(0, static_cast<std::uint32_t>(tri_count), 0, tmp);
-  if (root.count > 0) tmp.push_back({root, ChildRef{}});  // a single leaf: the root node holds it and an empty child
-
-  nodes_.resize(tmp.size());
-  for (std::size_t i = 0; i < tmp.size(); ++i) {
-    Node& node = nodes_[i];
-    for (int c = 0; c < 2; ++c) {
-      const ChildRef& child = tmp[i][c];
-      for (int k = 0; k < 3; ++k) {
-        if (child.box.is_empty()) {
-          node.lo[c][k] = std::numeric_limits<float>::infinity();
-          node.hi[c][k] = -std::numeric_limits<float>::infinity();
-        } else {
-          node.lo[c][k] = round_down(child.box.min[k] - origin_[k]);
-          node.hi[c][k] = round_up(child.box.max[k] - origin_[k]);
-        }
-      }
-      node.ref[c] = child.ref;
-      node.count[c] = child.count;
-    }
+  const ChildRef root = builder.build(0, static_cast<std::uint32_t>(tri_count), 0, binary);
+  if (root.count > 0) {  // a single leaf: the root holds it alone
+    Node node{};
+    node.size = 1;
+    set_child(node, 0, root, root.ref, origin_);
+    nodes_.push_back(node);
+  } else {
+    nodes_.reserve(binary.size());
+    collapse(binary, root.ref, origin_, nodes_);
   }
+  slack_scale_ = 0x1p-40 * (bounds_.min.cwiseAbs().sum() + bounds_.max.cwiseAbs().sum());
 
   triangles_.resize(tri_count);
   face_id_.resize(tri_count);
@@ -221,7 +295,8 @@ TriangleBvh::TriangleBvh(const IndexedMesh& mesh, const TriangleBvhSettings& set
   }
 }
 
-void TriangleBvh::test_leaf(const Vec3& p, std::uint32_t first, std::uint32_t count, double& best2,
+// flatten: closest_point_on_triangle is inlined here, where only its squared distance is used and the rest folds away.
+__attribute__((flatten)) void TriangleBvh::test_leaf(const Vec3& p, std::uint32_t first, std::uint32_t count, double& best2,
                             std::uint32_t& best_slot) const {
   for (std::uint32_t s = first; s < first + count; ++s) {
     const Triangle& t = triangles_[s];
@@ -235,58 +310,58 @@ void TriangleBvh::test_leaf(const Vec3& p, std::uint32_t first, std::uint32_t co
 
 ClosestPoint TriangleBvh::closest_point(const Vec3& p, double max_distance, Index hint_face) const {
   ClosestPoint out;
-  if (nodes_.empty() || !(max_distance >= 0)) return out;
+  if (nodes_.empty() || !(max_distance >= 0) || !p.allFinite()) return out;
   double best2 = max_distance * max_distance;
   std::uint32_t best_slot = std::numeric_limits<std::uint32_t>::max();
   if (hint_face < slot_of_face_.size()) test_leaf(p, slot_of_face_[hint_face], 1, best2, best_slot);
 
-  const double qx = p.x() - origin_.x();
-  const double qy = p.y() - origin_.y();
-  const double qz = p.z() - origin_.z();
-  // Squared distance from q to child c's box; infinite for an absent child's inverted box.
-  auto box_d2 = [&](const Node& n, int c) {
-    const double dx = std::max({static_cast<double>(n.lo[c][0]) - qx, qx - static_cast<double>(n.hi[c][0]), 0.0});
-    const double dy = std::max({static_cast<double>(n.lo[c][1]) - qy, qy - static_cast<double>(n.hi[c][1]), 0.0});
-    const double dz = std::max({static_cast<double>(n.lo[c][2]) - qz, qz - static_cast<double>(n.hi[c][2]), 0.0});
-    return dx * dx + dy * dy + dz * dz;
-  };
+  const Vec3 q = p - origin_;
+  const float qx = static_cast<float>(q.x());
+  const float qy = static_cast<float>(q.y());
+  const float qz = static_cast<float>(q.z());
+  // Worst error of the float box distances (see entry_bound): 2^-23 of the query's float offset, and 2^-40 of the
+  // coordinates' magnitude for the double offsets and the rounding of closest_point_on_triangle itself.
+  const double slack = 0x1p-23 * (std::abs(static_cast<double>(qx)) + std::abs(static_cast<double>(qy)) +
+                                   std::abs(static_cast<double>(qz))) +
+                       0x1p-40 * p.cwiseAbs().sum() + slack_scale_;
+  float bound = entry_bound(best2, slack);
 
   struct Entry {
     std::uint32_t node;
-    double d2;
+    float d2;
   };
   std::array<Entry, kStackSize> stack;
   int sp = 0;
-  std::uint32_t ni = 0;
-  for (;;) {
-    const Node& n = nodes_[ni];
-    double d[2] = {box_d2(n, 0), box_d2(n, 1)};
-    const int near = d[1] < d[0] ? 1 : 0;
-    const int far = 1 - near;
-    // Leaves first, nearest first: they tighten best2 before any descent.
-    if (n.count[near] > 0 && d[near] < best2) test_leaf(p, n.ref[near], n.count[near], best2, best_slot);
-    if (n.count[far] > 0 && d[far] < best2) test_leaf(p, n.ref[far], n.count[far], best2, best_slot);
-    const bool go_near = n.count[near] == 0 && d[near] < best2;
-    const bool go_far = n.count[far] == 0 && d[far] < best2;
-    if (go_near) {
-      if (go_far) stack[sp++] = {n.ref[far], d[far]};
-      ni = n.ref[near];
-      continue;
+  stack[sp++] = {0, 0.0f};
+  while (sp > 0) {
+    const Entry e = stack[--sp];
+    if (!(e.d2 <= bound)) continue;
+    const Node& n = nodes_[e.node];
+    // Squared distance from the query to each child box, saturated at kFloatMax (a distance that overflowed float is
+    // entered, not lost), four lanes at once.
+    const Float4 d2 = box_distance2(n.lo, n.hi, qx, qy, qz);
+    // Children within the bound, nearest first (insertion sort of at most four).
+    std::uint32_t hit[4];
+    std::uint32_t hits = 0;
+    for (std::uint32_t c = 0; c < n.size; ++c) {
+      if (!(d2[c] <= bound)) continue;
+      std::uint32_t i = hits++;
+      for (; i > 0 && d2[hit[i - 1]] > d2[c]; --i) hit[i] = hit[i - 1];
+      hit[i] = c;
     }
-    if (go_far) {
-      ni = n.ref[far];
-      continue;
+    // Leaves first: they tighten the bound before any descent.
+    for (std::uint32_t i = 0; i < hits; ++i) {
+      const std::uint32_t c = hit[i];
+      if (n.count[c] == 0 || !(d2[c] <= bound)) continue;
+      const double before = best2;
+      test_leaf(p, n.ref[c], n.count[c], best2, best_slot);
+      if (best2 < before) bound = entry_bound(best2, slack);
     }
-    bool found = false;
-    while (sp > 0) {
-      const Entry e = stack[--sp];
-      if (e.d2 < best2) {
-        ni = e.node;
-        found = true;
-        break;
-      }
+    // Inner children, farthest pushed first so the nearest is visited next.
+    for (std::uint32_t i = hits; i-- > 0;) {
+      const std::uint32_t c = hit[i];
+      if (n.count[c] == 0 && d2[c] <= bound) stack[sp++] = {n.ref[c], d2[c]};
     }
-    if (!found) break;
   }
 
   if (best_slot == std::numeric_limits<std::uint32_t>::max()) return out;

@@ -2,20 +2,27 @@
 
 // Bounding-volume hierarchy over the triangles of an IndexedMesh, for exact closest-point queries.
 //
-// Build (binned SAH, Wald 2007 "On fast construction of SAH-based bounding volume hierarchies"):
+// Build (binned SAH, Wald 2007 "On fast construction of SAH-based bounding volume hierarchies"), then collapse to
+// four children per node (Wald, Benthin, Boulos 2008 "Getting rid of packets"; Dammertz et al. 2008 "Shallow BVHs"):
 //   work list <- (all triangles)
 //   while a range of more than max_leaf_size triangles is left:
 //     bin the triangle centroids into `bins` slots along each axis
 //     take the split plane of least  area(L)·|L| + area(R)·|R|  (a median split when all centroids coincide)
-//     partition the range, emit one inner node whose two child boxes are stored in the node itself
+//     partition the range into two binary children
+//   collapse: a node's children <- its two binary children; while fewer than 4 and one is inner, replace the inner
+//             child of largest surface area by its two children
 // Query (depth first, nearest child first, with branch and bound):
 //   best <- hint face if given, else max_distance
-//   visit node: squared distance to both child boxes; test leaf children at once, descend into the nearer inner
-//               child, push the farther one; pop entries whose box distance is below best
+//   visit node: squared distance to its four child boxes at once; test the leaf children nearest first, push the
+//               inner children within best (farthest first) and continue with the nearest; pop entries whose box
+//               distance is still within best
 //
-// Storage is flat: 64-byte nodes (two child boxes in float, rounded outwards so pruning stays exact, relative to the
-// mesh's box centre so float keeps its precision far from the origin) and the triangles' corners copied in leaf
-// order, so a query reads contiguous memory and allocates nothing.
+// Storage is flat: 128-byte nodes (four child boxes as structure of arrays in float, so the four box distances are
+// one vector computation; rounded outwards and stored relative to the mesh's box centre so float keeps its
+// precision far from the origin) and the triangles' corners copied in leaf order, so a query reads contiguous memory
+// and allocates nothing. Box distances in float are compared with a bound widened by their worst rounding error
+// (triangle_bvh.cpp, entry_bound), so no subtree that may hold a closer triangle is ever pruned: the result is that of
+// a brute-force search over closest_point_on_triangle.
 
 #include <cstdint>
 #include <limits>
@@ -37,7 +44,7 @@ struct ClosestPoint {
 
 /// Build parameters of TriangleBvh.
 struct TriangleBvhSettings {
-  int max_leaf_size = 4;  ///< triangles per leaf, in [1, 64]
+  int max_leaf_size = 2;  ///< triangles per leaf, in [1, 64]
   int bins = 16;          ///< SAH bins per axis, in [2, 256]
 };
 
@@ -54,28 +61,30 @@ class TriangleBvh {
   /// The closest point of the surface to `p`, searching only within `max_distance` (mesh units; infinity: the
   /// whole surface). `hint_face`, when valid, is tested first: pass the face found for a nearby previous query
   /// (as consecutive surface samples are) and most of the tree is pruned at once; the result does not depend on it
-  /// except for the choice among equidistant faces. Returns a ClosestPoint with found() false when the mesh is empty
-  /// or nothing lies within max_distance. Thread-safe (const), no allocation. O(log T) expected for points near the
-  /// surface.
+  /// except for the choice among equidistant faces. Returns a ClosestPoint with found() false when the mesh is empty,
+  /// `p` is not finite or nothing lies within max_distance. Thread-safe (const), no allocation. O(log T) expected
+  /// for points near the surface.
   [[nodiscard]] ClosestPoint closest_point(const Vec3& p,
                                            double max_distance = std::numeric_limits<double>::infinity(),
                                            Index hint_face = kInvalidIndex) const;
 
   /// Number of triangles indexed.
   [[nodiscard]] std::size_t triangle_count() const { return face_id_.size(); }
-  /// Number of inner nodes (each holds two child boxes).
+  /// Number of inner nodes (each holds up to four child boxes).
   [[nodiscard]] std::size_t node_count() const { return nodes_.size(); }
   /// Box of all triangles; empty for an empty mesh.
   [[nodiscard]] const BoundingBox& bounds() const { return bounds_; }
 
  private:
-  /// Two child boxes and their references. count[i] == 0: child i is inner node ref[i]; otherwise a leaf of
-  /// count[i] triangles starting at slot ref[i]. An absent child has an empty (inverted) box and is never entered.
+  /// Up to four child boxes (lo[axis][child], hi[axis][child]) and their references. count[i] == 0: child i is
+  /// inner node ref[i]; otherwise a leaf of count[i] triangles starting at slot ref[i]. Children i >= size are absent
+  /// and never entered.
   struct alignas(64) Node {
-    float lo[2][3];
-    float hi[2][3];
-    std::uint32_t ref[2];
-    std::uint32_t count[2];
+    float lo[3][4];
+    float hi[3][4];
+    std::uint32_t ref[4];
+    std::uint16_t count[4];
+    std::uint32_t size;
   };
   /// Corners of one triangle in leaf order, in mesh units.
   struct Triangle {
@@ -90,6 +99,7 @@ class TriangleBvh {
   std::vector<std::uint32_t> slot_of_face_;  ///< face -> slot, for hints
   BoundingBox bounds_;
   Vec3 origin_ = Vec3::Zero();  ///< node boxes are stored relative to this point
+  double slack_scale_ = 0;      ///< 2^-40 of the coordinates' magnitude: part of every query's pruning slack
 };
 
 }  // namespace meshlod

@@ -1,5 +1,6 @@
 #include "meshlod/metrics/triangle_bvh.hpp"
 
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -87,6 +88,47 @@ TEST(TriangleBvh, SuiteMeshesMatchBruteForceNearTheSurface) {
       }
     }
   }
+}
+
+TEST(TriangleBvh, DegenerateTrianglesAndExtremeQueriesMatchBruteForce) {
+  // A soup with point triangles, repeated triangles and a pile of coincident centroids (median splits), queried
+  // near, far (1e6) and beyond float range of the box distances (1e25, where they saturate), and on its vertices.
+  IndexedMesh mesh = random_soup(1500, 11);
+  const std::size_t soup = mesh.face_count();
+  std::mt19937_64 rng(13);
+  for (int i = 0; i < 40; ++i) {
+    const auto v = static_cast<Index>(rng() % mesh.vertex_count());
+    mesh.add_triangle(v, v, v);
+    const auto [a, b, c] = mesh.triangle(rng() % soup);
+    mesh.add_triangle(a, b, c);
+  }
+  for (int i = 0; i < 100; ++i) mesh.add_triangle(0, 1, 2);
+  const Vec3 offset(1e5, -2e5, 3e4);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Vec3> queries;
+  for (int i = 0; i < 150; ++i) queries.push_back(offset + 15 * Vec3(u(rng), u(rng), u(rng)));
+  for (double scale : {1e6, 1e25})
+    for (int i = 0; i < 20; ++i) queries.push_back(offset + scale * Vec3(u(rng), u(rng), u(rng)));
+  for (int i = 0; i < 30; ++i) queries.push_back(mesh.positions[rng() % mesh.vertex_count()]);
+  for (int leaf : {1, 3, 64}) {
+    SCOPED_TRACE(leaf);
+    const TriangleBvh bvh(mesh, {.max_leaf_size = leaf});
+    for (const Vec3& p : queries) expect_matches_brute_force(mesh, bvh, p);
+  }
+}
+
+TEST(TriangleBvh, BoxesOnFloatValuesMatchBruteForce) {
+  // Integer coordinates are exact in float, so the node boxes get no outward rounding: pruning must still be exact
+  // for points on, just off and between the faces.
+  const IndexedMesh mesh = generate::grid(16, 16, 16, 16);
+  const TriangleBvh bvh(mesh);
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1, 17);
+  for (double z : {0.0, 1e-300, -1e-20, 1e-10, -0.5})
+    for (int i = 0; i < 60; ++i) {
+      const double x = i % 3 == 0 ? std::round(u(rng)) : u(rng);
+      expect_matches_brute_force(mesh, bvh, Vec3(x, u(rng), z));
+    }
 }
 
 TEST(TriangleBvh, HintDoesNotChangeTheDistance) {
