@@ -219,6 +219,16 @@ int run_build(const TerrainOptions& o) {
   print_line(o.common, fmt::format("  verified vertical error: max {:.6g}, RMS {:.6g} (height units)", r.max_error,
                                    r.rms_error));
   if (o.common.json) print_json(j);
+  // A tile whose quantization alone moves the surface by more than the tolerance is written (it is the closest
+  // meshlod can do), but the promise of --max-error failed and scripts must see it.
+  if (o.max_error && r.max_error > *o.max_error) {
+    std::fputs(fmt::format("meshlod terrain: {} measures a maximum error of {:.6g}, over the tolerance {:.6g}: "
+                           "quantizing the tile's x, y alone moves the surface by more\n",
+                           o.second, r.max_error, *o.max_error)
+                   .c_str(),
+               stderr);
+    return static_cast<int>(kFailure);
+  }
   return static_cast<int>(kSuccess);
 }
 

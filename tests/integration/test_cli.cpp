@@ -682,6 +682,14 @@ TEST_F(Cli, TerrainQuantizedMeshTileStaysWithinTheToleranceOnSteepSlopes) {
     ASSERT_EQ(check.status, 0) << check.err;
     EXPECT_LE(nlohmann::json::parse(check.out)["max_error"].get<double>(), tolerance);
   }
+  // Below what quantization alone adds, no rebuild can meet the tolerance: the tile is written, the exit code says
+  // the promise failed.
+  const CliRun over = run_cli("terrain " + path("steep.asc") + " " + path("tight.terrain") +
+                              " --max-error 0.001 --lon-lat --json");
+  EXPECT_EQ(over.status, 1) << over.err;
+  EXPECT_GT(nlohmann::json::parse(over.out)["max_error"].get<double>(), 0.001);
+  EXPECT_NE(over.err.find("over the tolerance"), std::string::npos) << over.err;
+  EXPECT_TRUE(std::filesystem::exists(path("tight.terrain")));
 }
 
 }  // namespace
