@@ -15,9 +15,11 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <map>
 #include <set>
 #include <sstream>
 #include <type_traits>
+#include <unordered_map>
 
 #include "io/detail/common.hpp"
 #include "io/detail/file_buffer.hpp"
@@ -260,6 +262,7 @@ class GltfReader {
     const Eigen::Matrix3d linear = transform.block<3, 3>(0, 0);
     const Eigen::Matrix3d normal_matrix = linear.inverse().transpose();
     const bool flips = linear.determinant() < 0;
+    std::map<std::array<int, 4>, std::size_t> vertex_bases;  // vertex accessors -> their first vertex in mesh_
     for (const tinygltf::Primitive& prim : model_.meshes[static_cast<std::size_t>(mesh_index)].primitives) {
       const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
       if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
@@ -273,31 +276,11 @@ class GltfReader {
       }
       const View pos = view(pos_it->second, "POSITION");
       if (pos.components != 3) fail("POSITION is not a VEC3");
-      const std::size_t base = mesh_.positions.size();
-      if (base + pos.count > element_budget_) {
-        fail(fmt::format("the scene expands to more than {} vertices (ReadOptions::max_elements, or 8 per input byte)",
-                         element_budget_));
-      }
-      for (std::size_t i = 0; i < pos.count; ++i) {
-        const Eigen::Vector4d p(pos.get(i, 0), pos.get(i, 1), pos.get(i, 2), 1.0);
-        const Vec3 q = (transform * p).head<3>();
-        if (!q.allFinite()) fail(fmt::format("POSITION {} is not finite", i));
-        mesh_.positions.push_back(q);
-      }
-      add_attribute(prim, "NORMAL", 3, has_normals_, mesh_.normals, base, pos.count, Vec3::Zero(),
-                    [&](const View& v, std::size_t i) {
-                      Vec3 n = normal_matrix * Vec3(v.get(i, 0), v.get(i, 1), v.get(i, 2));
-                      const double len = n.norm();
-                      return len > 0 && std::isfinite(len) ? Vec3(n / len) : Vec3::Zero();
-                    });
-      add_attribute(prim, "TEXCOORD_0", 2, has_uvs_, mesh_.uvs, base, pos.count, Vec2::Zero(),
-                    [](const View& v, std::size_t i) { return Vec2(v.get(i, 0), v.get(i, 1)); });
-      add_attribute(prim, "COLOR_0", 0, has_colors_, mesh_.colors, base, pos.count, Color::Ones(),
-                    [](const View& v, std::size_t i) {
-                      Color c = Color::Ones();
-                      for (int k = 0; k < std::min(v.components, 4); ++k) c[k] = static_cast<float>(v.get(i, k));
-                      return c;
-                    });
+      // Primitives of one mesh that name the same vertex accessors (write_gltf() writes one primitive per
+      // material that way) share their vertices, so faces of different materials stay connected.
+      const auto [shared, first_use] = vertex_bases.try_emplace(vertex_key(prim), mesh_.positions.size());
+      const std::size_t base = shared->second;
+      if (first_use) add_vertices(prim, pos, transform, normal_matrix);
 
       // Corners of this primitive, local to it.
       std::vector<std::uint64_t> local;
@@ -350,6 +333,47 @@ class GltfReader {
     }
   }
 
+  /// The accessors of the vertex attributes read: POSITION, NORMAL, TEXCOORD_0, COLOR_0 (-1 when absent).
+  static std::array<int, 4> vertex_key(const tinygltf::Primitive& prim) {
+    std::array<int, 4> key{};
+    const std::array<const char*, 4> names{"POSITION", "NORMAL", "TEXCOORD_0", "COLOR_0"};
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const auto it = prim.attributes.find(names[k]);
+      key[k] = it == prim.attributes.end() ? -1 : it->second;
+    }
+    return key;
+  }
+
+  /// Appends the primitive's vertices with their attributes, transformed.
+  void add_vertices(const tinygltf::Primitive& prim, const View& pos, const Eigen::Matrix4d& transform,
+                    const Eigen::Matrix3d& normal_matrix) {
+    const std::size_t base = mesh_.positions.size();
+    if (base + pos.count > element_budget_) {
+      fail(fmt::format("the scene expands to more than {} vertices (ReadOptions::max_elements, or 8 per input byte)",
+                       element_budget_));
+    }
+    for (std::size_t i = 0; i < pos.count; ++i) {
+      const Eigen::Vector4d p(pos.get(i, 0), pos.get(i, 1), pos.get(i, 2), 1.0);
+      const Vec3 q = (transform * p).head<3>();
+      if (!q.allFinite()) fail(fmt::format("POSITION {} is not finite", i));
+      mesh_.positions.push_back(q);
+    }
+    add_attribute(prim, "NORMAL", 3, has_normals_, mesh_.normals, base, pos.count, Vec3::Zero(),
+                  [&](const View& v, std::size_t i) {
+                    Vec3 n = normal_matrix * Vec3(v.get(i, 0), v.get(i, 1), v.get(i, 2));
+                    const double len = n.norm();
+                    return len > 0 && std::isfinite(len) ? Vec3(n / len) : Vec3::Zero();
+                  });
+    add_attribute(prim, "TEXCOORD_0", 2, has_uvs_, mesh_.uvs, base, pos.count, Vec2::Zero(),
+                  [](const View& v, std::size_t i) { return Vec2(v.get(i, 0), v.get(i, 1)); });
+    add_attribute(prim, "COLOR_0", 0, has_colors_, mesh_.colors, base, pos.count, Color::Ones(),
+                  [](const View& v, std::size_t i) {
+                    Color c = Color::Ones();
+                    for (int k = 0; k < std::min(v.components, 4); ++k) c[k] = static_cast<float>(v.get(i, k));
+                    return c;
+                  });
+  }
+
   template <typename T, typename Convert>
   void add_attribute(const tinygltf::Primitive& prim, const char* key, int components, bool& present,
                      std::vector<T>& out, std::size_t base, std::size_t count, const std::type_identity_t<T>& fallback,
@@ -379,18 +403,22 @@ class GltfReader {
     if (has_colors_) mesh_.colors.resize(nv, Color::Ones());
     const bool any_material = std::any_of(face_material_.begin(), face_material_.end(), [](int m) { return m >= 0; });
     if (!any_material) return;
-    std::vector<std::int32_t> remap(model_.materials.size() + 1, -1);
-    for (int m : face_material_) {
-      const std::size_t slot = m >= 0 && static_cast<std::size_t>(m) < model_.materials.size()
-                                   ? static_cast<std::size_t>(m)
-                                   : model_.materials.size();
-      if (remap[slot] < 0) {
-        remap[slot] = static_cast<std::int32_t>(mesh_.material_names.size());
-        std::string material = slot < model_.materials.size() ? model_.materials[slot].name : std::string("default");
-        if (material.empty()) material = fmt::format("material_{}", slot);
-        mesh_.material_names.push_back(std::move(material));
+    // A face's material id is its primitive's material index in the file, and every material of the file is named:
+    // a written mesh comes back with its ids, and the levels of one file agree on them. Primitives without a
+    // (valid) material share a "default" appended after the file's materials.
+    const std::size_t file_materials = model_.materials.size();
+    for (std::size_t m = 0; m < file_materials; ++m) {
+      const std::string& name = model_.materials[m].name;
+      mesh_.material_names.push_back(name.empty() ? fmt::format("material_{}", m) : name);
+    }
+    mesh_.face_materials.reserve(face_material_.size());
+    for (const int m : face_material_) {
+      if (m >= 0 && static_cast<std::size_t>(m) < file_materials) {
+        mesh_.face_materials.push_back(m);
+        continue;
       }
-      mesh_.face_materials.push_back(remap[slot]);
+      if (mesh_.material_names.size() == file_materials) mesh_.material_names.emplace_back("default");
+      mesh_.face_materials.push_back(static_cast<std::int32_t>(file_materials));
     }
   }
 
@@ -516,7 +544,26 @@ IndexedMesh split_wedges(const IndexedMesh& in) {
   return out;
 }
 
-/// Appends `input` as one triangle primitive of a new glTF mesh; returns the mesh's index.
+/// The glTF material of each name: the model's first material of that name, else a new one holding only the name
+/// (glTF's default material otherwise), so the levels of a LOD file share their materials.
+std::vector<int> material_slots(tinygltf::Model& model, const std::vector<std::string>& names) {
+  std::unordered_map<std::string, int> existing;
+  for (std::size_t m = model.materials.size(); m-- > 0;) existing[model.materials[m].name] = static_cast<int>(m);
+  std::vector<int> slots;
+  slots.reserve(names.size());
+  for (const std::string& name : names) {
+    const auto [it, added] = existing.try_emplace(name, static_cast<int>(model.materials.size()));
+    if (added) {
+      tinygltf::Material material;
+      material.name = name;
+      model.materials.push_back(material);
+    }
+    slots.push_back(it->second);
+  }
+  return slots;
+}
+
+/// Appends `input` as a new glTF mesh of triangle primitives, one per material; returns the mesh's index.
 int add_gltf_mesh(tinygltf::Model& model, const IndexedMesh& input) {
   IndexedMesh triangulated;
   const IndexedMesh* mesh = &input;
@@ -573,10 +620,29 @@ int add_gltf_mesh(tinygltf::Model& model, const IndexedMesh& input) {
     prim.attributes["COLOR_0"] = add_accessor(model, colors, TINYGLTF_TYPE_VEC4, TINYGLTF_COMPONENT_TYPE_FLOAT,
                                               TINYGLTF_TARGET_ARRAY_BUFFER, nv);
   }
-  prim.indices = add_accessor(model, mesh->indices, TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
-                              TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, mesh->indices.size());
   tinygltf::Mesh gmesh;
-  gmesh.primitives.push_back(prim);
+  const auto add_primitive = [&](const std::vector<Index>& indices, int material) {
+    prim.indices = add_accessor(model, indices, TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
+                                TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, indices.size());
+    prim.material = material;
+    gmesh.primitives.push_back(prim);
+  };
+  if (mesh->face_materials.empty() || mesh->face_count() == 0) {
+    add_primitive(mesh->indices, -1);
+  } else {
+    // A glTF primitive has one material: one primitive per material id, in id order, all on the vertex accessors
+    // above (the reader joins them again); faces keep their order within a material.
+    std::vector<std::vector<Index>> corners(mesh->material_names.size());
+    for (std::size_t f = 0; f < mesh->face_count(); ++f) {
+      auto& list = corners[static_cast<std::size_t>(mesh->face_materials[f])];
+      list.insert(list.end(), mesh->indices.begin() + static_cast<std::ptrdiff_t>(3 * f),
+                  mesh->indices.begin() + static_cast<std::ptrdiff_t>(3 * f + 3));
+    }
+    const std::vector<int> slots = material_slots(model, mesh->material_names);
+    for (std::size_t m = 0; m < corners.size(); ++m) {
+      if (!corners[m].empty()) add_primitive(corners[m], slots[m]);
+    }
+  }
   model.meshes.push_back(gmesh);
   return static_cast<int>(model.meshes.size() - 1);
 }

@@ -10,7 +10,9 @@
 /// glTF 2.0 (.gltf JSON and .glb binary) through tinygltf. Reads every triangle primitive (mode 4, and strips and
 /// fans converted to triangles) of every node of the default scene (all scenes' nodes when none is default; every
 /// mesh when there are no scenes) with the node transforms applied: POSITION, NORMAL, TEXCOORD_0, COLOR_0 and
-/// indices of any width; non-indexed primitives too. Primitives' materials become face_materials.
+/// indices of any width; non-indexed primitives too. A face's material id is its primitive's material index (all
+/// the file's materials are named in material_names, then "default" if some primitive has none); primitives of a
+/// mesh naming the same vertex accessors share their vertices.
 namespace meshlod {
 
 /// Parses glTF JSON (`binary` false) or GLB. External buffers are resolved against `base_dir`; an empty base_dir
@@ -18,9 +20,12 @@ namespace meshlod {
 [[nodiscard]] IndexedMesh read_gltf(std::span<const std::byte> data, bool binary, const std::string& name,
                                     const std::filesystem::path& base_dir, const ReadOptions& options = {});
 
-/// Encodes a mesh as one glTF primitive (triangles; polygons are triangulated) with POSITION, NORMAL, TEXCOORD_0
-/// and COLOR_0 when present, uint32 indices; `binary` selects GLB, else JSON with an embedded data: buffer.
-/// Corner attributes are dropped. Precondition: check_consistent(mesh).
+/// Encodes a mesh as one glTF mesh of triangles (polygons are triangulated) with POSITION, NORMAL, TEXCOORD_0 and
+/// COLOR_0 when present, uint32 indices; `binary` selects GLB, else JSON with an embedded data: buffer. Corner
+/// attributes become vertices of their own (each distinct vertex/UV/normal triple), so seams survive. Face
+/// materials: one primitive per used material id, in id order, all sharing the vertex accessors, and one glTF
+/// material per name (named only; same name, same material); faces keep their order within a material.
+/// Precondition: check_consistent(mesh).
 [[nodiscard]] std::string write_gltf(const IndexedMesh& mesh, bool binary, const WriteOptions& options = {});
 
 /// Encodes a chain of levels of detail as one glTF scene with the MSFT_lod extension: node 0 (the only scene root)

@@ -314,5 +314,32 @@ TEST(GltfReader, NodeTransformsUbyteIndicesAndNonIndexedPrimitives) {
   }
 }
 
+TEST(GltfReader, PrimitiveMaterialsBecomeFaceMaterialIds) {
+  // Three one-triangle primitives: two on the same POSITION accessor (they share vertices), materials 1 and 0 (the
+  // file's index, not the order of use), and one on a second accessor of the same bytes without a material.
+  BinaryBuilder b{false, {}};
+  for (float f : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) b.put(f);
+  b.put<std::uint8_t>(0).put<std::uint8_t>(2).put<std::uint8_t>(1).put<std::uint8_t>(0);
+  const std::string text = R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+  "materials":[{"name":"steel"},{}],
+  "meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1,"material":1},
+                           {"attributes":{"POSITION":0},"material":0},
+                           {"attributes":{"POSITION":2}}]}],
+  "buffers":[{"byteLength":40,"uri":"data:application/octet-stream;base64,)" + base64(b.bytes) + R"("}],
+  "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":4}],
+  "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","max":[1,1,0],"min":[0,0,0]},
+               {"bufferView":1,"componentType":5121,"count":3,"type":"SCALAR"},
+               {"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","max":[1,1,0],"min":[0,0,0]}]})";
+  const IndexedMesh m = parse(text, FileFormat::gltf);
+  ASSERT_EQ(m.face_count(), 3u);
+  EXPECT_EQ(m.vertex_count(), 6u);
+  EXPECT_EQ(m.triangle(0), (std::array<Index, 3>{0, 2, 1}));
+  EXPECT_EQ(m.triangle(1), (std::array<Index, 3>{0, 1, 2}));
+  EXPECT_EQ(m.triangle(2), (std::array<Index, 3>{3, 4, 5}));
+  EXPECT_EQ(m.material_names, (std::vector<std::string>{"steel", "material_1", "default"}));
+  EXPECT_EQ(m.face_materials, (std::vector<std::int32_t>{1, 0, 2}));
+  EXPECT_NO_THROW(check_consistent(m));
+}
+
 }  // namespace
 }  // namespace meshlod::test

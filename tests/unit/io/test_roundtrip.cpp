@@ -1,7 +1,10 @@
 // Round trips through every writer and reader: positions, indices, attributes, polygons, seams, materials.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
+#include <set>
 
 #include "io_test_util.hpp"
 #include "meshlod/core/generators.hpp"
@@ -251,6 +254,75 @@ TEST(ObjRoundTrip, MaterialsColorsAndVertexUvs) {
   for (std::size_t c = 0; c < mesh.indices.size(); ++c) {
     EXPECT_LE((back.corner_uvs.at_corner(c) - mesh.uvs[mesh.indices[c]]).norm(), 1e-9);
   }
+}
+
+TEST(GltfRoundTrip, MaterialIdsNamesAndConnectivitySurvive) {
+  // Faces grouped by material come back identical: one primitive per material on shared vertices. The unused third
+  // material keeps its name and place.
+  IndexedMesh mesh = generate::cube(1);
+  mesh.material_names = {"red", "blue", "unused"};
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) mesh.face_materials.push_back(f < 4 ? 0 : 1);
+  for (const bool binary : {false, true}) {
+    const std::string bytes = write_gltf(mesh, binary);
+    const IndexedMesh back = parse(bytes, binary ? FileFormat::glb : FileFormat::gltf);
+    expect_same_geometry(mesh, back, 1e-6);
+    EXPECT_EQ(back.material_names, mesh.material_names);
+    EXPECT_EQ(back.face_materials, mesh.face_materials);
+  }
+}
+
+TEST(GltfRoundTrip, InterleavedMaterialsWithUvSeamsKeepEveryFace) {
+  // Alternating materials and per-corner UVs (a seam on every face): faces come back grouped by material, each
+  // with its corners' positions, UVs and material.
+  IndexedMesh mesh = generate::icosphere(1);
+  mesh.material_names = {"even", "odd"};
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    mesh.face_materials.push_back(static_cast<std::int32_t>(f % 2));
+    for (int k = 0; k < 3; ++k) {
+      mesh.corner_uvs.indices.push_back(static_cast<Index>(mesh.corner_uvs.values.size()));
+      mesh.corner_uvs.values.emplace_back(0.01 * static_cast<double>(f), 0.25 * k);
+    }
+  }
+  ASSERT_NO_THROW(check_consistent(mesh));
+  // key: material, then the corners' positions and UVs, rounded to float precision
+  using FaceKey = std::vector<double>;
+  const auto keys = [](const IndexedMesh& m, auto uv_of_corner) {
+    std::multiset<FaceKey> out;
+    for (std::size_t f = 0; f < m.face_count(); ++f) {
+      FaceKey key{static_cast<double>(m.face_materials[f])};
+      for (std::size_t c = 3 * f; c < 3 * f + 3; ++c) {
+        const Vec3& p = m.positions[m.indices[c]];
+        const Vec2 uv = uv_of_corner(m, c);
+        for (const double x : {p.x(), p.y(), p.z(), uv.x(), uv.y()}) key.push_back(std::round(x * 1e5) / 1e5);
+      }
+      out.insert(key);
+    }
+    return out;
+  };
+  const auto expected = keys(mesh, [](const IndexedMesh& m, std::size_t c) { return m.corner_uvs.at_corner(c); });
+  for (const bool binary : {false, true}) {
+    const IndexedMesh back = parse(write_gltf(mesh, binary), binary ? FileFormat::glb : FileFormat::gltf);
+    ASSERT_EQ(back.face_count(), mesh.face_count());
+    EXPECT_EQ(back.material_names, mesh.material_names);
+    EXPECT_TRUE(std::is_sorted(back.face_materials.begin(), back.face_materials.end()));
+    EXPECT_EQ(back.vertex_count(), mesh.indices.size());  // every corner has a UV of its own
+    EXPECT_EQ(keys(back, [](const IndexedMesh& m, std::size_t c) { return m.uvs[m.indices[c]]; }), expected);
+  }
+}
+
+TEST(GltfRoundTrip, LodLevelsShareMaterialsByName) {
+  IndexedMesh fine = generate::cube(1), coarse = generate::cube(1);
+  fine.material_names = {"a", "b"};
+  coarse.material_names = {"b"};
+  for (std::size_t f = 0; f < fine.face_count(); ++f) fine.face_materials.push_back(f < 6 ? 0 : 1);
+  coarse.face_materials.assign(coarse.face_count(), 0);
+  const std::vector<IndexedMesh> levels{fine, coarse};
+  const std::string bytes = write_gltf_lod(levels, std::vector<double>{1.0, 0.5}, false);
+  const GltfLod lod = read_gltf_lod(bytes_of(bytes), false, "lod.gltf", {});
+  ASSERT_EQ(lod.levels.size(), 2u);
+  EXPECT_EQ(lod.levels[0].face_materials, fine.face_materials);
+  EXPECT_EQ(lod.levels[1].material_names, fine.material_names);  // the file's materials, "b" once
+  EXPECT_EQ(lod.levels[1].face_materials, std::vector<std::int32_t>(coarse.face_count(), 1));
 }
 
 TEST(FileRoundTrip, WriteMeshAndReadMeshByExtension) {
