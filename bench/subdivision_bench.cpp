@@ -74,6 +74,20 @@ void BM_meshlod_loop(benchmark::State& state) {
   set_counters(state, triangles);
 }
 
+// The same subdivision written into one output mesh kept across calls (subdivide(input, output, ...)), as a
+// real-time caller would: its buffers are reused, so this row measures no first touches of fresh output pages.
+// Not comparable with the peers' rows, which allocate their output every time; reported beside meshlod's own.
+void BM_meshlod_loop_reused_output(benchmark::State& state) {
+  const IndexedMesh& source = input(static_cast<int>(state.range(0)));
+  const int levels = static_cast<int>(state.range(1));
+  IndexedMesh output;
+  for (auto _ : state) {
+    meshlod::geometry::subdivide(source, output, {.iterations = levels});
+    benchmark::DoNotOptimize(output.positions.data());
+  }
+  set_counters(state, output.face_count());
+}
+
 void BM_openmesh_loop(benchmark::State& state) {
   const IndexedMesh& source = input(static_cast<int>(state.range(0)));
   const int levels = static_cast<int>(state.range(1));
@@ -115,6 +129,7 @@ void BM_cgal_loop(benchmark::State& state) {
 #define MESHLOD_LOOP_ARGS \
   ->Args({0, 3})->Args({0, 4})->Args({1, 2})->Args({1, 3})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()
 BENCHMARK(BM_meshlod_loop) MESHLOD_LOOP_ARGS;
+BENCHMARK(BM_meshlod_loop_reused_output) MESHLOD_LOOP_ARGS;
 BENCHMARK(BM_openmesh_loop) MESHLOD_LOOP_ARGS;
 BENCHMARK(BM_cgal_loop) MESHLOD_LOOP_ARGS;
 

@@ -1,8 +1,10 @@
 // Loop, modified butterfly and √3 subdivision, and the subdivide() dispatch.
 //
-// Loop is the fast path: after one Connectivity build for the input, every later level's edges are derived by
-// construction (each edge has two children, each face three interior edges), so a level costs a few linear passes
-// over flat arrays and no sorting or hashing:
+// Loop is the fast path. After one Connectivity build for the input, every later level's faces and edges follow
+// from the split rule in closed form, so they are never stored: a face of level k is found by descending from its
+// input face, an edge by halving its input edge or the interior edge of the level where it was born. Only each
+// level's positions are kept, and they live in the output's own buffers (LoopBuffers), so a call touches little
+// more memory than its output (fresh pages cost more than the arithmetic done on them; docs/GEOMETRY.md):
 //
 //              c                       face f = (a, b, c), edges e0 = ab, e1 = bc, e2 = ca, midpoints m_k = V + e_k
 //             / \                      children 4f+0 = (a, m0, m2)   4f+1 = (m0, b, m1)
@@ -15,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <new>
 #include <numbers>
 #include <type_traits>
 
@@ -88,7 +91,7 @@ struct DefaultInitAllocator : std::allocator<T> {
 template <typename T>
 using Buffer = std::vector<T, DefaultInitAllocator<T>>;
 
-/// One level of a triangle mesh with its edges, in flat arrays.
+/// Level 0 of a triangle mesh with its edges, in flat arrays; every later level follows from it (see the top).
 struct TriLevel {
   std::vector<Vec3> positions;
   std::vector<Index> tris;          ///< 3 per face
@@ -133,128 +136,186 @@ TriLevel make_level(IndexedMesh& mesh, const CreaseSet& creases, double crease_a
   return level;
 }
 
-/// The per-vertex sums the vertex rules need, from one pass over the edges.
-struct VertexSums {
-  std::vector<Vec3> neighbours, sharp_neighbours;
-  std::vector<Index> valence, sharp_count;
+/// Vertex, edge and face counts of one level.
+struct LevelSize {
+  std::size_t vertices, edges, faces;
 };
 
-void accumulate_vertex_sums(const TriLevel& level, VertexSums& sums) {
-  const std::size_t nv = level.positions.size(), ne = level.sharp.size();
-  sums.neighbours.assign(nv, Vec3::Zero());
-  sums.sharp_neighbours.assign(nv, Vec3::Zero());
-  sums.valence.assign(nv, 0);
-  sums.sharp_count.assign(nv, 0);
-  const Vec3* p = level.positions.data();
-  for (std::size_t e = 0; e < ne; ++e) {
-    const Index a = level.edge_vertices[2 * e], b = level.edge_vertices[2 * e + 1];
-    sums.neighbours[a] += p[b];
-    sums.neighbours[b] += p[a];
-    ++sums.valence[a];
-    ++sums.valence[b];
-    if (level.sharp[e]) {
-      sums.sharp_neighbours[a] += p[b];
-      sums.sharp_neighbours[b] += p[a];
-      ++sums.sharp_count[a];
-      ++sums.sharp_count[b];
+/// The sizes of levels 0..levels. Throws InvalidInput when the last level would not fit 32-bit indices.
+std::vector<LevelSize> level_sizes(const TriLevel& base, int levels) {
+  std::vector<LevelSize> sizes{{base.positions.size(), base.sharp.size(), base.tris.size() / 3}};
+  for (int k = 0; k < levels; ++k) {
+    const LevelSize s = sizes.back();
+    sizes.push_back({s.vertices + s.edges, 2 * s.edges + 3 * s.faces, 4 * s.faces});
+    if (sizes.back().vertices >= kInvalidIndex || sizes.back().edges >= kInvalidIndex ||
+        3 * sizes.back().faces >= kInvalidIndex) {
+      throw InvalidInput(fmt::format("subdivide: {} iterations of a mesh with {} faces give {} faces, beyond 32-bit "
+                                     "indices",
+                                     levels, sizes[0].faces, sizes.back().faces));
+    }
+  }
+  return sizes;
+}
+
+/// A face of some level as the split rule derives it: corners, edges (k: corner k → k+1), the first vertex of each
+/// edge as stored (it tells which half of a split edge touches which corner) and the edges' sharpness (bit k).
+struct Face {
+  std::array<Index, 3> v, e, first;
+  unsigned sharp;
+};
+
+Face base_face(const TriLevel& base, std::size_t f) {
+  Face face{};
+  for (std::size_t k = 0; k < 3; ++k) {
+    face.v[k] = base.tris[3 * f + k];
+    face.e[k] = base.face_edges[3 * f + k];
+    face.first[k] = base.edge_vertices[2 * std::size_t{face.e[k]}];
+    face.sharp |= unsigned{base.sharp[face.e[k]]} << k;
+  }
+  return face;
+}
+
+/// The children 4f + 0..3 of face f of a level of `size`, with the edge numbering of the top of the file.
+std::array<Face, 4> children(const Face& p, const LevelSize& size, std::size_t f) {
+  const auto nv = static_cast<Index>(size.vertices);
+  const Index m0 = nv + p.e[0], m1 = nv + p.e[1], m2 = nv + p.e[2];
+  const auto interior = static_cast<Index>(2 * size.edges + 3 * f);
+  // The half of edge k that touches corner x (half 2e starts at the edge's first vertex) and its first vertex.
+  auto half = [&](std::size_t k, Index x) { return 2 * p.e[k] + static_cast<Index>(p.first[k] != x); };
+  auto first = [&](std::size_t k, Index h) { return (h & 1) ? nv + p.e[k] : p.first[k]; };
+  const Index s0 = half(0, p.v[0]), t0 = half(0, p.v[1]), s1 = half(1, p.v[1]), t1 = half(1, p.v[2]);
+  const Index s2 = half(2, p.v[2]), t2 = half(2, p.v[0]);
+  return {{{{p.v[0], m0, m2}, {s0, interior + 2, t2}, {first(0, s0), m2, first(2, t2)}, p.sharp & 0b101u},
+           {{m0, p.v[1], m1}, {t0, s1, interior}, {first(0, t0), first(1, s1), m0}, p.sharp & 0b011u},
+           {{m2, m1, p.v[2]}, {interior + 1, t1, s2}, {m1, first(1, t1), first(2, s2)}, p.sharp & 0b110u},
+           {{m0, m1, m2}, {interior, interior + 1, interior + 2}, {m0, m1, m2}, 0u}}};
+}
+
+/// Calls visit(f, face) for the faces of level `depth` that descend from face f of `level`, in the order of f.
+template <typename Visit>
+void descend(const LevelSize* sizes, int level, int depth, std::size_t f, const Face& face, Visit& visit) {
+  if (level == depth) {
+    visit(f, face);
+    return;
+  }
+  const std::array<Face, 4> kids = children(face, sizes[level], f);
+  for (std::size_t c = 0; c < 4; ++c) {
+    if (level + 1 == depth) {
+      visit(4 * f + c, kids[c]);  // not a call deeper: most faces are leaves
+    } else {
+      descend(sizes, level + 1, depth, 4 * f + c, kids[c], visit);
     }
   }
 }
 
-/// The 1→4 split of the faces, with (if `with_edges`) the edges of the new level.
-void split_faces(const TriLevel& level, TriLevel& next, bool with_edges) {
-  const auto nv = static_cast<Index>(level.positions.size());
-  const auto ne = static_cast<Index>(level.sharp.size());
-  const std::size_t nf = level.tris.size() / 3;
-  resize_for_overwrite(next.tris, 12 * nf);
-  if (with_edges) {
-    resize_for_overwrite(next.face_edges, 12 * nf);
-    resize_for_overwrite(next.edge_vertices, 2 * (2 * std::size_t{ne} + 3 * nf));
-    resize_for_overwrite(next.sharp, 2 * std::size_t{ne} + 3 * nf);
-    for (Index e = 0; e < ne; ++e) {
-      const Index a = level.edge_vertices[2 * e], b = level.edge_vertices[2 * e + 1], m = nv + e;
-      Index* ev = &next.edge_vertices[4 * std::size_t{e}];
-      ev[0] = a, ev[1] = m, ev[2] = m, ev[3] = b;
-      next.sharp[2 * e] = next.sharp[2 * e + 1] = level.sharp[e];
-    }
-    std::fill(next.sharp.begin() + 2 * std::size_t{ne}, next.sharp.end(), std::uint8_t{0});
+/// Calls visit(f, face) for every face of level `depth`, in the order of f.
+template <typename Visit>
+void for_each_face(const TriLevel& base, const LevelSize* sizes, int depth, Visit&& visit) {
+  for (std::size_t f = 0; f < sizes[0].faces; ++f) descend(sizes, 0, depth, f, base_face(base, f), visit);
+}
+
+/// Calls visit(e, a, b, sharp) for the edges of level `depth` that descend from edge e = (a, b) of `level`.
+template <typename Visit>
+void halve(const LevelSize* sizes, int level, int depth, std::size_t e, Index a, Index b, bool sharp,
+           Visit& visit) {
+  if (level == depth) {
+    visit(e, a, b, sharp);
+    return;
   }
-  const Index* ev = level.edge_vertices.data();
-  // Every face writes only its own children, so the faces split in parallel (and fault in the fresh pages of the
-  // output in parallel); the result does not depend on the thread count.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 1 << 14), [&](const tbb::blocked_range<std::size_t>& range) {
-  for (std::size_t f = range.begin(); f < range.end(); ++f) {
-    const Index a = level.tris[3 * f], b = level.tris[3 * f + 1], c = level.tris[3 * f + 2];
-    const Index e0 = level.face_edges[3 * f], e1 = level.face_edges[3 * f + 1], e2 = level.face_edges[3 * f + 2];
-    const Index m0 = nv + e0, m1 = nv + e1, m2 = nv + e2;
-    Index* t = &next.tris[12 * f];
-    t[0] = a, t[1] = m0, t[2] = m2;
-    t[3] = m0, t[4] = b, t[5] = m1;
-    t[6] = m2, t[7] = m1, t[8] = c;
-    t[9] = m0, t[10] = m1, t[11] = m2;
-    if (!with_edges) continue;
-    auto child = [&](Index e, Index x) { return ev[2 * e] == x ? 2 * e : 2 * e + 1; };
-    const auto interior = static_cast<Index>(2 * std::size_t{ne} + 3 * f);
-    Index* fe = &next.face_edges[12 * f];
-    fe[0] = child(e0, a), fe[1] = interior + 2, fe[2] = child(e2, a);
-    fe[3] = child(e0, b), fe[4] = child(e1, b), fe[5] = interior;
-    fe[6] = interior + 1, fe[7] = child(e1, c), fe[8] = child(e2, c);
-    fe[9] = interior, fe[10] = interior + 1, fe[11] = interior + 2;
-    Index* iv = &next.edge_vertices[2 * std::size_t{interior}];
-    iv[0] = m0, iv[1] = m1, iv[2] = m1, iv[3] = m2, iv[4] = m2, iv[5] = m0;
+  const auto m = static_cast<Index>(sizes[level].vertices + e);
+  if (level + 1 == depth) {
+    visit(2 * e, a, m, sharp);
+    visit(2 * e + 1, m, b, sharp);
+    return;
   }
+  halve(sizes, level + 1, depth, 2 * e, a, m, sharp, visit);
+  halve(sizes, level + 1, depth, 2 * e + 1, m, b, sharp, visit);
+}
+
+/// Calls visit(e, a, b, sharp) for every edge (a, b) of level `depth`, in the order of e: the halves of the input's
+/// edges come first, then those of the interior edges of each level's faces.
+template <typename Visit>
+void for_each_edge(const TriLevel& base, const LevelSize* sizes, int depth, Visit&& visit) {
+  for (std::size_t e = 0; e < sizes[0].edges; ++e) {
+    halve(sizes, 0, depth, e, base.edge_vertices[2 * e], base.edge_vertices[2 * e + 1], base.sharp[e] != 0, visit);
+  }
+  for (int level = 0; level < depth; ++level) {
+    const auto nv = static_cast<Index>(sizes[level].vertices);
+    for_each_face(base, sizes, level, [&](std::size_t f, const Face& face) {
+      const std::array<Index, 3> m{nv + face.e[0], nv + face.e[1], nv + face.e[2]};
+      const std::size_t interior = 2 * sizes[level].edges + 3 * f;
+      for (std::size_t k = 0; k < 3; ++k) halve(sizes, level + 1, depth, interior + k, m[k], m[(k + 1) % 3], false, visit);
+    });
+  }
+}
+
+/// Writes the triangles of level `levels` ≥ 1 (3 per face) to `out`.
+void write_triangles(const TriLevel& base, const LevelSize* sizes, int levels, Index* out) {
+  const int depth = levels - 1;
+  // Every input face writes only its own descendants, so the input faces are split in parallel; the result does
+  // not depend on the thread count.
+  const std::size_t grain = std::max<std::size_t>(1, (std::size_t{1} << 14) >> (2 * std::min(depth, 7)));
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sizes[0].faces, grain),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+    const auto nv = static_cast<Index>(sizes[depth].vertices);
+    auto write = [&](std::size_t f, const Face& face) {
+      const Index m0 = nv + face.e[0], m1 = nv + face.e[1], m2 = nv + face.e[2];
+      Index* t = out + 12 * f;
+      t[0] = face.v[0], t[1] = m0, t[2] = m2;
+      t[3] = m0, t[4] = face.v[1], t[5] = m1;
+      t[6] = m2, t[7] = m1, t[8] = face.v[2];
+      t[9] = m0, t[10] = m1, t[11] = m2;
+    };
+    for (std::size_t f = range.begin(); f < range.end(); ++f) descend(sizes, 0, depth, f, base_face(base, f), write);
   });
 }
 
-/// Per-vertex counters reused from level to level.
-struct LoopScratch {
-  std::vector<Index> valence, sharp_count;
-  std::vector<Vec3> sharp_sum;
+/// Per-vertex counters of one step.
+struct StepCounters {
+  Index* valence;
+  Index* sharp_count;  ///< with sharp_sum, only when the mesh has sharp edges
+  Vec3* sharp_sum;
 };
 
-/// One Loop step. The vertex and edge points are accumulated in place in next.positions (the neighbour sums of the
-/// old vertices, then the rule; ⅜(a + b), then ⅛ of each opposite corner), so a step touches no other Vec3 array.
-void loop_step(const TriLevel& level, TriLevel& next, LoopScratch& scratch, bool with_edges) {
-  const std::size_t nv = level.positions.size(), ne = level.sharp.size(), nf = level.tris.size() / 3;
-  const Vec3* p = level.positions.data();
-  resize_for_overwrite(next.positions, nv + ne);
-  Vec3* vertex_point = next.positions.data();
-  Vec3* edge_point = vertex_point + nv;
-  const bool has_sharp = std::find(level.sharp.begin(), level.sharp.end(), std::uint8_t{1}) != level.sharp.end();
-  scratch.valence.assign(nv, 0);
+/// One Loop step from level k (positions p) to level k + 1 (positions out: the vertex points, then the edge
+/// points). They are accumulated in place in `out` (the neighbour sums of the old vertices, then the rule;
+/// ⅜(a + b), then ⅛ of each opposite corner).
+void loop_step(const TriLevel& base, const LevelSize* sizes, int k, bool has_sharp, const Vec3* p, Vec3* out,
+               const StepCounters& counters) {
+  const std::size_t nv = sizes[k].vertices;
+  Vec3* vertex_point = out;
+  Vec3* edge_point = out + nv;
+  Index* valence = counters.valence;
+  std::fill_n(valence, nv, Index{0});
   if (has_sharp) {
-    scratch.sharp_count.assign(nv, 0);
-    scratch.sharp_sum.assign(nv, Vec3::Zero());
+    std::fill_n(counters.sharp_count, nv, Index{0});
+    std::fill_n(counters.sharp_sum, nv, Vec3::Zero());
   }
-  std::fill(vertex_point, vertex_point + nv, Vec3::Zero());
-  const Index* ev = level.edge_vertices.data();
-  for (std::size_t e = 0; e < ne; ++e) {
-    const Index a = ev[2 * e], b = ev[2 * e + 1];
+  std::fill_n(vertex_point, nv, Vec3::Zero());
+  for_each_edge(base, sizes, k, [&](std::size_t e, Index a, Index b, bool sharp) {
     vertex_point[a] += p[b];
     vertex_point[b] += p[a];
-    ++scratch.valence[a];
-    ++scratch.valence[b];
-    if (level.sharp[e]) {
+    ++valence[a];
+    ++valence[b];
+    if (sharp) {
       edge_point[e] = 0.5 * (p[a] + p[b]);
-      scratch.sharp_sum[a] += p[b];
-      scratch.sharp_sum[b] += p[a];
-      ++scratch.sharp_count[a];
-      ++scratch.sharp_count[b];
+      counters.sharp_sum[a] += p[b];
+      counters.sharp_sum[b] += p[a];
+      ++counters.sharp_count[a];
+      ++counters.sharp_count[b];
     } else {
       edge_point[e] = 0.375 * (p[a] + p[b]);
     }
-  }
-  for (std::size_t f = 0; f < nf; ++f) {
-    const Index* t = &level.tris[3 * f];
-    const Index* fe = &level.face_edges[3 * f];
-    for (int k = 0; k < 3; ++k) {
-      if (!level.sharp[fe[k]]) edge_point[fe[k]] += 0.125 * p[t[(k + 2) % 3]];
+  });
+  for_each_face(base, sizes, k, [&](std::size_t, const Face& face) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      if (!((face.sharp >> c) & 1u)) edge_point[face.e[c]] += 0.125 * p[face.v[(c + 2) % 3]];
     }
-  }
+  });
   for (std::size_t v = 0; v < nv; ++v) {
-    const Index n = scratch.valence[v], sharp = has_sharp ? scratch.sharp_count[v] : 0;
+    const Index n = valence[v], sharp = has_sharp ? counters.sharp_count[v] : 0;
     if (sharp == 2) {
-      vertex_point[v] = 0.75 * p[v] + 0.125 * scratch.sharp_sum[v];
+      vertex_point[v] = 0.75 * p[v] + 0.125 * counters.sharp_sum[v];
     } else if (sharp > 2 || n == 0) {
       vertex_point[v] = p[v];
     } else {
@@ -262,23 +323,107 @@ void loop_step(const TriLevel& level, TriLevel& next, LoopScratch& scratch, bool
       vertex_point[v] = (1 - static_cast<double>(n) * beta) * p[v] + beta * vertex_point[v];
     }
   }
-  split_faces(level, next, with_edges);
 }
 
-void apply_loop_limit(TriLevel& level) {
-  VertexSums sums;
-  accumulate_vertex_sums(level, sums);
-  for (std::size_t v = 0; v < level.positions.size(); ++v) {
-    const Index sharp = sums.sharp_count[v], n = sums.valence[v];
-    Vec3& x = level.positions[v];
+/// Moves the vertices of level `level` (positions x) to their Loop limit positions.
+void apply_loop_limit(const TriLevel& base, const LevelSize* sizes, int level, Vec3* x) {
+  const std::size_t nv = sizes[level].vertices;
+  std::vector<Vec3> neighbours(nv, Vec3::Zero()), sharp_neighbours(nv, Vec3::Zero());
+  std::vector<Index> valence(nv, 0), sharp_count(nv, 0);
+  for_each_edge(base, sizes, level, [&](std::size_t, Index a, Index b, bool sharp) {
+    neighbours[a] += x[b];
+    neighbours[b] += x[a];
+    ++valence[a];
+    ++valence[b];
+    if (sharp) {
+      sharp_neighbours[a] += x[b];
+      sharp_neighbours[b] += x[a];
+      ++sharp_count[a];
+      ++sharp_count[b];
+    }
+  });
+  for (std::size_t v = 0; v < nv; ++v) {
+    const Index sharp = sharp_count[v], n = valence[v];
     if (sharp == 2) {
-      x = (4 * x + sums.sharp_neighbours[v]) / 6;
+      x[v] = (4 * x[v] + sharp_neighbours[v]) / 6;
     } else if (sharp <= 1 && n > 0) {
       const double epsilon = 3.0 / (8.0 * loop_beta(n));
-      x = (epsilon * x + sums.neighbours[v]) / (epsilon + static_cast<double>(n));
+      x[v] = (epsilon * x[v] + neighbours[v]) / (epsilon + static_cast<double>(n));
     }
   }
 }
+
+/// Where the levels of one Loop call live. Fresh pages cost more than the arithmetic done on them (docs/GEOMETRY.md),
+/// so the intermediate levels live in the output's two buffers, which are written anyway: level 0 is the input's,
+/// the level before the last is kept in the output triangles' buffer (it is dead before the triangles are written,
+/// last), the earlier ones alternately at the front and the back of the output positions' buffer (each step reads
+/// one and writes the other), the per-vertex counters after the borrowed level. What does not fit (isolated
+/// vertices, triangle soups) gets a buffer of its own.
+struct LoopBuffers {
+  std::vector<Vec3> positions;  ///< the output's
+  std::vector<Index> tris;      ///< the output's
+  std::vector<Vec3*> level;     ///< positions of levels 0 .. L − 1
+  StepCounters counters{};
+
+  /// `positions` and `tris` are the output's buffers; whatever capacity they have is reused.
+  LoopBuffers(TriLevel& base, const std::vector<LevelSize>& sizes, bool has_sharp, std::vector<Vec3> positions_in,
+              std::vector<Index> tris_in)
+      : positions(std::move(positions_in)), tris(std::move(tris_in)) {
+    const std::size_t last = sizes.size() - 1, nv_last = sizes[last].vertices, nv_before = sizes[last - 1].vertices;
+    resize_for_overwrite(positions, nv_last);
+    resize_for_overwrite(tris, 3 * sizes[last].faces);
+    level.assign(last, nullptr);
+    level[0] = base.positions.data();
+    static_assert(sizeof(Vec3) % sizeof(Index) == 0 && alignof(Vec3) <= __STDCPP_DEFAULT_NEW_ALIGNMENT__);
+    if (last >= 2) {
+      if (nv_before * (sizeof(Vec3) / sizeof(Index)) <= tris.size()) {
+        auto* raw = reinterpret_cast<Vec3*>(tris.data());
+        std::uninitialized_default_construct_n(raw, nv_before);  // begins the Vec3s' lifetimes; writes nothing
+        level[last - 1] = std::launder(raw);
+        borrowed_ = nv_before * (sizeof(Vec3) / sizeof(Index));
+      } else {
+        level[last - 1] = own(nv_before);
+      }
+    }
+    // The front level k and the back level k − 1 must not overlap; the largest such pair is L − 2, L − 3.
+    const bool alternate = last < 4 || sizes[last - 2].vertices + sizes[last - 3].vertices <= nv_last;
+    for (std::size_t k = 1; k + 1 < last; ++k) {
+      if (!alternate) {
+        level[k] = own(sizes[k].vertices);
+      } else {
+        level[k] = (last - 2 - k) % 2 == 0 ? positions.data() : positions.data() + nv_last - sizes[k].vertices;
+      }
+    }
+    // Every step counts over at most the vertices of level L − 1.
+    const std::size_t units = nv_before * (has_sharp ? 2 : 1);
+    Index* count = tris.data() + borrowed_;
+    if (borrowed_ + units > tris.size()) {
+      resize_for_overwrite(own_counters_, units);
+      count = own_counters_.data();
+    }
+    counters.valence = count;
+    if (has_sharp) {
+      counters.sharp_count = count + nv_before;
+      resize_for_overwrite(sharp_sum_, nv_before);
+      counters.sharp_sum = sharp_sum_.data();
+    }
+  }
+
+  /// Gives the borrowed part of `tris` back to its Index elements (the level there is dead).
+  void end_borrowing() { std::uninitialized_default_construct_n(tris.data(), borrowed_); }
+
+ private:
+  Vec3* own(std::size_t n) {
+    own_positions_.emplace_back();
+    resize_for_overwrite(own_positions_.back(), n);
+    return own_positions_.back().data();
+  }
+
+  std::size_t borrowed_ = 0;  ///< leading elements of `tris` that hold a level's positions
+  std::vector<std::vector<Vec3>> own_positions_;
+  std::vector<Index> own_counters_;
+  std::vector<Vec3> sharp_sum_;
+};
 
 void repeat_materials(IndexedMesh& mesh, std::size_t children_per_face) {
   if (mesh.face_materials.empty()) return;
@@ -324,29 +469,39 @@ CreaseSet make_crease_set(const IndexedMesh& mesh, const SubdivisionSettings& se
   return set;
 }
 
-void loop_subdivide(IndexedMesh& mesh, const SubdivisionSettings& settings, SubdivisionResult& result) {
+void loop_subdivide(IndexedMesh& mesh, const SubdivisionSettings& settings, SubdivisionResult& result,
+                    std::vector<Vec3> positions, std::vector<Index> tris) {
   require_triangles(mesh, "loop");
   const CreaseSet creases = make_crease_set(mesh, settings);
-  TriLevel level = make_level(mesh, creases, settings.crease_angle_degrees, &result.crease_edges);
+  TriLevel base = make_level(mesh, creases, settings.crease_angle_degrees, &result.crease_edges);
   if (!creases.pairs.empty()) {
     std::size_t found = 0;
-    for (std::size_t e = 0; e < level.sharp.size(); ++e) {
-      found += level.sharp[e] && creases.contains(level.edge_vertices[2 * e], level.edge_vertices[2 * e + 1]);
+    for (std::size_t e = 0; e < base.sharp.size(); ++e) {
+      found += base.sharp[e] && creases.contains(base.edge_vertices[2 * e], base.edge_vertices[2 * e + 1]);
     }
     result.ignored_creases = creases.pairs.size() - std::min(found, creases.pairs.size());
   }
-  TriLevel next;
-  LoopScratch scratch;
-  for (int i = 0; i < settings.iterations; ++i) {
-    // The last level needs its edges only for the limit projection.
-    const bool with_edges = i + 1 < settings.iterations || settings.limit_positions;
-    loop_step(level, next, scratch, with_edges);
-    std::swap(level, next);
-    repeat_materials(mesh, 4);
+  const int levels = settings.iterations;
+  const std::vector<LevelSize> sizes = level_sizes(base, levels);
+  for (int i = 0; i < levels; ++i) repeat_materials(mesh, 4);
+  if (levels == 0) {
+    if (settings.limit_positions) apply_loop_limit(base, sizes.data(), 0, base.positions.data());
+    mesh.positions = std::move(base.positions);
+    mesh.indices = std::move(base.tris);
+    return;
   }
-  if (settings.limit_positions) apply_loop_limit(level);
-  mesh.positions = std::move(level.positions);
-  mesh.indices = std::move(level.tris);
+  // Children inherit their edge's sharpness and interior edges are smooth: a level has sharp edges iff level 0 has.
+  const bool has_sharp = std::find(base.sharp.begin(), base.sharp.end(), std::uint8_t{1}) != base.sharp.end();
+  LoopBuffers buffers(base, sizes, has_sharp, std::move(positions), std::move(tris));
+  for (int k = 0; k < levels; ++k) {
+    Vec3* out = k + 1 < levels ? buffers.level[static_cast<std::size_t>(k) + 1] : buffers.positions.data();
+    loop_step(base, sizes.data(), k, has_sharp, buffers.level[static_cast<std::size_t>(k)], out, buffers.counters);
+  }
+  buffers.end_borrowing();
+  write_triangles(base, sizes.data(), levels, buffers.tris.data());
+  if (settings.limit_positions) apply_loop_limit(base, sizes.data(), levels, buffers.positions.data());
+  mesh.positions = std::move(buffers.positions);
+  mesh.indices = std::move(buffers.tris);
 }
 
 void butterfly_subdivide(IndexedMesh& mesh, int iterations) {
@@ -421,7 +576,7 @@ void butterfly_subdivide(IndexedMesh& mesh, int iterations) {
         edge_points[e] = a_irregular ? extraordinary(a, b) : extraordinary(b, a);
       }
     }
-    TriLevel level, next;
+    TriLevel level;
     level.positions = std::move(mesh.positions);
     level.tris = std::move(mesh.indices);
     level.face_edges.resize(topology.halfedge_count());
@@ -432,10 +587,12 @@ void butterfly_subdivide(IndexedMesh& mesh, int iterations) {
       level.edge_vertices[2 * e] = topology.source(topology.edge_halfedge(e));
       level.edge_vertices[2 * e + 1] = topology.target(topology.edge_halfedge(e));
     }
-    split_faces(level, next, false);
+    const std::vector<LevelSize> sizes = level_sizes(level, 1);
+    std::vector<Index> tris(3 * sizes[1].faces);
+    write_triangles(level, sizes.data(), 1, tris.data());
     level.positions.insert(level.positions.end(), edge_points.begin(), edge_points.end());
     mesh.positions = std::move(level.positions);
-    mesh.indices = std::move(next.tris);
+    mesh.indices = std::move(tris);
     repeat_materials(mesh, 4);
   }
 }
@@ -495,7 +652,11 @@ void sqrt3_subdivide(IndexedMesh& mesh, int iterations) {
 
 }  // namespace detail
 
-SubdivisionResult subdivide(IndexedMesh& mesh, const SubdivisionSettings& settings) {
+namespace {
+
+/// subdivide() with buffers for a Loop output (their capacity is reused; the other schemes allocate their own).
+SubdivisionResult run(IndexedMesh& mesh, const SubdivisionSettings& settings, std::vector<Vec3> positions,
+                      std::vector<Index> tris) {
   const auto start = std::chrono::steady_clock::now();
   if (settings.iterations < 0) throw InvalidInput(fmt::format("subdivide: iterations = {} < 0", settings.iterations));
   check_consistent(mesh);
@@ -504,7 +665,9 @@ SubdivisionResult subdivide(IndexedMesh& mesh, const SubdivisionSettings& settin
   result.faces_before = mesh.face_count();
   detail::drop_vertex_attributes(mesh);
   switch (settings.scheme) {
-    case SubdivisionScheme::loop: detail::loop_subdivide(mesh, settings, result); break;
+    case SubdivisionScheme::loop:
+      detail::loop_subdivide(mesh, settings, result, std::move(positions), std::move(tris));
+      break;
     case SubdivisionScheme::butterfly: detail::butterfly_subdivide(mesh, settings.iterations); break;
     case SubdivisionScheme::sqrt3: detail::sqrt3_subdivide(mesh, settings.iterations); break;
     case SubdivisionScheme::catmull_clark: detail::catmull_clark_subdivide(mesh, settings, result); break;
@@ -517,10 +680,25 @@ SubdivisionResult subdivide(IndexedMesh& mesh, const SubdivisionSettings& settin
   return result;
 }
 
+}  // namespace
+
+SubdivisionResult subdivide(IndexedMesh& mesh, const SubdivisionSettings& settings) {
+  return run(mesh, settings, {}, {});
+}
+
+SubdivisionResult subdivide(const IndexedMesh& input, IndexedMesh& output, const SubdivisionSettings& settings) {
+  if (&input == &output) return subdivide(output, settings);
+  std::vector<Vec3> positions = std::move(output.positions);
+  std::vector<Index> tris = std::move(output.indices);
+  output = input;  // O(input); the output-sized buffers are the two taken above
+  return run(output, settings, std::move(positions), std::move(tris));
+}
+
 void project_to_loop_limit(IndexedMesh& mesh) {
   detail::require_triangles(mesh, "the Loop limit");
   detail::TriLevel level = detail::make_level(mesh, {}, 180, nullptr);
-  detail::apply_loop_limit(level);
+  const std::vector<detail::LevelSize> sizes = detail::level_sizes(level, 0);
+  detail::apply_loop_limit(level, sizes.data(), 0, level.positions.data());
   mesh.positions = std::move(level.positions);
   mesh.indices = std::move(level.tris);
 }

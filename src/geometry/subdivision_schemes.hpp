@@ -19,7 +19,9 @@ struct CreaseSet {
 [[nodiscard]] CreaseSet make_crease_set(const IndexedMesh& mesh, const SubdivisionSettings& settings);
 
 /// The schemes. Each runs settings.iterations steps on `mesh` and fills the counters of `result` it knows.
-void loop_subdivide(IndexedMesh& mesh, const SubdivisionSettings& settings, SubdivisionResult& result);
+/// Loop writes its output positions and triangles into `positions` and `tris`, reusing their capacity.
+void loop_subdivide(IndexedMesh& mesh, const SubdivisionSettings& settings, SubdivisionResult& result,
+                    std::vector<Vec3> positions, std::vector<Index> tris);
 void butterfly_subdivide(IndexedMesh& mesh, int iterations);
 void sqrt3_subdivide(IndexedMesh& mesh, int iterations);
 void catmull_clark_subdivide(IndexedMesh& mesh, const SubdivisionSettings& settings, SubdivisionResult& result);

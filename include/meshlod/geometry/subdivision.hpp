@@ -59,6 +59,11 @@ struct SubdivisionResult {
 /// triangle scheme, iterations < 0, or a crease vertex out of range. O(output size) per iteration.
 SubdivisionResult subdivide(IndexedMesh& mesh, const SubdivisionSettings& settings = {});
 
+/// subdivide() of a copy of `input`, written to `output`, whose buffers are reused: a caller that subdivides again
+/// and again (an interactive level of detail) keeps one output mesh, and once its capacity suffices a Loop call
+/// allocates only O(input) memory. The result equals subdivide() on a copy of `input`. Throws as subdivide().
+SubdivisionResult subdivide(const IndexedMesh& input, IndexedMesh& output, const SubdivisionSettings& settings = {});
+
 /// Moves every vertex of a triangle mesh to its Loop limit position (see SubdivisionSettings::limit_positions;
 /// boundary and non-manifold edges are creases). Throws InvalidInput for a polygon mesh. O(V + F).
 void project_to_loop_limit(IndexedMesh& mesh);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "meshlod/core/connectivity.hpp"
@@ -150,6 +151,80 @@ TEST(Loop, IsDeterministicAndCarriesMaterials) {
   ASSERT_EQ(a.face_materials.size(), a.face_count());
   for (std::size_t f = 0; f < a.face_count(); ++f) EXPECT_EQ(a.face_materials[f], f / 16 == 3 ? 1 : 0);
   check_consistent(a);
+}
+
+TEST(Loop, WritingIntoAReusedOutputEqualsInPlace) {
+  // One output mesh for every call, so later calls reuse the capacity left by larger and smaller earlier ones.
+  IndexedMesh output;
+  auto check = [&](const IndexedMesh& input, const SubdivisionSettings& settings) {
+    IndexedMesh in_place = input;
+    const SubdivisionResult expected = subdivide(in_place, settings);
+    const SubdivisionResult result = subdivide(input, output, settings);
+    EXPECT_EQ(output.positions, in_place.positions);  // bit for bit
+    EXPECT_EQ(output.indices, in_place.indices);
+    EXPECT_EQ(output.face_offsets, in_place.face_offsets);
+    EXPECT_EQ(output.face_materials, in_place.face_materials);
+    EXPECT_EQ(result.faces_after, expected.faces_after);
+    EXPECT_EQ(result.crease_edges, expected.crease_edges);
+  };
+  IndexedMesh torus = generate::torus(10, 6);
+  torus.material_names = {"a", "b"};
+  torus.face_materials.assign(torus.face_count(), 0);
+  torus.face_materials[5] = 1;
+  for (int iterations : {3, 1, 0, 2}) {
+    SCOPED_TRACE(iterations);
+    check(torus, {.iterations = iterations});
+    check(generate::cube(2), {.iterations = iterations, .crease_angle_degrees = 45, .limit_positions = true});
+    check(generate::holed_plate(1), {.iterations = iterations, .crease_edges = {{0, 1}, {1, 2}}});
+    check(generate::bowtie(), {.iterations = iterations});
+  }
+  check(pentagonal_prism(), {.scheme = SubdivisionScheme::catmull_clark, .iterations = 2});
+  check(torus, {.scheme = SubdivisionScheme::butterfly, .iterations = 1});
+}
+
+TEST(Loop, TriangleSoupAndIsolatedVerticesSubdivideLikeSeparateTriangles) {
+  // Every edge of a soup is a boundary, so each triangle subdivides on its own; isolated vertices stay where they
+  // are. With 2 000 of them no level fits in the output's buffers (LoopBuffers gives each its own), while the
+  // triangles alone fit: the two placements are compared.
+  IndexedMesh soup;
+  std::vector<IndexedMesh> alone(3);
+  for (Index t = 0; t < 3; ++t) {
+    for (Index k = 0; k < 3; ++k) {
+      const Vec3 p(t + 0.3 * k, 0.5 * k * k, 0.1 * t * k);
+      soup.positions.push_back(p);
+      soup.indices.push_back(3 * t + k);
+      alone[t].positions.push_back(p);
+      alone[t].indices.push_back(k);
+    }
+  }
+  for (int i = 0; i < 2000; ++i) soup.positions.emplace_back(i, -1, 2);
+  const IndexedMesh input = soup;
+  subdivide(soup, {.iterations = 4});
+  auto corners = [](const IndexedMesh& mesh) {
+    std::vector<std::array<double, 9>> out;
+    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+      std::array<double, 9> c{};
+      for (int k = 0; k < 3; ++k) {
+        for (int d = 0; d < 3; ++d) c[3 * k + d] = mesh.positions[mesh.indices[3 * f + k]][d];
+      }
+      out.push_back(c);
+    }
+    return out;
+  };
+  std::vector<std::array<double, 9>> expected;
+  for (IndexedMesh& mesh : alone) {
+    subdivide(mesh, {.iterations = 4});
+    const auto c = corners(mesh);
+    expected.insert(expected.end(), c.begin(), c.end());
+  }
+  std::vector<std::array<double, 9>> got = corners(soup);
+  ASSERT_EQ(got.size(), expected.size());
+  std::sort(got.begin(), got.end());
+  std::sort(expected.begin(), expected.end());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    for (int d = 0; d < 9; ++d) ASSERT_NEAR(got[i][d], expected[i][d], 1e-12) << i;
+  }
+  for (std::size_t v = 9; v < input.vertex_count(); ++v) EXPECT_EQ(soup.positions[v], input.positions[v]);
 }
 
 TEST(Butterfly, InterpolatesAndKeepsTopology) {
