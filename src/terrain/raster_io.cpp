@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string_view>
@@ -279,6 +280,30 @@ HeightField read_ascii_grid(std::span<const std::byte> data, const std::string& 
   return field;
 }
 
+// An ESRI grid keeps its coordinate system in a sidecar .prj file (WKT). A geographic one (GEOGCS in ESRI's
+// WKT 1, GEOGCRS or GEOGRAPHICCRS in WKT 2) makes x, y longitude/latitude degrees; anything else, or no sidecar,
+// leaves them in the grid's own units. Only the first keyword is read, so the size of the sidecar does not matter.
+bool sidecar_prj_is_geographic(const std::filesystem::path& grid) {
+  for (const char* ext : {".prj", ".PRJ"}) {
+    std::filesystem::path prj = grid;
+    prj.replace_extension(ext);
+    std::ifstream in(prj, std::ios::binary);
+    if (!in) continue;
+    char head[64] = {};
+    in.read(head, sizeof head - 1);
+    std::string_view text(head, static_cast<std::size_t>(in.gcount()));
+    if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);  // a UTF-8 byte order mark
+    while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front()))) text.remove_prefix(1);
+    std::string keyword;
+    for (const char c : text) {
+      if (!std::isalpha(static_cast<unsigned char>(c))) break;
+      keyword += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    }
+    return keyword == "GEOGCS" || keyword == "GEOGCRS" || keyword == "GEOGRAPHICCRS";
+  }
+  return false;
+}
+
 }  // namespace
 
 HeightField read_height_field_from_memory(std::span<const std::byte> data, const std::string& name_for_errors,
@@ -311,7 +336,9 @@ HeightField read_height_field(const std::filesystem::path& path, const RasterRea
 #endif
     }
   }
-  return read_height_field_from_memory(buffer.bytes(), path.string(), resolved);
+  HeightField field = read_height_field_from_memory(buffer.bytes(), path.string(), resolved);
+  if (resolved.encoding == RasterEncoding::ascii_grid && sidecar_prj_is_geographic(path)) field.geo.is_geographic = true;
+  return field;
 }
 
 void write_ascii_grid(const HeightField& field, const std::filesystem::path& path) {

@@ -119,7 +119,8 @@ struct RasterReadOptions {
 /// Reads a raster file into a height field. PNG (8/16-bit gray or RGB(A), decoded with stb_image): a sample whose
 /// alpha is 0 is no-data; the georeference is the identity (x = column, y = -row, so the mesh is seen from above
 /// the right way round). ESRI ASCII grid: NODATA_value samples are no-data; the georeference is taken from the
-/// header (xllcorner/xllcenter, yllcorner/yllcenter, cellsize or dx/dy), row 0 being the northernmost.
+/// header (xllcorner/xllcenter, yllcorner/yllcenter, cellsize or dx/dy), row 0 being the northernmost; a sidecar
+/// .prj (same name) holding a geographic coordinate system (WKT GEOGCS/GEOGCRS) sets geo.is_geographic.
 /// Any other file (GeoTIFF, ...), when meshlod was built with GDAL (libgdal-dev): band 1 times the band's scale plus
 /// its offset, the geotransform as georeference (sample centres), a geographic spatial reference sets
 /// geo.is_geographic, the band's no-data value and NaN are no-data; a rotated geotransform is an IoError.

@@ -1,6 +1,7 @@
 #include "meshlod/terrain/height_field.hpp"
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -124,6 +125,24 @@ TEST(AsciiGrid, RoundTripThroughWriter) {
   EXPECT_DOUBLE_EQ(g.geo.x(3), f.geo.x(3));
   EXPECT_DOUBLE_EQ(g.geo.y(4), f.geo.y(4));
   std::filesystem::remove(path);
+}
+
+TEST(AsciiGrid, SidecarPrjSaysWhetherTheGridIsLonLat) {
+  const auto dir = std::filesystem::temp_directory_path() / "meshlod_terrain_prj";
+  std::filesystem::create_directories(dir);
+  const auto grid = dir / "dem.asc";
+  std::ofstream(grid) << "ncols 2\nnrows 2\nxllcorner -84.4\nyllcorner 36.2\ncellsize 0.001\n1 2\n3 4\n";
+  EXPECT_FALSE(read_height_field(grid).geo.is_geographic);  // no sidecar
+  const std::pair<const char*, bool> cases[] = {
+      {"GEOGCS[\"GCS_WGS_1984\",DATUM[\"D_WGS_1984\",SPHEROID[\"WGS_1984\",6378137.0,298.257223563]]]", true},
+      {"\xEF\xBB\xBF  geogcrs[\"WGS 84\",DATUM[\"World Geodetic System 1984\"]]", true},
+      {"PROJCS[\"WGS_1984_UTM_Zone_16N\",GEOGCS[\"GCS_WGS_1984\"]]", false},
+      {"", false}};
+  for (const auto& [wkt, geographic] : cases) {
+    std::ofstream(dir / "dem.prj") << wkt;
+    EXPECT_EQ(read_height_field(grid).geo.is_geographic, geographic) << wkt;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(PngRaster, GrayScaleOffsetAndAlphaNoData) {
