@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "terrain/detail/row_error.hpp"
+
 namespace meshlod::terrain_detail {
 
 inline std::int64_t floor_div(std::int64_t a, std::int64_t b) {
@@ -58,6 +60,8 @@ TriangleScan scan_triangle(const Height* heights, const std::uint8_t* valid, std
   const std::int64_t xmin = std::min({x0, x1, x2}), xmax = std::max({x0, x1, x2});
   const std::int64_t xs[3] = {x0, x1, x2}, ys[3] = {y0, y1, y2};
   bool boundary_split = false;
+  std::int64_t best_lo = 0, best_hi = 0;  // span and plane offset of the row holding the worst sample
+  double best_base = 0.0;
   // Inside edge a->b: (bx - ax) * (y - ay) - (by - ay) * (x - ax) >= 0, i.e. dy * (x - ax) <= dx * (y - ay).
   // With rhs = dx * (y - ay) and D = |dy| > 0 the bound is x <= ax + floor(rhs / D) when dy > 0 and
   // x >= ax - floor(rhs / D) when dy < 0 (ceil(-t) = -floor(t)). f = floor(rhs / D) is stepped from row to row
@@ -117,27 +121,14 @@ TriangleScan scan_triangle(const Height* heights, const std::uint8_t* valid, std
     const Height* row = heights + y * stride;
     const double base = z0 + static_cast<double>(y - y0) * dzdy - static_cast<double>(x0) * dzdx;
     if (valid == nullptr) {
-      // Pass 1: the row's largest error with four independent running maxima (no loop-carried compare-and-
-      // branch, so the samples pipeline). Pass 2, only when the row beats the triangle's best so far: locate it.
-      double m0 = 0.0, m1 = 0.0, m2 = 0.0, m3 = 0.0;
-      std::int64_t x = lo;
-      for (; x + 3 <= hi; x += 4) {
-        const double xd = static_cast<double>(x);
-        m0 = std::max(m0, std::abs(static_cast<double>(row[x]) - (base + xd * dzdx)));
-        m1 = std::max(m1, std::abs(static_cast<double>(row[x + 1]) - (base + (xd + 1.0) * dzdx)));
-        m2 = std::max(m2, std::abs(static_cast<double>(row[x + 2]) - (base + (xd + 2.0) * dzdx)));
-        m3 = std::max(m3, std::abs(static_cast<double>(row[x + 3]) - (base + (xd + 3.0) * dzdx)));
-      }
-      for (; x <= hi; ++x) m0 = std::max(m0, std::abs(static_cast<double>(row[x]) - (base + static_cast<double>(x) * dzdx)));
-      if (std::max(std::max(m0, m1), std::max(m2, m3)) > best.error) {
-        for (x = lo; x <= hi; ++x) {
-          const double err = std::abs(static_cast<double>(row[x]) - (base + static_cast<double>(x) * dzdx));
-          if (err > best.error) {
-            best.error = err;
-            best.x = x;
-            best.y = y;
-          }
-        }
+      // Locating the worst sample is left to the end: only the row holding it is scanned twice.
+      const double m = row_max_error(row, lo, hi, base, dzdx);
+      if (m > best.error) {
+        best.error = m;
+        best.y = y;
+        best_lo = lo;
+        best_hi = hi;
+        best_base = base;
       }
     } else {
       const std::uint8_t* vrow = valid + y * stride;
@@ -155,7 +146,7 @@ TriangleScan scan_triangle(const Height* heights, const std::uint8_t* valid, std
             boundary_split = beside_invalid;
           }
         }
-        const double err = std::abs(static_cast<double>(row[x]) - (base + static_cast<double>(x) * dzdx));
+        const double err = sample_error(row[x], base, x, dzdx);
         if (err > best.error) {
           best.error = err;
           best.x = x;
@@ -163,6 +154,11 @@ TriangleScan scan_triangle(const Height* heights, const std::uint8_t* valid, std
         }
       }
     }
+  }
+  if (valid == nullptr && best.y >= 0) {
+    const Height* row = heights + best.y * stride;
+    best.x = best_lo;
+    while (best.x < best_hi && sample_error(row[best.x], best_base, best.x, dzdx) != best.error) ++best.x;
   }
   // A vertex can only win through rounding (the plane passes through it): no candidate then.
   for (int i = 0; i < 3; ++i) {

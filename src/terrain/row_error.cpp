@@ -1,0 +1,55 @@
+// AVX2 build of row_max_error() for long rows, chosen once at run time (the library is compiled for the baseline
+// x86-64, which has SSE2 only). Same expression per lane as sample_error(), so the same bits as the other paths.
+#include "terrain/detail/row_error.hpp"
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define MESHLOD_ROW_ERROR_AVX2 1
+#endif
+
+namespace meshlod::terrain_detail {
+
+#if defined(MESHLOD_ROW_ERROR_AVX2)
+namespace {
+
+__attribute__((target("avx2"))) double row_max_error_avx2(const double* row, std::int64_t lo, std::int64_t hi,
+                                                          double base, double dzdx) {
+  const __m256d magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
+  const __m256d vbase = _mm256_set1_pd(base), vdzdx = _mm256_set1_pd(dzdx), eight = _mm256_set1_pd(8.0);
+  const double x0 = static_cast<double>(lo);
+  __m256d xa = _mm256_set_pd(x0 + 3.0, x0 + 2.0, x0 + 1.0, x0);
+  __m256d xb = _mm256_add_pd(xa, _mm256_set1_pd(4.0));
+  __m256d ma = _mm256_setzero_pd(), mb = _mm256_setzero_pd();
+  std::int64_t x = lo;
+  for (; x + 7 <= hi; x += 8) {
+    const __m256d za = _mm256_add_pd(vbase, _mm256_mul_pd(xa, vdzdx));
+    const __m256d zb = _mm256_add_pd(vbase, _mm256_mul_pd(xb, vdzdx));
+    ma = _mm256_max_pd(ma, _mm256_and_pd(magnitude, _mm256_sub_pd(_mm256_loadu_pd(row + x), za)));
+    mb = _mm256_max_pd(mb, _mm256_and_pd(magnitude, _mm256_sub_pd(_mm256_loadu_pd(row + x + 4), zb)));
+    xa = _mm256_add_pd(xa, eight);
+    xb = _mm256_add_pd(xb, eight);
+  }
+  ma = _mm256_max_pd(ma, mb);
+  const __m128d m2 = _mm_max_pd(_mm256_castpd256_pd128(ma), _mm256_extractf128_pd(ma, 1));
+  double m = std::max(_mm_cvtsd_f64(m2), _mm_cvtsd_f64(_mm_unpackhi_pd(m2, m2)));
+  if (x <= hi) m = std::max(m, row_max_error(row, x, hi, base, dzdx, false));
+  return m;
+}
+
+bool has_avx2() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+}
+
+}  // namespace
+#endif
+
+double row_max_error_wide(const double* row, std::int64_t lo, std::int64_t hi, double base, double dzdx) {
+#if defined(MESHLOD_ROW_ERROR_AVX2)
+  static const bool avx2 = has_avx2();
+  if (avx2) return row_max_error_avx2(row, lo, hi, base, dzdx);
+#endif
+  return row_max_error(row, lo, hi, base, dzdx, false);
+}
+
+}  // namespace meshlod::terrain_detail

@@ -1,0 +1,85 @@
+// The builders' exact rasteriser (src/terrain/detail): its vectorised row loops against the plain expression, and
+// whole-triangle scans against a brute-force search over the bounding box.
+#include "terrain/detail/triangle_raster.hpp"
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace meshlod::terrain_detail {
+namespace {
+
+TEST(TriangleRaster, RowLoopsGiveTheBitsOfTheScalarExpression) {
+  // Every length from 1 to past the wide (AVX2) threshold, at odd offsets, so every tail path is taken.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> height(-500.0, 3000.0), slope(-40.0, 40.0);
+  std::vector<double> row(400);
+  for (double& h : row) h = height(rng);
+  for (std::int64_t len = 1; len <= 3 * kWideRow + 5; ++len) {
+    for (std::int64_t lo : {0, 1, 3, 7}) {
+      const double base = height(rng), dzdx = slope(rng) / 7.0;
+      double expected = 0.0;
+      for (std::int64_t x = lo; x < lo + len; ++x) {
+        expected = std::max(expected, std::abs(row[x] - (base + static_cast<double>(x) * dzdx)));
+      }
+      EXPECT_EQ(row_max_error(row.data(), lo, lo + len - 1, base, dzdx), expected) << "length " << len;
+      EXPECT_EQ(row_max_error_wide(row.data(), lo, lo + len - 1, base, dzdx), expected) << "length " << len;
+    }
+  }
+}
+
+TEST(TriangleRaster, ScanFindsTheWorstSampleOfEveryTriangle) {
+  const std::int64_t w = 160, h = 120;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> height(0.0, 100.0);
+  std::vector<double> grid(static_cast<std::size_t>(w * h));
+  for (double& z : grid) z = height(rng);
+  std::uniform_int_distribution<std::int64_t> col(0, w - 1), row(0, h - 1);
+  for (int trial = 0; trial < 300; ++trial) {
+    std::int64_t xs[3], ys[3];
+    double zs[3];
+    for (int i = 0; i < 3; ++i) {
+      xs[i] = col(rng);
+      ys[i] = row(rng);
+      zs[i] = grid[ys[i] * w + xs[i]];
+    }
+    const std::int64_t area = (xs[1] - xs[0]) * (ys[2] - ys[0]) - (ys[1] - ys[0]) * (xs[2] - xs[0]);
+    const TriangleScan scan =
+        scan_triangle(grid.data(), nullptr, w, xs[0], ys[0], zs[0], xs[1], ys[1], zs[1], xs[2], ys[2], zs[2]);
+    if (area == 0) {
+      EXPECT_EQ(scan.x, -1);
+      continue;
+    }
+    // Brute force: every sample of the bounding box inside or on the triangle (integer edge functions), its
+    // error against the plane through the corners by barycentric interpolation.
+    const double sign = area > 0 ? 1.0 : -1.0;
+    double worst = 0.0;
+    double at_reported = -1.0;  // brute-force error at the sample the scan reports (-1: not inside)
+    for (std::int64_t y = 0; y < h; ++y) {
+      for (std::int64_t x = 0; x < w; ++x) {
+        std::int64_t e[3];
+        for (int i = 0; i < 3; ++i) {
+          const int j = (i + 1) % 3;
+          e[i] = (xs[j] - xs[i]) * (y - ys[i]) - (ys[j] - ys[i]) * (x - xs[i]);
+        }
+        const bool inside = area > 0 ? (e[0] >= 0 && e[1] >= 0 && e[2] >= 0) : (e[0] <= 0 && e[1] <= 0 && e[2] <= 0);
+        if (!inside) continue;
+        const double plane = (sign * static_cast<double>(e[1]) * zs[0] + sign * static_cast<double>(e[2]) * zs[1] +
+                              sign * static_cast<double>(e[0]) * zs[2]) /
+                             std::abs(static_cast<double>(area));
+        const double err = std::abs(grid[y * w + x] - plane);
+        worst = std::max(worst, err);
+        if (x == scan.x && y == scan.y) at_reported = err;
+      }
+    }
+    SCOPED_TRACE(testing::Message() << "trial " << trial);
+    EXPECT_NEAR(scan.error, worst, 1e-9);
+    ASSERT_GE(scan.x, 0);
+    EXPECT_NEAR(at_reported, worst, 1e-9) << "the reported sample is not the worst one inside the triangle";
+  }
+}
+
+}  // namespace
+}  // namespace meshlod::terrain_detail
