@@ -46,10 +46,10 @@ double loop_beta(std::size_t n) {
 }
 
 /// Resizes a vector whose every element will be overwritten. Faulting in fresh pages one by one is most of the time
-/// of a Loop step on a virtual machine (~14 µs a 4 KiB page here: 2 164 faults were 30 of the 32 ms of icosphere(4)
-/// ×3; docs/GEOMETRY.md), so a fresh buffer is asked to be backed by transparent huge pages where it spans whole
-/// ones, and all its pages are then populated by one madvise call instead of one fault each (Linux ≥ 5.14; older
-/// kernels refuse the advice and the pages fault in as before). Both are hints: the contents are unaffected.
+/// of a Loop call on a virtual machine (~14 µs a 4 KiB page on the one measured, ~5.5 µs once populated;
+/// docs/GEOMETRY.md), so a fresh buffer is asked to be backed by transparent huge pages where it spans whole ones,
+/// and all its pages are then populated by one madvise call instead of one fault each (Linux ≥ 5.14; older kernels
+/// refuse the advice and the pages fault in as before). Both are hints: the contents are unaffected.
 template <typename Vector>
 void resize_for_overwrite(Vector& v, std::size_t n) {
   using T = typename Vector::value_type;
