@@ -5,7 +5,8 @@
 // (best of --repeat runs; the input copy and peers' mesh conversion are outside), input triangles per CPU second, the output face count, and the quality: Metro distances (metrics::compare,
 // mean and Hausdorff, relative to the input's bounding-box diagonal) and the faces flipped against the input.
 //
-// Usage: simplify_bench [--repeat N] [--samples N] [--ratios 0.1,0.01] mesh.off...
+// Usage: simplify_bench [--repeat N] [--samples N] [--ratios 0.1,0.01] [--methods qem,meshopt,...] mesh.off...
+// --methods keeps the methods whose name contains one of the given words (e.g. "qem,meshopt").
 // The CGAL demo meshes: tar xzf /usr/share/doc/libcgal-dev/data.tar.gz -C /tmp  (data/meshes/*.off)
 
 #include <algorithm>
@@ -137,6 +138,7 @@ int main(int argc, char** argv) {
   std::size_t samples = 200000;
   std::vector<double> ratios = {0.1, 0.01};
   std::vector<std::string> files;
+  std::vector<std::string> method_filter;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--repeat" && i + 1 < argc) {
@@ -148,12 +150,17 @@ int main(int argc, char** argv) {
       std::stringstream ss(argv[++i]);
       std::string item;
       while (std::getline(ss, item, ',')) ratios.push_back(std::stod(item));
+    } else if (a == "--methods" && i + 1 < argc) {
+      std::stringstream ss(argv[++i]);
+      std::string item;
+      while (std::getline(ss, item, ',')) method_filter.push_back(item);
     } else {
       files.push_back(a);
     }
   }
   if (files.empty()) {
-    std::fprintf(stderr, "usage: simplify_bench [--repeat N] [--samples N] [--ratios 0.1,0.01] mesh.off...\n");
+    std::fprintf(stderr,
+                 "usage: simplify_bench [--repeat N] [--samples N] [--ratios 0.1,0.01] [--methods a,b] mesh.off...\n");
     return 2;
   }
 
@@ -230,6 +237,12 @@ int main(int argc, char** argv) {
            }},
       };
       for (const Method& m : methods) {
+        const std::string method_name = m.name;
+        if (!method_filter.empty() &&
+            std::none_of(method_filter.begin(), method_filter.end(),
+                         [&](const std::string& w) { return method_name.find(w) != std::string::npos; })) {
+          continue;
+        }
         const Run r = best_of(repeat, m.run);
         const meshlod::CompareResult cmp =
             meshlod::compare(input, r.output, {.samples = samples, .seed = 1, .threads = 1});
