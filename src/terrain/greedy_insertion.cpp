@@ -31,7 +31,7 @@ namespace {
 class GreedyBuilder {
  public:
   GreedyBuilder(const HeightField& field, const GreedySettings& settings)
-      : field_(field), settings_(settings), heap_(errors_) {}
+      : field_(field), settings_(settings) {}
 
   GreedyResult run() {
     const auto start = std::chrono::steady_clock::now();
@@ -52,14 +52,16 @@ class GreedyBuilder {
     std::size_t level = 4;
     TerrainStopReason reason = TerrainStopReason::max_error;
     while (true) {
-      const Index top = heap_.top();
-      const double err = errors_[top];
+      // The heap holds exactly the triangles above the tolerance; once it is empty, the level's error is the
+      // largest of the others.
+      const double err = heap_.empty() ? *std::max_element(errors_.begin(), errors_.end()) : heap_.top_key();
       seq.level_error.push_back(err);
       seq.level_faces.push_back(static_cast<std::uint32_t>(dt_.triangle_count()));
-      if (err <= settings_.max_error || candidate_[top] == kInvalidIndex) {
+      if (heap_.empty()) {
         reason = err == 0.0 ? TerrainStopReason::exact : TerrainStopReason::max_error;
         break;
       }
+      const Index top = heap_.top();
       const Index sample = candidate_[top];
       const auto x = static_cast<std::uint32_t>(sample % w), y = static_cast<std::uint32_t>(sample / w);
       const bool on_border = x == 0 || y == 0 || x == xmax || y == ymax;
@@ -157,7 +159,12 @@ class GreedyBuilder {
       errors_[t] = scan.error;
       candidate_[t] = sample_index(scan.x, scan.y);
     }
-    heap_.update(t);
+    // Only triangles that can still be split are queued: the heap stays small, and the loop ends when it is empty.
+    if (errors_[t] > settings_.max_error && candidate_[t] != kInvalidIndex) {
+      heap_.update(t, errors_[t]);
+    } else {
+      heap_.erase(t);
+    }
 
     if (!settings_.keep_sequence) return;
     auto& records = result_.sequence.triangles;

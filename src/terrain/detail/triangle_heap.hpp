@@ -1,7 +1,9 @@
 #pragma once
 
-// An indexed binary max-heap of triangle ids keyed by their error: O(log n) push, update and pop, O(1) top.
-// Positions are kept per id so that a rescanned triangle is moved in place instead of being pushed again.
+// An indexed binary max-heap of triangle ids and their errors: O(log n) update and erase, O(1) top. Positions are
+// kept per id so that a rescanned triangle is moved in place instead of being pushed again; each entry carries its
+// key, so sifting compares neighbouring entries without a lookup elsewhere in memory (the heap of a large DEM does
+// not fit in cache). Equal keys are ordered by id, so the order is deterministic.
 #include <cstdint>
 #include <vector>
 
@@ -11,60 +13,84 @@ namespace meshlod::terrain_detail {
 
 class TriangleHeap {
  public:
-  explicit TriangleHeap(const std::vector<double>& keys) : keys_(keys) {}
-
   [[nodiscard]] bool empty() const { return heap_.empty(); }
-  [[nodiscard]] Index top() const { return heap_.front(); }
+  [[nodiscard]] Index top() const { return heap_.front().id; }
+  [[nodiscard]] double top_key() const { return heap_.front().key; }
   [[nodiscard]] std::size_t size() const { return heap_.size(); }
 
-  /// Inserts id or restores the order after its key changed.
-  void update(Index id) {
+  /// Inserts id with `key`, or moves it to its place after its key changed to `key`.
+  void update(Index id, double key) {
     if (id >= position_.size()) position_.resize(static_cast<std::size_t>(id) + 1, kInvalidIndex);
-    if (position_[id] == kInvalidIndex) {
-      position_[id] = static_cast<Index>(heap_.size());
-      heap_.push_back(id);
-      up(position_[id]);
-    } else {
-      const Index p = position_[id];
+    const Index p = position_[id];
+    if (p == kInvalidIndex) {
+      heap_.push_back({key, id});
+      up(static_cast<Index>(heap_.size() - 1));
+      return;
+    }
+    const Entry old = heap_[p];
+    heap_[p].key = key;
+    if (before(heap_[p], old)) {
       up(p);
-      down(position_[id]);
+    } else {
+      down(p);
+    }
+  }
+
+  /// Removes id if it is in the heap.
+  void erase(Index id) {
+    if (id >= position_.size() || position_[id] == kInvalidIndex) return;
+    const Index p = position_[id];
+    position_[id] = kInvalidIndex;
+    const Entry last = heap_.back();
+    heap_.pop_back();
+    if (p == heap_.size()) return;
+    const Entry removed = heap_[p];
+    heap_[p] = last;
+    position_[last.id] = p;
+    if (before(last, removed)) {
+      up(p);
+    } else {
+      down(p);
     }
   }
 
  private:
-  [[nodiscard]] bool before(Index a, Index b) const {
-    return keys_[a] > keys_[b] || (keys_[a] == keys_[b] && a < b);
+  struct Entry {
+    double key;
+    Index id;
+  };
+  [[nodiscard]] static bool before(const Entry& a, const Entry& b) {
+    return a.key > b.key || (a.key == b.key && a.id < b.id);
   }
-  void place(Index p, Index id) {
-    heap_[p] = id;
-    position_[id] = p;
+  void place(Index p, const Entry& e) {
+    heap_[p] = e;
+    position_[e.id] = p;
   }
   void up(Index p) {
-    const Index id = heap_[p];
+    const Entry e = heap_[p];
     while (p > 0) {
       const Index parent = (p - 1) / 2;
-      if (!before(id, heap_[parent])) break;
+      if (!before(e, heap_[parent])) break;
       place(p, heap_[parent]);
       p = parent;
     }
-    place(p, id);
+    place(p, e);
   }
   void down(Index p) {
-    const Index id = heap_[p];
+    const Entry e = heap_[p];
     const auto n = static_cast<Index>(heap_.size());
     while (true) {
       Index child = 2 * p + 1;
       if (child >= n) break;
       if (child + 1 < n && before(heap_[child + 1], heap_[child])) ++child;
-      if (!before(heap_[child], id)) break;
+      if (!before(heap_[child], e)) break;
       place(p, heap_[child]);
       p = child;
     }
-    place(p, id);
+    place(p, e);
   }
 
-  const std::vector<double>& keys_;
-  std::vector<Index> heap_;
+  std::vector<Entry> heap_;
   std::vector<Index> position_;
 };
 
