@@ -146,6 +146,8 @@ class Engine {
   void compact_pool(std::size_t extra);
   std::uint32_t next_stamp();
   void refuse(RejectReason why) { ++result_.rejected[static_cast<std::size_t>(why)]; }
+  void prefetch_vertex(Index v) const;
+  void prefetch_ahead(std::size_t n) const;
 
   [[nodiscard]] std::span<const Index> faces_of(Index v) const { return {pool_.data() + slot_[v].begin, slot_[v].size}; }
 
@@ -184,7 +186,7 @@ class Engine {
   std::vector<Candidate> slots_;          // parallel generation only
   std::vector<std::uint8_t> slot_used_;   // parallel generation only
   int candidates_passes_ = 0;
-  std::vector<Index> order_;
+  std::vector<Candidate> sorted_;  // candidates_ in cost order, so the collapse loop reads them sequentially
   std::vector<Index> bucket_start_;
   std::vector<Index> ring_;
 
@@ -208,6 +210,36 @@ std::uint32_t Engine::next_stamp() {
     stamp_ = 1;
   }
   return stamp_;
+}
+
+// Software prefetching. Both the edge sweep (vertices of faces further on) and the collapse loop (endpoints of
+// candidates further on in cost order, then their face lists) know their next random accesses in advance; the
+// hardware prefetcher does not follow indices, and both loops were bound by these cache misses (perf: the first
+// loads of a vertex's flags, face list and triangles). Prefetches change no result.
+constexpr std::size_t kPrefetchFaces = 8;    // faces ahead in the edge sweep
+constexpr std::size_t kPrefetchVertex = 16;  // candidates ahead: their vertex states and slots
+constexpr std::size_t kPrefetchFaceList = 8;  // candidates ahead: their face lists (slots fetched by then)
+
+void Engine::prefetch_vertex(Index v) const {
+  if (v == kInvalidIndex) return;
+  const char* state = reinterpret_cast<const char*>(&vx_[v]);
+  __builtin_prefetch(state);
+  __builtin_prefetch(state + 64);
+}
+
+void Engine::prefetch_ahead(std::size_t n) const {
+  if (n + kPrefetchVertex < sorted_.size()) {
+    const Candidate& c = sorted_[n + kPrefetchVertex];
+    prefetch_vertex(c.removed);
+    prefetch_vertex(c.kept);
+    __builtin_prefetch(&slot_[c.removed]);
+    __builtin_prefetch(&slot_[c.kept]);
+  }
+  if (n + kPrefetchFaceList < sorted_.size()) {
+    const Candidate& c = sorted_[n + kPrefetchFaceList];
+    __builtin_prefetch(pool_.data() + slot_[c.removed].begin);
+    __builtin_prefetch(pool_.data() + slot_[c.kept].begin);
+  }
 }
 
 std::uint32_t spread_bits(std::uint32_t x) {  // 10 bits → every third bit
@@ -311,7 +343,9 @@ void Engine::build_adjacency() {
 
 // Per vertex, from its face list alone: the kind of each incident edge (manifold, boundary, complex) from the
 // counts of faces using it in each direction, the number of fans by walking them, the face and boundary quadrics,
-// and the reference normal. O(Σ valence²).
+// and the reference normal. O(Σ valence): how often each neighbour appears as a next / previous vertex of v's
+// faces is counted in two scratch arrays indexed by vertex (reset after each vertex), which replaced counting by
+// search through the lists (armadillo: 59 → 34 M instructions here, of 224 M for the whole run; cachegrind).
 void Engine::classify_and_build_quadrics() {
   const std::size_t nf = tri_.size() / 3;
   std::vector<Vec3> face_normal(nf, Vec3::Zero());  // unit
@@ -327,6 +361,9 @@ void Engine::classify_and_build_quadrics() {
   reference_normal_.assign(vertex_count_, Vec3::Zero());
 
   std::vector<Index> nxt, prv, face;
+  // Per neighbour w of the current vertex: how many of its faces have w next (out) / previous (in) to it, and the
+  // first face index i with prv[i] == w (what a search of prv would return).
+  std::vector<std::uint32_t> out_count(vertex_count_, 0), in_count(vertex_count_, 0), first_in(vertex_count_, 0);
   for (Index v = 0; v < vertex_count_; ++v) {
     const auto faces = faces_of(v);
     const std::size_t d = faces.size();
@@ -344,20 +381,22 @@ void Engine::classify_and_build_quadrics() {
       q += Quadric::plane(n, -n.dot(vx_[v].p), face_area[f], face_area[f]);
       ref += (2.0 * face_area[f]) * n;  // the face's cross product
     }
-    const auto count = [&](const std::vector<Index>& side, Index w) {
-      return static_cast<int>(std::count(side.begin(), side.end(), w));
-    };
+    for (std::size_t i = 0; i < d; ++i) {
+      ++out_count[nxt[i]];
+      if (in_count[prv[i]]++ == 0) first_in[prv[i]] = static_cast<std::uint32_t>(i);
+    }
+    const auto in_index = [&](Index w) { return in_count[w] > 0 ? static_cast<std::size_t>(first_in[w]) : d; };
     bool complex = false;
     int boundary_out = 0, boundary_in = 0, seams = 0;
     std::size_t start = 0;
     for (std::size_t i = 0; i < d && !complex; ++i) {
       // Edge v → nxt[i]: the same direction count (out) must be 1, the reverse (in) 0 or 1.
-      const int out_n = count(nxt, nxt[i]), in_n = count(prv, nxt[i]);
+      const std::uint32_t out_n = out_count[nxt[i]], in_n = in_count[nxt[i]];
       if (out_n != 1 || in_n > 1) complex = true;
       if (in_n == 1 && wedges_.is_active()) {
         // A seam edge gets the boundary's perpendicular plane, about the mean normal of its two faces (the same
         // plane at both ends); it makes v a seam vertex where the faces differ at v.
-        const Index g = face[static_cast<std::size_t>(std::find(prv.begin(), prv.end(), nxt[i]) - prv.begin())];
+        const Index g = face[in_index(nxt[i])];
         const bool at_v = !wedges_.same_at(tri_, face[i], g, v);
         if (at_v || !wedges_.same_at(tri_, face[i], g, nxt[i])) {
           seams += at_v ? 1 : 0;
@@ -381,7 +420,7 @@ void Engine::classify_and_build_quadrics() {
         }
       }
       // Edge prv[i] → v.
-      const int in_p = count(prv, prv[i]), out_p = count(nxt, prv[i]);
+      const std::uint32_t in_p = in_count[prv[i]], out_p = out_count[prv[i]];
       if (in_p != 1 || out_p > 1) complex = true;
       if (out_p == 0) {
         ++boundary_in;
@@ -401,14 +440,15 @@ void Engine::classify_and_build_quadrics() {
       // Walk the fan across v → nxt edges; it must visit every face once.
       std::size_t visited = 1, i = start;
       while (visited <= d) {
-        const auto it = std::find(prv.begin(), prv.end(), nxt[i]);
-        if (it == prv.end()) break;  // reached the boundary
-        i = static_cast<std::size_t>(it - prv.begin());
+        const std::size_t next = in_index(nxt[i]);
+        if (next == d) break;  // reached the boundary
+        i = next;
         if (i == start) break;
         ++visited;
       }
       if (visited != d) complex = true;
     }
+    for (std::size_t i = 0; i < d; ++i) out_count[nxt[i]] = in_count[prv[i]] = 0;
     if (complex) {
       vx_[v].flags |= kComplex;
     } else if (boundary_out == 1) {
@@ -666,6 +706,9 @@ void Engine::generate_candidates() {
   constexpr std::size_t kParallelFaces = 16384;
   if (settings_.threads == 1 || face_count_ < kParallelFaces) {
     for (std::size_t f = 0; f < nf; ++f) {
+      if (f + kPrefetchFaces < nf) {
+        for (int j = 0; j < 3; ++j) prefetch_vertex(tri_[3 * (f + kPrefetchFaces) + j]);
+      }
       if (tri_[3 * f] == kInvalidIndex) continue;
       for (int j = 0; j < 3; ++j) {
         Candidate c{};
@@ -695,10 +738,8 @@ void Engine::sort_candidates() {
   bucket_start_.assign(kBuckets + 1, 0);
   for (const Candidate& c : candidates_) ++bucket_start_[bucket_of(c.cost) + 1];
   for (std::size_t b = 0; b < kBuckets; ++b) bucket_start_[b + 1] += bucket_start_[b];
-  order_.resize(candidates_.size());
-  for (std::size_t i = 0; i < candidates_.size(); ++i) {
-    order_[bucket_start_[bucket_of(candidates_[i].cost)]++] = static_cast<Index>(i);
-  }
+  sorted_.resize(candidates_.size());
+  for (const Candidate& c : candidates_) sorted_[bucket_start_[bucket_of(c.cost)]++] = c;
 }
 
 // Link condition (Dey et al.) with a virtual vertex joined to all boundary vertices:
@@ -899,13 +940,14 @@ void Engine::run() {
     // does not depend on the target.
     const std::size_t goal = settings_.target_independent_order ? face_count_ / 2 : (face_count_ - target) / 2;
     double limit = max_cost;
-    if (!unlimited && goal / 2 < order_.size()) {
-      limit = std::min(limit, 1.5 * static_cast<double>(candidates_[order_[goal / 2]].cost));
+    if (!unlimited && goal / 2 < sorted_.size()) {
+      limit = std::min(limit, 1.5 * static_cast<double>(sorted_[goal / 2].cost));
     }
     std::size_t applied = 0;
     bool over_bound = false, cut = false;
-    for (const Index i : order_) {
-      const Candidate& top = candidates_[i];
+    for (std::size_t n = 0; n < sorted_.size(); ++n) {
+      prefetch_ahead(n);
+      const Candidate& top = sorted_[n];
       if (face_count_ <= target) {
         reason = stop_.target_reason;
         finished = true;
