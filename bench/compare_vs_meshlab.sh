@@ -1,20 +1,21 @@
 #!/usr/bin/env bash
 # Agreement of meshlod's compare() with MeshLab's "Hausdorff Distance" filter (MeshLab 2020.09, meshlabserver).
 #
-#   bench/compare_vs_meshlab.sh [SAMPLES]        (default 1000000 area samples per direction)
+#   bench/compare_vs_meshlab.sh [SAMPLES]        (default 10000000 area samples per direction)
 #
 # For each real mesh of libcgal-demo (bunny00, fandisk, elephant, armadillo) and two simplifications of it made by
 # MeshLab's own Quadric Edge Collapse filter (10% and 2% of the faces), runs MeshLab's Hausdorff filter both ways
 # and meshlod's compare (bench/compare_tool.cpp) with the same sampling: SampleNum area samples + every vertex
 # (MeshLab: SampleFace + SampleVert, SampleEdge off; meshlod: samples = SampleNum, include_vertices), then prints a
-# markdown table (also written to $CACHE/metro_table.md). Needs meshlabserver, xvfb-run, g++, and the library built
-# in build-metrics (the script builds the `meshlod` target there).
+# markdown table (also written to $CACHE/metro_table.md). Needs meshlabserver, xvfb-run and the bench dependencies
+# (scripts/install-deps.sh bench); builds the target meshlod_compare_tool in $MESHLOD_BUILD_DIR (default
+# build-metrics, configured Release with MESHLOD_BUILD_BENCH=ON).
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 CACHE=${MESHLOD_DATA_CACHE:-$HOME/.cache/meshlod}
-SAMPLES=${1:-1000000}
-BUILD=$ROOT/build-metrics
+SAMPLES=${1:-10000000}  # at 1M the sampled max of either tool still varies by up to 9% between seeds
+BUILD=${MESHLOD_BUILD_DIR:-$ROOT/build-metrics}
 MESHES=(bunny00 fandisk elephant armadillo)
 LEVELS=(10 2)  # percent of the faces kept
 mkdir -p "$CACHE/metro"
@@ -50,13 +51,18 @@ PY
   fi
 done
 
-# 2. meshlod: the library and the small comparison tool (no bench/CMakeLists.txt target for it: built directly).
-cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$BUILD" --target meshlod -j2 >/dev/null
-g++ -std=c++20 -O2 -DNDEBUG -I"$ROOT/include" -I/usr/include/eigen3 "$ROOT/bench/compare_tool.cpp" \
-    "$BUILD/src/libmeshlod.a" -ltbb -lfmt -lpthread -o "$BUILD/compare_tool"
+# 2. meshlod: the small comparison tool on the library (bench/compare_tool.cpp), built while MeshLab runs.
+cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DMESHLOD_BUILD_BENCH=ON >/dev/null
+cmake --build "$BUILD" --target meshlod_compare_tool -j2 >"$W/build.log" 2>&1 &
+BUILD_PID=$!
+TOOL=$BUILD/bench/meshlod_compare_tool
 
-meshlab() { xvfb-run -a meshlabserver "$@" >"$W/meshlab_stdout.txt" 2>&1; }
+meshlab() {
+  xvfb-run -a meshlabserver "$@" >"$W/meshlab_stdout.txt" 2>&1 && return 0
+  echo "meshlabserver $* failed; its last output lines:" >&2
+  tail -n 3 "$W/meshlab_stdout.txt" >&2
+  return 1
+}
 
 simplify_mlx() {  # $1 = target face count
   cat <<XML
@@ -100,9 +106,15 @@ XML
 }
 { echo '<!DOCTYPE FilterScript>'; echo '<FilterScript>'; hausdorff_filter 0 1; hausdorff_filter 1 0
   echo '</FilterScript>'; } >"$W/hausdorff.mlx"
+# The same with B->A first. MeshLab draws both directions' samples from one random stream with a fixed seed, so
+# this gives A->B another sample set: the fallback when MeshLab 2020.09 aborts on an assertion of its uniform grid
+# (vcg grid_static_ptr.h:181, seen on elephant 2% A->B at 10M samples: a sample rounding onto the grid's border).
+{ echo '<!DOCTYPE FilterScript>'; echo '<FilterScript>'; hausdorff_filter 1 0; hausdorff_filter 0 1
+  echo '</FilterScript>'; } >"$W/hausdorff_swapped.mlx"
 
-RESULTS=$W/results.txt
-: >"$RESULTS"
+# 3. MeshLab: simplifications (kept in the cache) and Hausdorff both ways.
+PAIRS=()
+NOTES=()
 for m in "${MESHES[@]}"; do
   faces=$(awk 'NR>1 && !/^#/ && NF>0 {print $2; exit}' "$W/$m.off")
   for pct in "${LEVELS[@]}"; do
@@ -112,12 +124,29 @@ for m in "${MESHES[@]}"; do
       simplify_mlx "$target" >"$W/simplify.mlx"
       meshlab -i "$W/$m.off" -o "$simp" -s "$W/simplify.mlx"
     fi
-    log=$W/${m}_${pct}.meshlab.log
-    rm -f "$log"
-    meshlab -i "$W/$m.off" -i "$simp" -s "$W/hausdorff.mlx" -l "$log"
-    ours=$("$BUILD/compare_tool" "$W/$m.off" "$simp" --samples "$SAMPLES" --threads 0)
-    echo "mesh=$m pct=$pct log=$log $ours" >>"$RESULTS"
+    # MeshLab's sampling is deterministic (fixed seed), so a complete log of this sample count is kept and reused.
+    log=$W/${m}_${pct}.$SAMPLES.meshlab.log
+    if [[ $(grep -c 'Sampled' "$log" 2>/dev/null) -lt 2 ]]; then
+      rm -f "$log"
+      if ! meshlab -i "$W/$m.off" -i "$simp" -s "$W/hausdorff.mlx" -l "$log"; then
+        echo "retrying $m $pct% with the directions swapped" >&2
+        rm -f "$log"
+        meshlab -i "$W/$m.off" -i "$simp" -s "$W/hausdorff_swapped.mlx" -l "$log"
+        NOTES+=("$m $pct%: MeshLab aborted, so its directions were run in the swapped order")
+      fi
+    fi
+    PAIRS+=("$m $pct")
   done
+done
+
+# 4. meshlod on the same pairs.
+wait "$BUILD_PID" || { echo "building meshlod_compare_tool failed, see $W/build.log" >&2; exit 1; }
+RESULTS=$W/results.txt
+: >"$RESULTS"
+for pair in "${PAIRS[@]}"; do
+  read -r m pct <<<"$pair"
+  ours=$("$TOOL" "$W/$m.off" "$W/${m}_${pct}.off" --samples "$SAMPLES" --threads 0)
+  echo "mesh=$m pct=$pct log=$W/${m}_${pct}.$SAMPLES.meshlab.log $ours" >>"$RESULTS"
 done
 
 python3 - "$RESULTS" "$SAMPLES" <<'PY' | tee "$CACHE/metro_table.md"
@@ -154,3 +183,4 @@ for r in rows:
               + " | ".join(cells) + f" | {float(r[d + '_max_refined']):.6g} |")
 print(f"\nLargest |difference|: {worst:.2f}%")
 PY
+for note in "${NOTES[@]}"; do echo "Note: $note" | tee -a "$CACHE/metro_table.md"; done
