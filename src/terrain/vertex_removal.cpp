@@ -95,7 +95,7 @@ std::size_t remove_redundant_vertices(const HeightField& field, const std::vecto
     fill.push_back({poly[0], poly[1], poly[2]});
     for (const auto& tri : fill) {
       const GridVertex &a = vertices[tri[0]], &b = vertices[tri[1]], &c = vertices[tri[2]];
-      const TriangleScan scan = scan_triangle(heights, valid, w, a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z);
+      const TriangleScan scan = scan_triangle(heights, valid, w, a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z, tolerance);
       if (scan.error > tolerance || scan.has_invalid) {
         ok = false;
         break;

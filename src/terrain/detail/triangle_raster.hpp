@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "terrain/detail/row_error.hpp"
 
@@ -35,11 +36,14 @@ struct TriangleScan {
 };
 
 /// Scans triangle (x0,y0,z0), (x1,y1,z1), (x2,y2,z2) in either orientation. `valid` is null (all valid) or one
-/// byte per sample. Degenerate (zero-area) triangles scan nothing.
+/// byte per sample. Degenerate (zero-area) triangles scan nothing. With `give_up_above`, the scan stops after the
+/// first row whose error exceeds it (for callers that only ask "within a tolerance?"): error is then above it but
+/// not necessarily the maximum, and the sample is not located.
 template <typename Height>
 TriangleScan scan_triangle(const Height* heights, const std::uint8_t* valid, std::int64_t stride, std::int64_t x0,
                            std::int64_t y0, double z0, std::int64_t x1, std::int64_t y1, double z1, std::int64_t x2,
-                           std::int64_t y2, double z2) {
+                           std::int64_t y2, double z2,
+                           double give_up_above = std::numeric_limits<double>::infinity()) {
   TriangleScan best;
   std::int64_t area = (x1 - x0) * (y2 - y0) - (y1 - y0) * (x2 - x0);
   if (area == 0) return best;
@@ -129,6 +133,10 @@ TriangleScan scan_triangle(const Height* heights, const std::uint8_t* valid, std
         best_lo = lo;
         best_hi = hi;
         best_base = base;
+        if (m > give_up_above) {
+          best.x = best.y = -1;
+          return best;
+        }
       }
     } else {
       const std::uint8_t* vrow = valid + y * stride;
@@ -153,6 +161,7 @@ TriangleScan scan_triangle(const Height* heights, const std::uint8_t* valid, std
           best.y = y;
         }
       }
+      if (best.error > give_up_above) return best;
     }
   }
   if (valid == nullptr && best.y >= 0) {
