@@ -1,6 +1,7 @@
 #include "meshlod/geometry/smoothing.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -38,6 +39,7 @@ void validate(const IndexedMesh& mesh, const SmoothingSettings& s) {
 /// Buffers of the explicit steps, kept from step to step: a fresh multi-megabyte buffer per step costs more in page
 /// faults than the step's arithmetic (docs/BENCHMARKS.md, smoothing).
 struct ExplicitScratch {
+  std::vector<std::array<Index, 2>> ends;  ///< each edge's two vertices, read from the Connectivity once
   std::vector<Vec3> sum;
   std::vector<double> weight_sum;
   std::vector<double> w;  ///< cotangent weights only (uniform weights are 1)
@@ -53,10 +55,16 @@ void explicit_step(IndexedMesh& mesh, const Connectivity& topology, LaplacianWei
   if (!is_uniform) edge_weights(mesh, topology, weight, /*clamp_negative=*/true, s.w);
   if (reweigh) s.weight_sum.assign(nv, 0.0);
   s.sum.assign(nv, Vec3::Zero());
+  if (s.ends.size() != topology.edge_count()) {
+    s.ends.resize(topology.edge_count());
+    for (Index e = 0; e < topology.edge_count(); ++e) {
+      const Index h = topology.edge_halfedge(e);
+      s.ends[e] = {topology.source(h), topology.target(h)};
+    }
+  }
   const Vec3* p = mesh.positions.data();
   for (Index e = 0; e < topology.edge_count(); ++e) {
-    const Index h = topology.edge_halfedge(e);
-    const Index a = topology.source(h), b = topology.target(h);
+    const auto [a, b] = s.ends[e];
     const double w = is_uniform ? 1.0 : s.w[e];
     const Vec3 d = w * (p[b] - p[a]);
     s.sum[a] += d;
