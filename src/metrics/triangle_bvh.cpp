@@ -159,6 +159,42 @@ class Builder {
 };
 
 
+/// Below this squared sine of the angle at corner a, a triangle's unit normal comes from nearly parallel edges; such
+/// slivers (rare in real meshes) take closest_point_on_triangle's own path instead of the plane distance, as they
+/// would in a brute-force search.
+constexpr double kMinSine2 = 1e-6;
+
+/// Squared distance from p to triangle t: closest_point_on_triangle's Voronoi-region walk (same regions, same
+/// order), with the corner dot products derived from the two with ab and ac and the precomputed edge products
+/// (d3 = d1 - ab², ...), and the face case as the distance to the plane, without a division. Thin triangles
+/// (zero normal) go to closest_point_on_triangle. A template over the triangle type, which is private to TriangleBvh.
+template <class Tri>
+double leaf_distance2(const Vec3& p, const Tri& t) {
+  const Vec3 ab = t.b - t.a;
+  const Vec3 ac = t.c - t.a;
+  const Vec3 ap = p - t.a;
+  const double d1 = ab.dot(ap);
+  const double d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return ap.squaredNorm();
+  const double d3 = d1 - t.ab2;
+  const double d4 = d2 - t.abac;
+  if (d3 >= 0 && d4 <= d3) return (p - t.b).squaredNorm();
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (ap - detail::safe_ratio(d1, d1 - d3) * ab).squaredNorm();
+  const double d5 = d1 - t.abac;
+  const double d6 = d2 - t.ac2;
+  if (d6 >= 0 && d5 <= d6) return (p - t.c).squaredNorm();
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (ap - detail::safe_ratio(d2, d2 - d6) * ac).squaredNorm();
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return (p - t.b - detail::safe_ratio(d4 - d3, (d4 - d3) + (d5 - d6)) * (t.c - t.b)).squaredNorm();
+  if (t.unit_normal.x() == 0 && t.unit_normal.y() == 0 && t.unit_normal.z() == 0)
+    return closest_point_on_triangle(p, t.a, t.b, t.c).squared_distance;
+  const double h = t.unit_normal.dot(ap);
+  return h * h;
+}
+
 /// Writes child c of a 4-wide node: its box (rounded outwards, relative to `origin`) and reference. A template over
 /// the node type, which is private to TriangleBvh.
 template <class Node4>
@@ -289,18 +325,22 @@ TriangleBvh::TriangleBvh(const IndexedMesh& mesh, const TriangleBvhSettings& set
   slot_of_face_.resize(tri_count);
   for (std::size_t slot = 0; slot < tri_count; ++slot) {
     const auto [a, b, c] = mesh.triangle(order[slot]);
-    triangles_[slot] = {mesh.positions[a], mesh.positions[b], mesh.positions[c]};
+    const Vec3& pa = mesh.positions[a];
+    const Vec3 ab = mesh.positions[b] - pa;
+    const Vec3 ac = mesh.positions[c] - pa;
+    const Vec3 n = ab.cross(ac);
+    const bool wide = n.squaredNorm() > kMinSine2 * ab.squaredNorm() * ac.squaredNorm();
+    triangles_[slot] = {pa,     mesh.positions[b], mesh.positions[c], wide ? Vec3(n.normalized()) : Vec3::Zero(),
+                        ab.squaredNorm(), ab.dot(ac), ac.squaredNorm()};
     face_id_[slot] = order[slot];
     slot_of_face_[order[slot]] = static_cast<std::uint32_t>(slot);
   }
 }
 
-// flatten: closest_point_on_triangle is inlined here, where only its squared distance is used and the rest folds away.
-__attribute__((flatten)) void TriangleBvh::test_leaf(const Vec3& p, std::uint32_t first, std::uint32_t count, double& best2,
+void TriangleBvh::test_leaf(const Vec3& p, std::uint32_t first, std::uint32_t count, double& best2,
                             std::uint32_t& best_slot) const {
   for (std::uint32_t s = first; s < first + count; ++s) {
-    const Triangle& t = triangles_[s];
-    const double d2 = closest_point_on_triangle(p, t.a, t.b, t.c).squared_distance;
+    const double d2 = leaf_distance2(p, triangles_[s]);
     if (d2 < best2) {
       best2 = d2;
       best_slot = s;

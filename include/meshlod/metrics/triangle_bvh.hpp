@@ -19,10 +19,11 @@
 //
 // Storage is flat: 128-byte nodes (four child boxes as structure of arrays in float, so the four box distances are
 // one vector computation; rounded outwards and stored relative to the mesh's box centre so float keeps its
-// precision far from the origin) and the triangles' corners copied in leaf order, so a query reads contiguous memory
-// and allocates nothing. Box distances in float are compared with a bound widened by their worst rounding error
-// (triangle_bvh.cpp, entry_bound), so no subtree that may hold a closer triangle is ever pruned: the result is that of
-// a brute-force search over closest_point_on_triangle.
+// precision far from the origin) and the triangles copied in leaf order, so a query reads contiguous memory and
+// allocates nothing. Each triangle keeps its corners, unit normal and edge dot products (120 bytes), so the leaf test
+// needs two dot products with the query instead of six and no division. Box distances in float are compared with a
+// bound widened by their worst rounding error (triangle_bvh.cpp, entry_bound), so no subtree that may hold a closer
+// triangle is ever pruned: the result is that of a brute-force search over closest_point_on_triangle.
 
 #include <cstdint>
 #include <limits>
@@ -44,7 +45,7 @@ struct ClosestPoint {
 
 /// Build parameters of TriangleBvh.
 struct TriangleBvhSettings {
-  int max_leaf_size = 2;  ///< triangles per leaf, in [1, 64]
+  int max_leaf_size = 4;  ///< triangles per leaf, in [1, 64]
   int bins = 16;          ///< SAH bins per axis, in [2, 256]
 };
 
@@ -86,9 +87,11 @@ class TriangleBvh {
     std::uint16_t count[4];
     std::uint32_t size;
   };
-  /// Corners of one triangle in leaf order, in mesh units.
+  /// One triangle in leaf order: its corners (mesh units) and what the leaf test needs of it besides the query.
   struct Triangle {
     Vec3 a, b, c;
+    Vec3 unit_normal;        ///< zero when the triangle is too thin for the plane distance (see leaf_distance2)
+    double ab2, abac, ac2;   ///< |b - a|², (b - a)·(c - a), |c - a|²
   };
 
   void test_leaf(const Vec3& p, std::uint32_t first, std::uint32_t count, double& best2, std::uint32_t& best_slot) const;

@@ -91,11 +91,12 @@ TEST(TriangleBvh, SuiteMeshesMatchBruteForceNearTheSurface) {
 }
 
 TEST(TriangleBvh, DegenerateTrianglesAndExtremeQueriesMatchBruteForce) {
-  // A soup with point triangles, repeated triangles and a pile of coincident centroids (median splits), queried
+  // A soup with point triangles, repeated triangles, a pile of coincident centroids (median splits) and needles, queried
   // near, far (1e6) and beyond float range of the box distances (1e25, where they saturate), and on its vertices.
   IndexedMesh mesh = random_soup(1500, 11);
   const std::size_t soup = mesh.face_count();
   std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-1, 1);
   for (int i = 0; i < 40; ++i) {
     const auto v = static_cast<Index>(rng() % mesh.vertex_count());
     mesh.add_triangle(v, v, v);
@@ -103,9 +104,23 @@ TEST(TriangleBvh, DegenerateTrianglesAndExtremeQueriesMatchBruteForce) {
     mesh.add_triangle(a, b, c);
   }
   for (int i = 0; i < 100; ++i) mesh.add_triangle(0, 1, 2);
-  const Vec3 offset(1e5, -2e5, 3e4);
-  std::uniform_real_distribution<double> u(-1, 1);
+  // Needles around the thinness below which the leaf test leaves the plane distance for the exact path.
   std::vector<Vec3> queries;
+  for (double width : {1e-1, 1e-3, 1e-4, 1e-7, 1e-12}) {
+    for (int i = 0; i < 6; ++i) {
+      const Vec3 a = mesh.positions[rng() % mesh.vertex_count()];
+      const Vec3 along(u(rng), u(rng), u(rng));
+      const Vec3 across = along.unitOrthogonal() * along.norm() * width;
+      const auto base = static_cast<Index>(mesh.positions.size());
+      mesh.positions.insert(mesh.positions.end(), {a, a + 2 * along, a + along + across});
+      mesh.add_triangle(base, base + 1, base + 2);
+      for (double t : {0.3, 1.0, 1.9}) queries.push_back(a + t * along + 1e-3 * Vec3(u(rng), u(rng), u(rng)));
+      // Over the face itself (its face region), where a wrong plane would show.
+      const Vec3 up = along.cross(across).normalized() * along.norm();
+      for (double h : {1e-3, -0.1}) queries.push_back(a + along + 0.5 * across + h * up);
+    }
+  }
+  const Vec3 offset(1e5, -2e5, 3e4);
   for (int i = 0; i < 150; ++i) queries.push_back(offset + 15 * Vec3(u(rng), u(rng), u(rng)));
   for (double scale : {1e6, 1e25})
     for (int i = 0; i < 20; ++i) queries.push_back(offset + scale * Vec3(u(rng), u(rng), u(rng)));
