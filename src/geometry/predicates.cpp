@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <initializer_list>
 
 namespace meshlod {
 namespace {
@@ -179,6 +180,17 @@ Expansion<16> det2(const Expansion<2>& a, const Expansion<2>& b, const Expansion
   return out;
 }
 
+// Integer coordinates of magnitude <= 2^k (grid points, as terrain uses): every difference, product and sum of the
+// double formulas below is then an integer small enough to be exact (orient2d: k = 24, below 2^52; incircle: k = 11,
+// differences <= 2^12, lifts <= 2^25, terms <= 2^50, sum < 2^52), so the filter's value is the exact one and the
+// expansions are not needed where the filter fails (collinear and cocircular grid points, which are common).
+bool all_small_integers(std::initializer_list<double> values, double limit) {
+  for (double v : values) {
+    if (!(std::abs(v) <= limit) || v != std::trunc(v)) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 double orient2d_fast(const Vec2& a, const Vec2& b, const Vec2& c) {
@@ -240,6 +252,7 @@ double orient2d(const Vec2& a, const Vec2& b, const Vec2& c) {
     return det;
   }
   if (det >= kOrientBound * detsum || -det >= kOrientBound * detsum) return det;
+  if (all_small_integers({a.x(), a.y(), b.x(), b.y(), c.x(), c.y()}, 0x1p24)) return det;
   const double exact = orient2d_exact(a, b, c);
   // Keep the approximation's magnitude but the exact sign; exact zero stays zero.
   if (exact == 0.0) return 0.0;
@@ -262,6 +275,7 @@ double incircle(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
                            (std::abs(adxbdy) + std::abs(bdxady)) * clift;
   const double bound = kInCircleBound * permanent;
   if (det > bound || -det > bound) return det;
+  if (all_small_integers({a.x(), a.y(), b.x(), b.y(), c.x(), c.y(), d.x(), d.y()}, 0x1p11)) return det;
   const double exact = incircle_exact(a, b, c, d);
   if (exact == 0.0) return 0.0;
   return std::copysign(std::max(std::abs(det), std::abs(exact)), exact);

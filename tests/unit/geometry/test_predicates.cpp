@@ -161,7 +161,7 @@ TEST(Predicates, OrientNearDegenerateGridNearHalf) {
 
 TEST(Predicates, IncircleMatchesExactOnRandomIntegerPoints) {
   std::mt19937_64 rng(2);
-  for (int bits : {3, 16, 30, 50}) {
+  for (int bits : {3, 11, 16, 30, 50}) {  // 11: the largest coordinates of the integer shortcut
     std::uniform_int_distribution<std::int64_t> coord(-(std::int64_t{1} << bits), std::int64_t{1} << bits);
     for (int i = 0; i < 20000; ++i) {
       std::array<std::int64_t, 8> p;
