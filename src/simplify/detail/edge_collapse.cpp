@@ -345,7 +345,7 @@ void Engine::build_adjacency() {
 // counts of faces using it in each direction, the number of fans by walking them, the face and boundary quadrics,
 // and the reference normal. O(Σ valence): how often each neighbour appears as a next / previous vertex of v's
 // faces is counted in two scratch arrays indexed by vertex (reset after each vertex), which replaced counting by
-// search through the lists (armadillo: 59 → 34 M instructions here, of 224 M for the whole run; cachegrind).
+// search through the lists (armadillo: 59 → 34 M instructions here, of 222 M for the whole engine; cachegrind).
 void Engine::classify_and_build_quadrics() {
   const std::size_t nf = tri_.size() / 3;
   std::vector<Vec3> face_normal(nf, Vec3::Zero());  // unit
