@@ -84,14 +84,17 @@ BENCHMARK_CAPTURE(BM_BvhQuery, torus100k_hinted, 1, kHinted);
 BENCHMARK_CAPTURE(BM_BvhQuery, torus100k_coherent, 1, kCoherent);
 BENCHMARK_CAPTURE(BM_BvhQuery, torus100k_shuffled, 1, kShuffled);
 
-void BM_BvhBuild(benchmark::State& state, int which) {
+/// Builds a spatial index (meshlod::TriangleBvh or EmbreeScene) over target `which`.
+template <class SpatialIndex>
+void build_index(benchmark::State& state, int which) {
   const IndexedMesh& mesh = target(which).mesh;
   for (auto _ : state) {
-    meshlod::TriangleBvh bvh(mesh);
-    benchmark::DoNotOptimize(bvh.node_count());
+    const SpatialIndex index(mesh);
+    benchmark::DoNotOptimize(&index);
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(mesh.face_count()));
 }
+void BM_BvhBuild(benchmark::State& state, int which) { build_index<meshlod::TriangleBvh>(state, which); }
 BENCHMARK_CAPTURE(BM_BvhBuild, icosphere6, 0)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BvhBuild, torus100k, 1)->Unit(benchmark::kMillisecond);
 
@@ -188,14 +191,7 @@ BENCHMARK_CAPTURE(BM_EmbreeQuery, icosphere6_shuffled, 0, kShuffled);
 BENCHMARK_CAPTURE(BM_EmbreeQuery, torus100k_coherent, 1, kCoherent);
 BENCHMARK_CAPTURE(BM_EmbreeQuery, torus100k_shuffled, 1, kShuffled);
 
-void BM_EmbreeBuild(benchmark::State& state, int which) {
-  const IndexedMesh& mesh = target(which).mesh;
-  for (auto _ : state) {
-    const EmbreeScene scene(mesh);
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(mesh.face_count()));
-}
+void BM_EmbreeBuild(benchmark::State& state, int which) { build_index<EmbreeScene>(state, which); }
 BENCHMARK_CAPTURE(BM_EmbreeBuild, torus100k, 1)->Unit(benchmark::kMillisecond);
 #endif
 
