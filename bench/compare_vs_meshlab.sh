@@ -127,14 +127,15 @@ for m in "${MESHES[@]}"; do
     # MeshLab's sampling is deterministic (fixed seed), so a complete log of this sample count is kept and reused.
     log=$W/${m}_${pct}.$SAMPLES.meshlab.log
     if [[ $(grep -c 'Sampled' "$log" 2>/dev/null) -lt 2 ]]; then
-      rm -f "$log"
+      rm -f "$log" "$log.swapped"
       if ! meshlab -i "$W/$m.off" -i "$simp" -s "$W/hausdorff.mlx" -l "$log"; then
         echo "retrying $m $pct% with the directions swapped" >&2
         rm -f "$log"
         meshlab -i "$W/$m.off" -i "$simp" -s "$W/hausdorff_swapped.mlx" -l "$log"
-        NOTES+=("$m $pct%: MeshLab aborted, so its directions were run in the swapped order")
+        touch "$log.swapped"  # so that a rerun on the kept log reports it too
       fi
     fi
+    [[ -f $log.swapped ]] && NOTES+=("$m $pct%: MeshLab aborted, so its directions were run in the swapped order")
     PAIRS+=("$m $pct")
   done
 done
