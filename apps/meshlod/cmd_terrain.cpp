@@ -1,5 +1,6 @@
 // meshlod terrain: raster height field -> triangle mesh (greedy Delaunay insertion or RTIN), and --check to
 // verify any mesh against a raster. Documented in docs/TERRAIN.md.
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -67,6 +68,15 @@ HeightField read_field(const std::string& path, const TerrainOptions& o) {
   return field;
 }
 
+// The error is measured by interpolating in the raster's world coordinates, so a tolerance the triangulation met
+// exactly can measure a few ulps of the heights above it (5.0000000004 m on a DEM built at 5 m): that is rounding,
+// not a broken promise.
+bool exceeds_tolerance(double measured, double tolerance, const HeightField& field) {
+  const auto [lo, hi] = field.height_range();
+  const double rounding = 1e-9 * std::max({1.0, std::abs(lo), std::abs(hi), tolerance});
+  return measured > tolerance + rounding;
+}
+
 Json error_json(const TerrainErrorReport& r) {
   return {{"max_error", r.max_error},         {"rms_error", r.rms_error},
           {"mean_error", r.mean_error},       {"covered_samples", r.covered_samples},
@@ -81,7 +91,7 @@ int run_check(const TerrainOptions& o) {
                                ? quantized_mesh_to_mesh(read_quantized_mesh(o.first), raster_rectangle(field))
                                : read_input(o.first, o.common);
   const TerrainErrorReport r = measure_terrain_error(mesh, field);
-  const bool failed = o.max_error && r.max_error > *o.max_error;
+  const bool failed = o.max_error && exceeds_tolerance(r.max_error, *o.max_error, field);
   Json j;
   j["mesh"] = o.first;
   j["raster"] = o.second;
@@ -176,8 +186,9 @@ int run_build(const TerrainOptions& o) {
           decode_quantized_mesh({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, o.second),
           rectangle);
       r = measure_terrain_error(mesh, field);
-      const double excess = o.max_error ? r.max_error - *o.max_error : 0.0;
-      if (excess <= 0.0 || round == 3 || b.tolerance - excess <= 0.0) break;
+      if (!o.max_error || !exceeds_tolerance(r.max_error, *o.max_error, field)) break;
+      const double excess = r.max_error - *o.max_error;
+      if (round == 3 || b.tolerance - excess <= 0.0) break;
       b = build_terrain(field, o, b.tolerance - excess);
       time_ms += b.time_ms;
     }
@@ -221,10 +232,10 @@ int run_build(const TerrainOptions& o) {
   if (o.common.json) print_json(j);
   // A tile whose quantization alone moves the surface by more than the tolerance is written (it is the closest
   // meshlod can do), but the promise of --max-error failed and scripts must see it.
-  if (o.max_error && r.max_error > *o.max_error) {
-    std::fputs(fmt::format("meshlod terrain: {} measures a maximum error of {:.6g}, over the tolerance {:.6g}: "
+  if (quantized && o.max_error && exceeds_tolerance(r.max_error, *o.max_error, field)) {
+    std::fputs(fmt::format("meshlod terrain: {} measures a maximum error of {:.9g}, {:.3g} over the tolerance {:.9g}: "
                            "quantizing the tile's x, y alone moves the surface by more\n",
-                           o.second, r.max_error, *o.max_error)
+                           o.second, r.max_error, r.max_error - *o.max_error, *o.max_error)
                    .c_str(),
                stderr);
     return static_cast<int>(kFailure);

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <string>
 
 #include "meshlod/core/generators.hpp"
@@ -660,6 +661,24 @@ TEST_F(Cli, TerrainWritesAQuantizedMeshTileThatCheckVerifiesAndKeepsNoDataHoles)
   const CliRun bad = run_cli("terrain --check " + path("bad.terrain") + " " + path("dem.asc"));
   EXPECT_EQ(bad.status, 3);
   EXPECT_NE(bad.err.find("bad.terrain"), std::string::npos) << bad.err;
+}
+
+// A mesh built at a tolerance meets it. Its error, measured in world coordinates, can exceed the tolerance by a few
+// ulps of the heights (random integer heights, errors landing exactly on the tolerance): neither the build nor
+// --check may fail on that rounding.
+TEST_F(Cli, TerrainMeshMeetsItsToleranceDespiteRounding) {
+  std::ofstream asc(path("ints.asc"));
+  asc << "ncols 40\nnrows 40\nxllcorner 0\nyllcorner 0\ncellsize 0.5\n";
+  std::mt19937 random(1);
+  for (int i = 0; i < 40 * 40; ++i) asc << random() % 21 << (i % 40 < 39 ? " " : "\n");
+  asc.close();
+  for (const char* tolerance : {"3", "5"}) {
+    const CliRun build = run_cli("terrain " + path("ints.asc") + " " + path("ints.obj") + " --max-error " + tolerance);
+    EXPECT_EQ(build.status, 0) << tolerance << ": " << build.err;
+    const CliRun check = run_cli("terrain --check " + path("ints.obj") + " " + path("ints.asc") + " --max-error " +
+                                 tolerance);
+    EXPECT_EQ(check.status, 0) << tolerance << ": " << check.err;
+  }
 }
 
 TEST_F(Cli, TerrainQuantizedMeshTileStaysWithinTheToleranceOnSteepSlopes) {
