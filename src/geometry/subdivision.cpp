@@ -654,6 +654,23 @@ void sqrt3_subdivide(IndexedMesh& mesh, int iterations) {
 
 namespace {
 
+/// Loop and butterfly split every triangle in four, so the size of the last level is known before anything moves:
+/// an output beyond 32-bit indices is refused with the mesh untouched. Edges are bounded by three per face, which
+/// refuses only outputs within a factor ~1.5 of the limit (over a billion faces).
+void check_one_to_four_fits(const IndexedMesh& mesh, int iterations) {
+  std::size_t vertices = mesh.vertex_count(), edges = 3 * mesh.face_count(), faces = mesh.face_count();
+  for (int k = 0; k < iterations; ++k) {
+    vertices += edges;
+    edges = 2 * edges + 3 * faces;
+    faces *= 4;
+    if (vertices >= kInvalidIndex || edges >= kInvalidIndex || 3 * faces >= kInvalidIndex) {
+      throw InvalidInput(fmt::format("subdivide: {} iterations of a mesh with {} faces give {} or more faces, "
+                                     "beyond 32-bit indices",
+                                     iterations, mesh.face_count(), faces));
+    }
+  }
+}
+
 /// subdivide() with buffers for a Loop output (their capacity is reused; the other schemes allocate their own).
 SubdivisionResult run(IndexedMesh& mesh, const SubdivisionSettings& settings, std::vector<Vec3> positions,
                       std::vector<Index> tris) {
@@ -663,15 +680,20 @@ SubdivisionResult run(IndexedMesh& mesh, const SubdivisionSettings& settings, st
   SubdivisionResult result;
   result.vertices_before = mesh.vertex_count();
   result.faces_before = mesh.face_count();
+  const bool one_to_four = settings.scheme == SubdivisionScheme::loop || settings.scheme == SubdivisionScheme::butterfly;
+  if (one_to_four && mesh.face_count() > 0) check_one_to_four_fits(mesh, settings.iterations);
   detail::drop_vertex_attributes(mesh);
+  const int iterations = mesh.face_count() > 0 ? settings.iterations : 0;  // no face: nothing to split, however often
+  SubdivisionSettings effective = settings;
+  effective.iterations = iterations;
   switch (settings.scheme) {
     case SubdivisionScheme::loop:
-      detail::loop_subdivide(mesh, settings, result, std::move(positions), std::move(tris));
+      detail::loop_subdivide(mesh, effective, result, std::move(positions), std::move(tris));
       break;
-    case SubdivisionScheme::butterfly: detail::butterfly_subdivide(mesh, settings.iterations); break;
-    case SubdivisionScheme::sqrt3: detail::sqrt3_subdivide(mesh, settings.iterations); break;
-    case SubdivisionScheme::catmull_clark: detail::catmull_clark_subdivide(mesh, settings, result); break;
-    case SubdivisionScheme::doo_sabin: detail::doo_sabin_subdivide(mesh, settings.iterations); break;
+    case SubdivisionScheme::butterfly: detail::butterfly_subdivide(mesh, iterations); break;
+    case SubdivisionScheme::sqrt3: detail::sqrt3_subdivide(mesh, iterations); break;
+    case SubdivisionScheme::catmull_clark: detail::catmull_clark_subdivide(mesh, effective, result); break;
+    case SubdivisionScheme::doo_sabin: detail::doo_sabin_subdivide(mesh, iterations); break;
   }
   result.iterations = settings.iterations;
   result.vertices_after = mesh.vertex_count();

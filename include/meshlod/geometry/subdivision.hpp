@@ -56,7 +56,8 @@ struct SubdivisionResult {
 
 /// Subdivides the mesh in place. loop, butterfly and sqrt3 need a triangle mesh; catmull_clark and doo_sabin take
 /// any polygon mesh and return a polygon mesh (face_offsets set). Throws InvalidInput for a polygon mesh given to a
-/// triangle scheme, iterations < 0, or a crease vertex out of range. O(output size) per iteration.
+/// triangle scheme, iterations < 0, a crease vertex out of range, or (loop, butterfly) an output beyond 32-bit
+/// indices, refused before the mesh is touched. A mesh without faces is left as it is. O(output size) per iteration.
 SubdivisionResult subdivide(IndexedMesh& mesh, const SubdivisionSettings& settings = {});
 
 /// subdivide() of a copy of `input`, written to `output`, whose buffers are reused: a caller that subdivides again

@@ -153,6 +153,35 @@ TEST(Loop, IsDeterministicAndCarriesMaterials) {
   check_consistent(a);
 }
 
+TEST(Loop, AnOutputBeyond32BitIndicesIsRefusedWithTheMeshUntouched) {
+  for (const SubdivisionScheme scheme : {SubdivisionScheme::loop, SubdivisionScheme::butterfly}) {
+    IndexedMesh mesh = generate::icosphere(1);
+    mesh.normals = mesh.positions;
+    mesh.face_materials.assign(mesh.face_count(), 0);
+    mesh.material_names = {"stone"};
+    const IndexedMesh before = mesh;
+    EXPECT_THROW(subdivide(mesh, {.scheme = scheme, .iterations = 20}), InvalidInput);  // 80·4^20 faces
+    EXPECT_EQ(mesh.positions, before.positions);
+    EXPECT_EQ(mesh.indices, before.indices);
+    EXPECT_EQ(mesh.normals, before.normals);
+    EXPECT_EQ(mesh.face_materials, before.face_materials);
+    IndexedMesh output = generate::torus(8, 4);
+    EXPECT_THROW(subdivide(before, output, {.scheme = scheme, .iterations = 20}), InvalidInput);
+    check_consistent(output);
+  }
+}
+
+TEST(Loop, AMeshWithoutFacesIsLeftAsItIsHoweverManyIterations) {
+  IndexedMesh points;
+  points.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  for (const SubdivisionScheme scheme : {SubdivisionScheme::loop, SubdivisionScheme::butterfly}) {
+    IndexedMesh mesh = points;
+    subdivide(mesh, {.scheme = scheme, .iterations = 1'000'000'000});  // would allocate per level, or loop for long
+    EXPECT_EQ(mesh.positions, points.positions);
+    EXPECT_EQ(mesh.face_count(), 0u);
+  }
+}
+
 TEST(Loop, WritingIntoAReusedOutputEqualsInPlace) {
   // One output mesh for every call, so later calls reuse the capacity left by larger and smaller earlier ones.
   IndexedMesh output;
