@@ -22,7 +22,7 @@ void bind(void* library, const char* symbol, Function& function, std::string& er
 
 LoadedGdal load() {
   LoadedGdal loaded;
-  // Never closed: GDAL's drivers stay registered for the life of the process.
+  // Once loaded, never closed: GDAL's drivers stay registered for the life of the process.
   void* library = dlopen(MESHLOD_GDAL_SONAME, RTLD_NOW | RTLD_LOCAL);
   if (!library) {
     const char* reason = dlerror();
@@ -49,7 +49,11 @@ LoadedGdal load() {
   bind(library, "CPLGetLastErrorMsg", a.last_error_message, e);
   bind(library, "CPLPushErrorHandler", a.push_error_handler, e);
   bind(library, "CPLPopErrorHandler", a.pop_error_handler, e);
-  if (e.empty()) a.all_register();
+  if (!e.empty()) {
+    dlclose(library);
+    return loaded;
+  }
+  a.all_register();
   return loaded;
 }
 

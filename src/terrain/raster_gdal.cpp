@@ -78,7 +78,9 @@ HeightField read_gdal_raster(const std::filesystem::path& path, const RasterRead
       if ((has_nodata && v == nodata) || std::isnan(v)) {
         field.set_valid(x, y, false);
       } else {
-        field.at(x, y) = (v * scale + offset) * options.z_scale + options.z_offset;
+        const double z = (v * scale + offset) * options.z_scale + options.z_offset;
+        if (!std::isfinite(z)) fail(fmt::format("row {}, column {}: the height is not finite ({})", y, x, v));
+        field.at(x, y) = z;
       }
     }
   }

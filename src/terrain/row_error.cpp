@@ -24,8 +24,8 @@ __attribute__((target("avx2"))) double row_max_error_avx2(const double* row, std
   for (; x + 7 <= hi; x += 8) {
     const __m256d za = _mm256_add_pd(vbase, _mm256_mul_pd(xa, vdzdx));
     const __m256d zb = _mm256_add_pd(vbase, _mm256_mul_pd(xb, vdzdx));
-    ma = _mm256_max_pd(ma, _mm256_and_pd(magnitude, _mm256_sub_pd(_mm256_loadu_pd(row + x), za)));
-    mb = _mm256_max_pd(mb, _mm256_and_pd(magnitude, _mm256_sub_pd(_mm256_loadu_pd(row + x + 4), zb)));
+    ma = _mm256_max_pd(_mm256_and_pd(magnitude, _mm256_sub_pd(_mm256_loadu_pd(row + x), za)), ma);
+    mb = _mm256_max_pd(_mm256_and_pd(magnitude, _mm256_sub_pd(_mm256_loadu_pd(row + x + 4), zb)), mb);
     xa = _mm256_add_pd(xa, eight);
     xb = _mm256_add_pd(xb, eight);
   }

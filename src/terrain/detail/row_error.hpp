@@ -3,7 +3,8 @@
 // The inner loop of the terrain builders' exact rasteriser: the largest |height - plane| along one row span.
 // Every path evaluates sample_error()'s expression with the same IEEE operations in the same order (no fused
 // multiply-add: x is an exact integer in every lane), so the SSE2, AVX2 and scalar loops give the same bits and a
-// mesh does not depend on the processor it was built on.
+// mesh does not depend on the processor it was built on. A new sample is maxpd's first operand: maxpd returns its
+// second when either is NaN, so a NaN sample leaves the running maximum as std::max(m, NaN) does.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -45,8 +46,8 @@ inline double row_max_error(const Height* row, std::int64_t lo, std::int64_t hi,
     for (; x + 3 <= hi; x += 4) {
       const __m128d za = _mm_add_pd(vbase, _mm_mul_pd(xa, vdzdx));
       const __m128d zb = _mm_add_pd(vbase, _mm_mul_pd(xb, vdzdx));
-      ma = _mm_max_pd(ma, _mm_and_pd(magnitude, _mm_sub_pd(_mm_loadu_pd(row + x), za)));
-      mb = _mm_max_pd(mb, _mm_and_pd(magnitude, _mm_sub_pd(_mm_loadu_pd(row + x + 2), zb)));
+      ma = _mm_max_pd(_mm_and_pd(magnitude, _mm_sub_pd(_mm_loadu_pd(row + x), za)), ma);
+      mb = _mm_max_pd(_mm_and_pd(magnitude, _mm_sub_pd(_mm_loadu_pd(row + x + 2), zb)), mb);
       xa = _mm_add_pd(xa, four);
       xb = _mm_add_pd(xb, four);
     }

@@ -3,6 +3,7 @@
 #include "terrain/detail/triangle_raster.hpp"
 
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -25,8 +26,23 @@ TEST(TriangleRaster, RowLoopsGiveTheBitsOfTheScalarExpression) {
         expected = std::max(expected, std::abs(row[x] - (base + static_cast<double>(x) * dzdx)));
       }
       EXPECT_EQ(row_max_error(row.data(), lo, lo + len - 1, base, dzdx), expected) << "length " << len;
+      EXPECT_EQ(row_max_error(row.data(), lo, lo + len - 1, base, dzdx, false), expected) << "length " << len;
       EXPECT_EQ(row_max_error_wide(row.data(), lo, lo + len - 1, base, dzdx), expected) << "length " << len;
     }
+  }
+}
+
+TEST(TriangleRaster, RowLoopsSkipANotANumberSampleAsTheScalarExpressionDoes) {
+  // std::max(m, NaN) keeps m; the vector maxima must too, in every lane, or the worst-sample rescan goes astray.
+  std::vector<double> row(3 * kWideRow, 1.0);
+  for (std::size_t at = 8; at < row.size(); ++at) {
+    std::vector<double> r = row;
+    r[at - 8] = 9.0;  // the worst sample, in the NaN's lane (8 apart: the same lane of the SSE2 and AVX2 loops)
+    r[at] = std::numeric_limits<double>::quiet_NaN();
+    const auto hi = static_cast<std::int64_t>(r.size()) - 1;
+    EXPECT_EQ(row_max_error(r.data(), 0, hi, 0.0, 0.0), 9.0) << at;
+    EXPECT_EQ(row_max_error(r.data(), 0, hi, 0.0, 0.0, false), 9.0) << at;
+    EXPECT_EQ(row_max_error_wide(r.data(), 0, hi, 0.0, 0.0), 9.0) << at;
   }
 }
 
