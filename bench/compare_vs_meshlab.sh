@@ -55,6 +55,7 @@ done
 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DMESHLOD_BUILD_BENCH=ON >/dev/null
 cmake --build "$BUILD" --target meshlod_compare_tool -j2 >"$W/build.log" 2>&1 &
 BUILD_PID=$!
+trap 'kill "$BUILD_PID" 2>/dev/null || true' EXIT  # a failed MeshLab step must not leave the build running
 TOOL=$BUILD/bench/meshlod_compare_tool
 
 meshlab() {

@@ -55,8 +55,8 @@ while IFS= read -r -d '' file; do
 done < <(find "$cache/assimp" -type f \( -iname '*.obj' -o -iname '*.ply' -o -iname '*.off' -o -iname '*.stl' \
             -o -iname '*.gltf' -o -iname '*.glb' \) -print0 2>/dev/null)
 
-# The USGS DEM as a GeoTIFF (gdal-bin) must give the same terrain as its ESRI grid: this runs the CLI's GDAL
-# reader, which loads libgdal at run time, in a process that has not linked it.
+# The USGS DEM as a GeoTIFF (gdal-bin) must give the same terrain (faces, vertices, max error) as its ESRI grid:
+# this runs the CLI's GDAL reader, which loads libgdal at run time, in a process that has not linked it.
 dem=$cache/terrain/jacksboro_fault_dem.asc
 if [[ -f $dem ]] && command -v gdal_translate >/dev/null; then
   gdal_translate -q -of GTiff -a_srs EPSG:4326 "$dem" "$work/dem.tif"
@@ -67,10 +67,10 @@ if [[ -f $dem ]] && command -v gdal_translate >/dev/null; then
       else echo "FAIL terrain $raster: $(cat "$work/err")"; fail=1; fi
       continue
     fi
-    sed -E 's/.*"faces":([0-9]+).*/\1/' "$work/dem.json" >>"$work/dem.faces"
+    grep -o '"faces":[0-9]*,"vertices":[0-9]*,"max_error":[^,]*' "$work/dem.json" >>"$work/dem.faces"
   done
   if [[ $(sort -u "$work/dem.faces" | wc -l) -gt 1 ]]; then
-    echo "FAIL terrain: the ESRI grid and the GeoTIFF of the same DEM gave $(tr '\n' ' ' <"$work/dem.faces")faces"; fail=1
+    echo "FAIL terrain: the ESRI grid and the GeoTIFF of the same DEM differ: $(tr '\n' ' ' <"$work/dem.faces")"; fail=1
   fi
   checked=$((checked + 1))
 fi

@@ -23,7 +23,8 @@
 // allocates nothing. Each triangle keeps its corners, unit normal and edge dot products (120 bytes), so the leaf test
 // needs two dot products with the query instead of six and no division. Box distances in float are compared with a
 // bound widened by their worst rounding error (triangle_bvh.cpp, entry_bound), so no subtree that may hold a closer
-// triangle is ever pruned: the result is that of a brute-force search over closest_point_on_triangle.
+// triangle is ever pruned: the distance is that of a brute-force search over closest_point_on_triangle, to the few
+// ulps by which the leaf test's arithmetic rounds differently (of faces that tie to that precision, either is given).
 
 #include <cstdint>
 #include <limits>
