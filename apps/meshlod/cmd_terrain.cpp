@@ -37,6 +37,7 @@ struct TerrainOptions {
   std::string format;  // empty: by OUT's extension (.terrain -> quantized-mesh)
   bool normals = false;
   bool lon_lat = false;
+  WriteOptions write;
 };
 
 bool is_quantized_mesh_path(const std::string& path) {
@@ -68,13 +69,13 @@ HeightField read_field(const std::string& path, const TerrainOptions& o) {
   return field;
 }
 
-// The error is measured by interpolating in the raster's world coordinates, so a tolerance the triangulation met
-// exactly can measure a few ulps of the heights above it (5.0000000004 m on a DEM built at 5 m): that is rounding,
-// not a broken promise.
-bool exceeds_tolerance(double measured, double tolerance, const HeightField& field) {
+// The largest measured error that still meets `tolerance`. The error is measured by interpolating in the raster's
+// world coordinates, so a tolerance the triangulation met exactly can measure a few ulps of the heights above it
+// (5.0000000004 m on a DEM built at 5 m): that is rounding, not a broken promise. Computed once per command (the
+// height range is a pass over the grid).
+double allowed_error(double tolerance, const HeightField& field) {
   const auto [lo, hi] = field.height_range();
-  const double rounding = 1e-9 * std::max({1.0, std::abs(lo), std::abs(hi), tolerance});
-  return measured > tolerance + rounding;
+  return tolerance + 1e-9 * std::max({1.0, std::abs(lo), std::abs(hi), tolerance});
 }
 
 Json error_json(const TerrainErrorReport& r) {
@@ -91,7 +92,7 @@ int run_check(const TerrainOptions& o) {
                                ? quantized_mesh_to_mesh(read_quantized_mesh(o.first), raster_rectangle(field))
                                : read_input(o.first, o.common);
   const TerrainErrorReport r = measure_terrain_error(mesh, field);
-  const bool failed = o.max_error && exceeds_tolerance(r.max_error, *o.max_error, field);
+  const bool failed = o.max_error && r.max_error > allowed_error(*o.max_error, field);
   Json j;
   j["mesh"] = o.first;
   j["raster"] = o.second;
@@ -169,6 +170,7 @@ int run_build(const TerrainOptions& o) {
   const std::clock_t cpu_start = std::clock();
   const auto cpu_elapsed_ms = [&] { return 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC; };
   TerrainBuild b = build_terrain(field, o, o.max_error.value_or(0.0));
+  const double allowed = o.max_error ? allowed_error(*o.max_error, field) : 0.0;
   double time_ms = b.time_ms, cpu_ms = 0.0;
   IndexedMesh mesh;
   TerrainErrorReport r;  // of the output as written
@@ -186,7 +188,7 @@ int run_build(const TerrainOptions& o) {
           decode_quantized_mesh({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, o.second),
           rectangle);
       r = measure_terrain_error(mesh, field);
-      if (!o.max_error || !exceeds_tolerance(r.max_error, *o.max_error, field)) break;
+      if (!o.max_error || r.max_error <= allowed) break;
       const double excess = r.max_error - *o.max_error;
       if (round == 3 || b.tolerance - excess <= 0.0) break;
       b = build_terrain(field, o, b.tolerance - excess);
@@ -197,7 +199,7 @@ int run_build(const TerrainOptions& o) {
   } else {
     mesh = std::move(b.mesh);
     cpu_ms = cpu_elapsed_ms();
-    write_mesh(mesh, o.second);
+    write_mesh(mesh, o.second, o.write);
     r = measure_terrain_error(mesh, field);
   }
   const std::string& stop_reason = b.stop_reason;
@@ -232,7 +234,7 @@ int run_build(const TerrainOptions& o) {
   if (o.common.json) print_json(j);
   // A tile whose quantization alone moves the surface by more than the tolerance is written (it is the closest
   // meshlod can do), but the promise of --max-error failed and scripts must see it.
-  if (quantized && o.max_error && exceeds_tolerance(r.max_error, *o.max_error, field)) {
+  if (quantized && o.max_error && r.max_error > allowed) {
     std::fputs(fmt::format("meshlod terrain: {} measures a maximum error of {:.9g}, {:.3g} over the tolerance {:.9g}: "
                            "quantizing the tile's x, y alone moves the surface by more\n",
                            o.second, r.max_error, r.max_error - *o.max_error, *o.max_error)
@@ -251,6 +253,7 @@ Action add_terrain_command(CLI::App& app) {
       "terrain", "Triangulate a raster height field (PNG, terrain-RGB, Terrarium, ESRI .asc), or --check a mesh");
   command->add_option("IN", o->first, "Input raster (with --check: the mesh to verify)")->required();
   command->add_option("OUT", o->second, "Output mesh file (with --check: the raster)")->required();
+  add_write_flags(*command, o->write);
   command->add_flag("--check", o->check, "Verify the mesh IN against the raster OUT: max and RMS vertical error");
   command->add_option("--max-error", o->max_error,
                       "Maximum vertical error, in height units (with --check: fail with exit code 1 above it)")

@@ -680,7 +680,8 @@ SubdivisionResult run(IndexedMesh& mesh, const SubdivisionSettings& settings, st
   SubdivisionResult result;
   result.vertices_before = mesh.vertex_count();
   result.faces_before = mesh.face_count();
-  const bool one_to_four = settings.scheme == SubdivisionScheme::loop || settings.scheme == SubdivisionScheme::butterfly;
+  const bool one_to_four =
+      settings.scheme == SubdivisionScheme::loop || settings.scheme == SubdivisionScheme::butterfly;
   if (one_to_four && mesh.face_count() > 0) check_one_to_four_fits(mesh, settings.iterations);
   detail::drop_vertex_attributes(mesh);
   const int iterations = mesh.face_count() > 0 ? settings.iterations : 0;  // no face: nothing to split, however often

@@ -337,7 +337,9 @@ HeightField read_height_field(const std::filesystem::path& path, const RasterRea
     }
   }
   HeightField field = read_height_field_from_memory(buffer.bytes(), path.string(), resolved);
-  if (resolved.encoding == RasterEncoding::ascii_grid && sidecar_prj_is_geographic(path)) field.geo.is_geographic = true;
+  if (resolved.encoding == RasterEncoding::ascii_grid && sidecar_prj_is_geographic(path)) {
+    field.geo.is_geographic = true;
+  }
   return field;
 }
 

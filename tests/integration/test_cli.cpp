@@ -679,6 +679,19 @@ TEST_F(Cli, TerrainMeshMeetsItsToleranceDespiteRounding) {
                                  tolerance);
     EXPECT_EQ(check.status, 0) << tolerance << ": " << check.err;
   }
+  // In degrees of longitude, 9 significant digits (the text default) move a vertex by ~1 cm, which on these 40 m
+  // steps is 5 cm of height (the check below fails at the default); --precision 0 writes the exact coordinates, so
+  // the mesh read back meets the tolerance it was built to.
+  std::ofstream lonlat(path("lonlat.asc"));
+  lonlat << "ncols 40\nnrows 40\nxllcorner -84.4133333333\nyllcorner 36.4\ncellsize 0.000833333333333\n";
+  for (int i = 0; i < 40 * 40; ++i) lonlat << 300 + 40 * (random() % 21) << (i % 40 < 39 ? " " : "\n");
+  lonlat.close();
+  ASSERT_EQ(run_cli("terrain -q --precision 0 " + path("lonlat.asc") + " " + path("lonlat.obj") + " --max-error 0.01")
+                .status,
+            0);
+  const CliRun exact =
+      run_cli("terrain --check " + path("lonlat.obj") + " " + path("lonlat.asc") + " --max-error 0.01");
+  EXPECT_EQ(exact.status, 0) << exact.err;
 }
 
 TEST_F(Cli, TerrainQuantizedMeshTileStaysWithinTheToleranceOnSteepSlopes) {
