@@ -59,9 +59,10 @@ Action add_simplify_command(CLI::App& app) {
                     ->check(CLI::NonNegativeNumber);
   ratio->excludes(faces);
   (void)error;
-  command->add_flag("--absolute-error", options->settings.error_is_absolute, "--max-error is in mesh units");
+  command->add_flag("--absolute-error", options->settings.error_is_absolute,
+                    "--max-error and --pair-distance are in mesh units");
   command->add_option("--method", options->method, "Simplification method")
-      ->check(CLI::IsMember({"qem", "halfedge", "vertex-removal", "triangle-collapse", "cluster"}));
+      ->check(CLI::IsMember({"qem", "halfedge", "vertex-removal", "triangle-collapse", "cluster", "pair"}));
   command->add_option("--cluster-representative", options->representative,
                       "Output vertex of a cluster cell: quadric (Lindstrom's optimal point) or graded (Rossignac-"
                       "Borrel's most important input vertex)")
@@ -69,6 +70,10 @@ Action add_simplify_command(CLI::App& app) {
   command->add_option("--feature-angle", options->settings.feature_angle,
                       "vertex-removal: dihedral angle in degrees above which an edge is a feature (180: none)")
       ->check(CLI::Range(0.0, 180.0));
+  command->add_option("--pair-distance", options->settings.pair_distance,
+                      "pair: also contract vertices closer than this, which may merge parts and close holes "
+                      "(relative to the bounding-box diagonal unless --absolute-error; 0: edges only)")
+      ->check(CLI::NonNegativeNumber);
   command->add_flag("--preserve-boundary", options->settings.preserve_boundary,
                     "Never move or remove boundary vertices");
   command->add_option("--boundary-weight", options->settings.boundary_weight,
@@ -87,6 +92,7 @@ Action add_simplify_command(CLI::App& app) {
                       : options->method == "vertex-removal"    ? SimplifyMethod::vertex_removal
                       : options->method == "triangle-collapse" ? SimplifyMethod::triangle_collapse
                       : options->method == "cluster"           ? SimplifyMethod::cluster
+                      : options->method == "pair"              ? SimplifyMethod::pair
                                                                : SimplifyMethod::qem;
     settings.cluster_representative =
         options->representative == "graded" ? ClusterRepresentative::graded : ClusterRepresentative::quadric;

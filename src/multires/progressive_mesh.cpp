@@ -76,9 +76,10 @@ class Recorder final : public SimplifyObserver {
 }  // namespace
 
 ProgressiveMesh ProgressiveMesh::build(const IndexedMesh& input, const ProgressiveMeshSettings& settings) {
-  if (settings.simplify.method == SimplifyMethod::vertex_removal) {
-    throw InvalidInput("progressive mesh: vertex removal is not a sequence of edge collapses (use qem, halfedge or "
-                       "triangle_collapse)");
+  if (settings.simplify.method == SimplifyMethod::vertex_removal || settings.simplify.method == SimplifyMethod::pair) {
+    // A pair contraction may join non-adjacent vertices and delete more than two faces: no vertex split undoes it.
+    throw InvalidInput("progressive mesh: vertex removal and pair contraction are not sequences of edge collapses "
+                       "(use qem, halfedge or triangle_collapse)");
   }
   IndexedMesh work = input;
   triangulate(work);

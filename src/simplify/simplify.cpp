@@ -8,6 +8,7 @@
 
 #include "meshlod/core/error.hpp"
 #include "simplify/detail/edge_collapse.hpp"
+#include "simplify/detail/pair_contraction.hpp"
 #include "simplify/detail/triangle_collapse.hpp"
 #include "simplify/detail/vertex_clustering.hpp"
 #include "simplify/detail/vertex_removal.hpp"
@@ -29,6 +30,9 @@ void validate(const IndexedMesh& mesh, const SimplifySettings& s) {
   }
   if (!(s.feature_angle >= 0.0 && s.feature_angle <= 180.0)) {
     throw InvalidInput(fmt::format("feature_angle must be in [0, 180] degrees, got {}", s.feature_angle));
+  }
+  if (!(s.pair_distance >= 0.0) || !std::isfinite(s.pair_distance)) {
+    throw InvalidInput(fmt::format("pair_distance must be finite and >= 0, got {}", s.pair_distance));
   }
   if (!s.locked_vertices.empty() && s.locked_vertices.size() != mesh.vertex_count()) {
     throw InvalidInput(fmt::format("locked_vertices has {} entries, expected 0 or one per vertex ({})",
@@ -155,6 +159,9 @@ SimplifyResult simplify(IndexedMesh& mesh, const SimplifySettings& settings, Sim
       break;
     case SimplifyMethod::triangle_collapse:
       detail::collapse_triangles(mesh, settings, rule, observer, result);
+      break;
+    case SimplifyMethod::pair:
+      detail::contract_pairs(mesh, settings, rule, observer, result);
       break;
   }
   const bool keeps_corners = settings.method == SimplifyMethod::qem || settings.method == SimplifyMethod::halfedge;

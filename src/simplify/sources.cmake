@@ -7,4 +7,5 @@ list(APPEND MESHLOD_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/detail/loop_splitting.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/vertex_removal.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/triangle_collapse.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/pair_contraction.cpp
 )

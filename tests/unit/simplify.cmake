@@ -4,6 +4,7 @@ meshlod_add_test(test_simplify
   ${CMAKE_CURRENT_LIST_DIR}/simplify/test_quadric.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simplify/test_vertex_clustering.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simplify/test_decimation.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/simplify/test_pair_contraction.cpp
 )
 target_include_directories(test_simplify PRIVATE ${CMAKE_CURRENT_LIST_DIR})
 meshlod_add_test(test_simplify_seams ${CMAKE_CURRENT_LIST_DIR}/simplify/test_simplify_seams.cpp)

@@ -1,6 +1,6 @@
 #pragma once
 
-/// Mesh simplification by edge collapse (and, later, vertex removal, triangle collapse, clustering, pair contraction).
+/// Mesh simplification: edge collapse, vertex removal, triangle collapse, clustering and vertex-pair contraction.
 ///
 /// The edge-collapse engine (methods qem and halfedge):
 ///
@@ -56,6 +56,15 @@ enum class SimplifyMethod {
   /// vertices' summed quadrics), smallest curvature-weighted area first; removes two vertices and four faces
   /// (fewer at a boundary) per operation.
   triangle_collapse,
+  /// Vertex-pair contraction (Garland–Heckbert 1997, QSlim): the pairs are the edges plus the vertices closer than
+  /// SimplifySettings::pair_distance, so separate parts merge and small holes and handles close; each pair's
+  /// quadric-optimal point (the pair's best point on their segment when singular) prices it, cheapest first.
+  /// A contraction moves one vertex onto the other in all its faces and removes the faces that become degenerate
+  /// or duplicated (a face and its reverse both go, a same-orientation copy once). Pairs closer than
+  /// pair_distance may change the topology: genus, components and manifoldness may change. Farther pairs (all of
+  /// them when pair_distance = 0: edges only) must pass the link condition, so the topology stays as with qem.
+  /// A contraction turning a face's normal by more than 90° is refused. Corner attributes are dropped.
+  pair,
 };
 
 /// How SimplifyMethod::cluster places each cell's representative vertex.
@@ -136,6 +145,12 @@ struct SimplifySettings {
   /// which is never removed). Range [0, 180]; 180 = no feature edges.
   double feature_angle = 30.0;
 
+  /// SimplifyMethod::pair only: non-edge vertex pairs closer than this are contraction candidates, and only pairs
+  /// closer than this may change the topology. Unit: relative to the input's bounding-box diagonal, or the mesh's
+  /// length unit when error_is_absolute (as max_error). 0 = edges only. The pair count grows with the number of
+  /// vertices within this distance of each other (O(V · k) for k vertices per ball). Range [0, ∞).
+  double pair_distance = 0.0;
+
   /// SimplifyMethod::cluster only: how each cell's representative is chosen.
   ClusterRepresentative cluster_representative = ClusterRepresentative::quadric;
 
@@ -208,7 +223,8 @@ struct SimplifyObserver {
 /// over, and where qem moves a vertex its corners get the attributes interpolated at the new position (halfedge
 /// keeps input values); the other methods drop them.
 /// Vertices no face uses are dropped. Non-manifold vertices are kept fixed; the topology of the manifold part
-/// (Euler characteristic, genus, boundary loops, no new non-manifold edge) is preserved. Deterministic.
+/// (Euler characteristic, genus, boundary loops, no new non-manifold edge) is preserved — except by cluster, and by
+/// pair with pair_distance > 0, which may change it. Deterministic.
 ///
 /// Throws InvalidInput if the mesh is inconsistent (see check_consistent), a setting is out of range, or
 /// locked_vertices has the wrong size. "Target not reached" is not an error: see SimplifyResult::stop_reason.

@@ -52,6 +52,16 @@ Vec3 MutableTriangles::face_normal(Index f) const {
   return (positions_[t[1]] - positions_[t[0]]).cross(positions_[t[2]] - positions_[t[0]]);
 }
 
+bool MutableTriangles::is_boundary_halfedge(Index from, Index to) const {
+  for (const Index f : faces_of_[to]) {
+    const Index* t = corners(f);
+    for (int k = 0; k < 3; ++k) {
+      if (t[k] == to && t[(k + 1) % 3] == from) return false;
+    }
+  }
+  return true;
+}
+
 bool MutableTriangles::has_edge(Index a, Index b) const {
   const auto& fa = faces_of_[a];
   return std::any_of(fa.begin(), fa.end(), [&](Index f) {
@@ -135,6 +145,34 @@ void MutableTriangles::kill_face(Index f) {
   for (int k = 0; k < 3; ++k) detach(t[k], f);
   t[0] = t[1] = t[2] = kInvalidIndex;
   --alive_faces_;
+}
+
+std::vector<Quadric> vertex_quadrics(const MutableTriangles& mesh, double boundary_weight) {
+  const std::size_t nv = mesh.vertex_count();
+  std::vector<Quadric> quadric(nv);
+  for (Index v = 0; v < nv; ++v) {
+    for (const Index f : mesh.faces_of(v)) {
+      const Vec3 n = mesh.face_normal(f);
+      const double len = n.norm();
+      if (len == 0) continue;
+      const Vec3 u = n / len;
+      quadric[v] += Quadric::plane(u, -u.dot(mesh.position(v)), 0.5 * len, 0.5 * len);
+      const Index* t = mesh.corners(f);
+      const int c = corner_of(t, v);
+      // v's two edges in f; each boundary edge adds its perpendicular plane to both of its ends.
+      for (const Index w : {t[(c + 1) % 3], t[(c + 2) % 3]}) {
+        const bool outgoing = w == t[(c + 1) % 3];
+        if (!(outgoing ? mesh.is_boundary_halfedge(v, w) : mesh.is_boundary_halfedge(w, v))) continue;
+        const Vec3 e = mesh.position(w) - mesh.position(v);
+        const Vec3 nb = e.cross(u);
+        const double l = nb.norm();
+        if (l == 0) continue;
+        const Vec3 b = nb / l;
+        quadric[v] += Quadric::plane(b, -b.dot(mesh.position(v)), boundary_weight * e.squaredNorm(), 0.0);
+      }
+    }
+  }
+  return quadric;
 }
 
 double triangle_quality(const Vec3& a, const Vec3& b, const Vec3& c) {

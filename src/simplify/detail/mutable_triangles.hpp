@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "meshlod/core/indexed_mesh.hpp"
+#include "meshlod/simplify/quadric.hpp"
 #include "meshlod/simplify/simplify.hpp"
 
 /// The editable triangle mesh of the vertex-removal and triangle-collapse methods: the caller's positions and
@@ -49,6 +50,8 @@ class MutableTriangles {
 
   /// Cross product of f's edges (twice its area along its normal).
   [[nodiscard]] Vec3 face_normal(Index f) const;
+  /// True if no live face has the directed edge to → from (the half-edge from → to has no partner).
+  [[nodiscard]] bool is_boundary_halfedge(Index from, Index to) const;
   /// True if some live face holds the edge a–b (either direction).
   [[nodiscard]] bool has_edge(Index a, Index b) const;
   /// True if some live face other than the faces in `ignore` has the vertices a, b, c (any order).
@@ -70,6 +73,10 @@ class MutableTriangles {
   std::vector<Vec3> reference_normal_;
   std::size_t alive_faces_ = 0;
 };
+
+/// Garland–Heckbert quadrics of the live faces at each vertex, area-weighted, plus boundary_weight × l² times the
+/// perpendicular plane of each boundary edge of length l at both its ends (the collapse engine's border term).
+[[nodiscard]] std::vector<Quadric> vertex_quadrics(const MutableTriangles& mesh, double boundary_weight);
 
 /// Face quality 4√3·area / Σ edge² (1 equilateral, 0 degenerate), as the collapse engine's sliver filter.
 [[nodiscard]] double triangle_quality(const Vec3& a, const Vec3& b, const Vec3& c);

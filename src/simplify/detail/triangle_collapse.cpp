@@ -55,10 +55,8 @@ class TriangleCollapse {
   void run();
 
  private:
-  void build_quadrics();
   void update_curvature(Index v);
   void push(Index f);
-  [[nodiscard]] bool is_boundary_halfedge(Index from, Index to) const;
   [[nodiscard]] bool place(const Index* t, Plan& plan, RejectReason& why);
   [[nodiscard]] bool check_link(Index face, const Index* t, Plan& plan);
   [[nodiscard]] bool check_faces(const Index* t, const Plan& plan, RejectReason& why) const;
@@ -78,44 +76,6 @@ class TriangleCollapse {
   std::vector<Index> local_;
   std::vector<std::pair<Index, Index>> link_;
 };
-
-bool TriangleCollapse::is_boundary_halfedge(Index from, Index to) const {
-  for (const Index f : mesh_.faces_of(to)) {
-    const Index* t = mesh_.corners(f);
-    for (int k = 0; k < 3; ++k) {
-      if (t[k] == to && t[(k + 1) % 3] == from) return false;
-    }
-  }
-  return true;
-}
-
-// Garland–Heckbert quadrics with the collapse engine's boundary planes, so both methods weigh borders alike.
-void TriangleCollapse::build_quadrics() {
-  const std::size_t nv = mesh_.vertex_count();
-  quadric_.assign(nv, Quadric{});
-  for (Index v = 0; v < nv; ++v) {
-    for (const Index f : mesh_.faces_of(v)) {
-      const Vec3 n = mesh_.face_normal(f);
-      const double len = n.norm();
-      if (len == 0) continue;
-      const Vec3 u = n / len;
-      quadric_[v] += Quadric::plane(u, -u.dot(mesh_.position(v)), 0.5 * len, 0.5 * len);
-      const Index* t = mesh_.corners(f);
-      const int c = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
-      // v's two edges in f; each boundary edge adds its perpendicular plane to both of its ends.
-      for (const Index w : {t[(c + 1) % 3], t[(c + 2) % 3]}) {
-        const bool outgoing = w == t[(c + 1) % 3];
-        if (!(outgoing ? is_boundary_halfedge(v, w) : is_boundary_halfedge(w, v))) continue;
-        const Vec3 e = mesh_.position(w) - mesh_.position(v);
-        const Vec3 nb = e.cross(u);
-        const double l = nb.norm();
-        if (l == 0) continue;
-        const Vec3 b = nb / l;
-        quadric_[v] += Quadric::plane(b, -b.dot(mesh_.position(v)), settings_.boundary_weight * e.squaredNorm(), 0.0);
-      }
-    }
-  }
-}
 
 // κ(v) = (¼ Σ |θ_e| · |e| over v's interior edges) / (⅓ of v's face area): the integrated absolute mean curvature
 // spread over v's share of the surface (Hamann weighs triangles by curvature so that flat parts go first).
@@ -196,7 +156,8 @@ bool TriangleCollapse::place(const Index* t, Plan& plan, RejectReason& why) {
     plan.position = mesh_.position(boundary[0]);
   } else if (boundary_count == 2) {
     // Only along a boundary edge: two boundary corners joined by an interior edge would pinch the border.
-    if (!is_boundary_halfedge(boundary[0], boundary[1]) && !is_boundary_halfedge(boundary[1], boundary[0])) {
+    if (!mesh_.is_boundary_halfedge(boundary[0], boundary[1]) &&
+        !mesh_.is_boundary_halfedge(boundary[1], boundary[0])) {
       why = RejectReason::link_condition;
       return false;
     }
@@ -338,7 +299,8 @@ void TriangleCollapse::apply(const Plan& plan) {
 }
 
 void TriangleCollapse::run() {
-  build_quadrics();
+  // Garland–Heckbert quadrics with the collapse engine's boundary planes, so both methods weigh borders alike.
+  quadric_ = vertex_quadrics(mesh_, settings_.boundary_weight);
   const std::size_t nv = mesh_.vertex_count(), nf = mesh_.face_slots();
   curvature_.assign(nv, 0.0);
   for (Index v = 0; v < nv; ++v) update_curvature(v);
