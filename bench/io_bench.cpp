@@ -11,6 +11,7 @@
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <oneapi/tbb/global_control.h>
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
@@ -86,6 +87,10 @@ void BM_load_ply_meshlod(benchmark::State& state) { load_meshlod(state, inputs()
 void BM_load_ply_assimp(benchmark::State& state) { load_assimp(state, inputs().ply); }
 void BM_load_obj_meshlod(benchmark::State& state) { load_meshlod(state, inputs().obj); }
 void BM_load_obj_assimp(benchmark::State& state) { load_assimp(state, inputs().obj); }
+void BM_load_obj_meshlod_one_thread(benchmark::State& state) {
+  const tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+  load_meshlod(state, inputs().obj);
+}
 
 void save(benchmark::State& state, const char* extension, const meshlod::WriteOptions& options) {
   const fs::path file = inputs().dir / (std::string("saved") + extension);
@@ -102,10 +107,16 @@ void BM_save_glb_meshlod(benchmark::State& state) { save(state, ".glb", {}); }
 
 }  // namespace
 
-BENCHMARK(BM_load_ply_meshlod)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_load_ply_assimp)->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK(BM_load_obj_meshlod)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_load_obj_assimp)->Unit(benchmark::kMillisecond)->Iterations(2);
+// Loads report wall time and the CPU time of all threads: the OBJ reader parses pieces of the file on every core.
+BENCHMARK(BM_load_ply_meshlod)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_load_ply_assimp)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_load_obj_meshlod)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_load_obj_assimp)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_load_obj_meshlod_one_thread)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 BENCHMARK(BM_save_ply_binary_meshlod)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_save_ply_ascii_meshlod)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_save_obj_meshlod)->Unit(benchmark::kMillisecond)->Iterations(2);

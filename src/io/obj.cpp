@@ -3,17 +3,20 @@
 // Hand-written rather than delegated to assimp or tinyobjloader: those build per-line strings, go through
 // iostreams or a general scene graph, and load a multi-million-triangle file several times slower. Here the file
 // is one buffer, numbers go through std::from_chars, and the only allocations are the growth of the output arrays.
+// A large file is cut into pieces of whole lines parsed on all cores and joined in order (io/detail/obj_chunks.hpp).
 #include "meshlod/io/obj.hpp"
 
 #include <fmt/format.h>
 
-#include <algorithm>
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
 
-#include <cstring>
+#include <algorithm>
 #include <string_view>
 #include <unordered_map>
 
 #include "io/detail/common.hpp"
+#include "io/detail/obj_chunks.hpp"
 #include "io/detail/text_cursor.hpp"
 
 namespace meshlod {
@@ -94,70 +97,63 @@ long long integer(TextCursor& in, const char* what) {
   return value;
 }
 
-/// Line counts by kind, from one memchr pass: lets the reader reserve its arrays once instead of growing them
-/// (a multi-million-line file otherwise spends a tenth of its time in reallocation copies).
-struct LineCounts {
-  std::size_t v = 0, vt = 0, vn = 0, f = 0;
-};
+/// Marks a face read before its piece's first usemtl in a piece that is not the file's first: its material is the
+/// one in effect at the end of the previous piece, known only when the pieces are joined.
+constexpr std::int32_t kMaterialFromPreviousPiece = -2;
 
-LineCounts count_lines(std::span<const std::byte> data) {
-  LineCounts c;
-  const char* p = reinterpret_cast<const char*>(data.data());
-  const char* end = p + data.size();
-  while (p < end) {
-    if (end - p >= 2) {
-      if (p[0] == 'v') {
-        if (p[1] == ' ') {
-          ++c.v;
-        } else if (p[1] == 't') {
-          ++c.vt;
-        } else if (p[1] == 'n') {
-          ++c.vn;
-        }
-      } else if (p[0] == 'f' && p[1] == ' ') {
-        ++c.f;
-      }
-    }
-    const void* nl = std::memchr(p, '\n', static_cast<std::size_t>(end - p));
-    if (nl == nullptr) break;
-    p = static_cast<const char*>(nl) + 1;
-  }
-  return c;
-}
+/// Thrown by a piece that cannot be parsed on its own (a relative index reaching into an earlier piece).
+struct PieceNeedsItsPredecessors {};
 
-}  // namespace
-
-IndexedMesh read_obj(std::span<const std::byte> data, const std::string& name, const ReadOptions& options) {
-  TextCursor in(data, name);
-  in.set_terminators("/#");
-  in.enable_line_continuations();
-  IndexedMesh mesh;
-  std::vector<Vec2> uv_values;
-  std::vector<Vec3> normal_values;
-  LazyCornerIndices uv_corners, normal_corners;
+/// What one piece of whole lines of the file parses to; the pieces are joined in order by append().
+struct ObjPiece {
+  bool first = true;  ///< the file's first piece: no statement precedes it
+  std::vector<Vec3> positions;
   std::vector<Color> colors;  // lazily sized like the corner arrays
   bool has_colors = false;
-  Resolver v_res, vt_res, vn_res;
+  std::vector<Vec2> uv_values;
+  std::vector<Vec3> normal_values;
+  std::vector<Index> indices;
+  LazyCornerIndices uv_corners, normal_corners;
+  std::vector<Index> face_offsets;  ///< relative to this piece's corners; filled once a polygon appears
+  bool has_polygons = false;
+  std::vector<std::int32_t> face_materials;  ///< ids into material_names; filled once a usemtl appears
+  bool has_materials = false;
+  std::vector<std::string> material_names;
   std::unordered_map<std::string, std::int32_t> material_ids;
   std::int32_t current_material = -1;
-  bool has_materials = false;
-  bool has_polygons = false;
+  Resolver v_res, vt_res, vn_res;
   std::uint64_t short_faces = 0;
-  bool warned_mtllib = false;
+  std::uint64_t mtllib_line = 0;  ///< line of the first mtllib (0: none), reported once the file is read
+  std::string mtllib;
 
-  const LineCounts counts = count_lines(data);
-  mesh.positions.reserve(counts.v);
+  [[nodiscard]] std::size_t face_count() const {
+    return has_polygons ? face_offsets.size() - 1 : indices.size() / 3;
+  }
+  void reserve(const io_detail::ObjLineCounts& counts);
+  void parse(TextCursor& in, const ReadOptions& options);
+  void append(ObjPiece&& next);
+};
+
+void ObjPiece::reserve(const io_detail::ObjLineCounts& counts) {
+  positions.reserve(counts.v);
   uv_values.reserve(counts.vt);
   normal_values.reserve(counts.vn);
-  mesh.indices.reserve(3 * counts.f);
-  io_detail::advise_huge_pages(mesh.positions);
-  io_detail::advise_huge_pages(mesh.indices);
+  indices.reserve(3 * counts.f);
+  io_detail::advise_huge_pages(positions);
+  io_detail::advise_huge_pages(indices);
   uv_corners.expected = normal_corners.expected = 3 * counts.f;
+}
 
+void ObjPiece::parse(TextCursor& in, const ReadOptions& options) {
   const auto check_limit = [&](std::size_t count, const char* what) {
     if (count >= options.max_elements) {
       in.fail(fmt::format("more than {} {} (ReadOptions::max_elements)", options.max_elements, what));
     }
+  };
+  // Relative indices count back from the current element count, which a later piece does not know.
+  const auto resolve = [&](Resolver& resolver, long long raw, std::size_t count, const char* what) {
+    if (raw < 0 && !first) throw PieceNeedsItsPredecessors{};
+    return resolver.resolve(raw, count, in, what);
   };
 
   while (true) {
@@ -168,19 +164,19 @@ IndexedMesh read_obj(std::span<const std::byte> data, const std::string& name, c
     const char c1 = in.remaining() > 1 ? line_start[1] : '\0';
     if (c0 == 'v' && TextCursor::is_blank(c1)) {
       in.advance(1);
-      check_limit(mesh.positions.size(), "vertices");
+      check_limit(positions.size(), "vertices");
       Vec3 p;
       p.x() = in.coordinate("vertex x coordinate");
       p.y() = in.coordinate("vertex y coordinate");
       p.z() = in.coordinate("vertex z coordinate");
-      mesh.positions.push_back(p);
+      positions.push_back(p);
       double extra[4];
       int n_extra = 0;
       while (n_extra < 4 && in.try_number(extra[n_extra])) ++n_extra;
       if (n_extra >= 3) {
         if (!has_colors) {
           has_colors = true;
-          colors.assign(mesh.positions.size() - 1, Color::Ones());
+          colors.assign(positions.size() - 1, Color::Ones());
         }
         colors.emplace_back(static_cast<float>(extra[0]), static_cast<float>(extra[1]), static_cast<float>(extra[2]),
                             n_extra == 4 ? static_cast<float>(extra[3]) : 1.0f);
@@ -211,45 +207,45 @@ IndexedMesh read_obj(std::span<const std::byte> data, const std::string& name, c
       normal_values.push_back(n);
     } else if (c0 == 'f' && TextCursor::is_blank(c1)) {
       in.advance(1);
-      const std::size_t first_corner = mesh.indices.size();
+      const std::size_t first_corner = indices.size();
       check_limit(first_corner, "face corners");
       while (!in.at_eol('#')) {
         const auto v = integer(in, "a vertex index");
-        mesh.indices.push_back(v_res.resolve(v, mesh.positions.size(), in, "vertex"));
+        indices.push_back(resolve(v_res, v, positions.size(), "vertex"));
         Index vt = kInvalidIndex, vn = kInvalidIndex;
         if (in.peek() == '/') {
           in.advance();
           if (in.peek() != '/') {
             const auto raw = integer(in, "a texture coordinate index");
-            vt = vt_res.resolve(raw, uv_values.size(), in, "texture coordinate");
+            vt = resolve(vt_res, raw, uv_values.size(), "texture coordinate");
           }
           if (in.peek() == '/') {
             in.advance();
             const auto raw = integer(in, "a normal index");
-            vn = vn_res.resolve(raw, normal_values.size(), in, "normal");
+            vn = resolve(vn_res, raw, normal_values.size(), "normal");
           }
         }
-        const std::size_t corner = mesh.indices.size() - 1;
+        const std::size_t corner = indices.size() - 1;
         uv_corners.push(vt, corner);
         normal_corners.push(vn, corner);
         if (!TextCursor::is_space(in.peek()) && in.peek() != '#' && !in.at_end() && !in.at_continuation()) {
           in.fail_expected("a face corner");
         }
       }
-      const std::size_t n = mesh.indices.size() - first_corner;
+      const std::size_t n = indices.size() - first_corner;
       if (n < 3) {
         ++short_faces;
-        mesh.indices.resize(first_corner);
+        indices.resize(first_corner);
         if (uv_corners.active) uv_corners.indices.resize(first_corner);
         if (normal_corners.active) normal_corners.indices.resize(first_corner);
       } else {
         if (n != 3 && !has_polygons) {
           has_polygons = true;
-          mesh.face_offsets.reserve(first_corner / 3 + 2);
-          for (std::size_t k = 0; k <= first_corner; k += 3) mesh.face_offsets.push_back(static_cast<Index>(k));
+          face_offsets.reserve(first_corner / 3 + 2);
+          for (std::size_t k = 0; k <= first_corner; k += 3) face_offsets.push_back(static_cast<Index>(k));
         }
-        if (has_polygons) mesh.face_offsets.push_back(static_cast<Index>(mesh.indices.size()));
-        if (has_materials) mesh.face_materials.push_back(current_material);
+        if (has_polygons) face_offsets.push_back(static_cast<Index>(indices.size()));
+        if (has_materials) face_materials.push_back(current_material);
       }
     } else {
       const std::string_view key = in.word();
@@ -257,35 +253,125 @@ IndexedMesh read_obj(std::span<const std::byte> data, const std::string& name, c
         const std::string material(in.rest_of_line());
         if (!has_materials) {
           has_materials = true;
-          mesh.face_materials.assign(has_polygons ? mesh.face_offsets.size() - 1 : mesh.indices.size() / 3, -1);
+          face_materials.assign(face_count(), current_material);
         }
-        auto [it, inserted] = material_ids.try_emplace(material, static_cast<std::int32_t>(mesh.material_names.size()));
-        if (inserted) mesh.material_names.push_back(material);
+        auto [it, inserted] = material_ids.try_emplace(material, static_cast<std::int32_t>(material_names.size()));
+        if (inserted) material_names.push_back(material);
         current_material = it->second;
       } else if (keyword_is(key, "mtllib")) {
-        if (!warned_mtllib) {
-          io_detail::warn(options, name,
-                          fmt::format("line {}: mtllib '{}' ignored (materials are kept by name only)", in.line(),
-                                      in.rest_of_line()));
-          warned_mtllib = true;
+        if (mtllib_line == 0) {
+          mtllib_line = in.line();
+          mtllib = in.rest_of_line();
         }
       }
       // o, g, s, l, p, vp, curves and surfaces: nothing to keep.
     }
     in.next_line();
   }
+}
 
-  v_res.check(mesh.positions.size(), name, "vertex");
-  vt_res.check(uv_values.size(), name, "texture coordinate");
-  vn_res.check(normal_values.size(), name, "normal");
-  if (short_faces != 0) {
-    io_detail::warn(options, name, fmt::format("skipped {} faces with fewer than 3 corners", short_faces));
+/// Appends `from`, whose values are all absent, `count` times with `fill`, or its values when present.
+template <typename T>
+void append_optional(std::vector<T>& to, bool& to_present, std::size_t to_size, std::vector<T>& from,
+                     bool from_present, std::size_t count, const T& fill) {
+  if (!to_present && !from_present) return;
+  if (!to_present) {
+    to.assign(to_size, fill);
+    to_present = true;
   }
-  if (has_colors) mesh.colors = std::move(colors);
+  if (from_present) {
+    to.insert(to.end(), from.begin(), from.end());
+  } else {
+    to.insert(to.end(), count, fill);
+  }
+}
+
+void append_corners(LazyCornerIndices& to, std::size_t to_corners, LazyCornerIndices& from, std::size_t corners) {
+  append_optional(to.indices, to.active, to_corners, from.indices, from.active, corners, kInvalidIndex);
+}
+
+/// The later of two resolvers' worst forward references (the earlier line on a tie, as one serial pass keeps).
+void merge_pending(Resolver& to, const Resolver& from) {
+  if (from.pending_max > to.pending_max) to = from;
+}
+
+void ObjPiece::append(ObjPiece&& next) {
+  const std::size_t vertices = positions.size(), corners = indices.size(), faces = face_count();
+  const std::size_t next_faces = next.face_count();
+  append_optional(colors, has_colors, vertices, next.colors, next.has_colors, next.positions.size(), Color(Color::Ones()));
+  positions.insert(positions.end(), next.positions.begin(), next.positions.end());
+  uv_values.insert(uv_values.end(), next.uv_values.begin(), next.uv_values.end());
+  normal_values.insert(normal_values.end(), next.normal_values.begin(), next.normal_values.end());
+  indices.insert(indices.end(), next.indices.begin(), next.indices.end());
+  append_corners(uv_corners, corners, next.uv_corners, next.indices.size());
+  append_corners(normal_corners, corners, next.normal_corners, next.indices.size());
+
+  if (has_polygons || next.has_polygons) {
+    if (!has_polygons) {
+      for (std::size_t k = 0; k <= corners; k += 3) face_offsets.push_back(static_cast<Index>(k));
+      has_polygons = true;
+    }
+    const auto base = static_cast<Index>(corners);
+    if (next.has_polygons) {
+      for (std::size_t f = 1; f < next.face_offsets.size(); ++f) face_offsets.push_back(base + next.face_offsets[f]);
+    } else {
+      for (std::size_t k = 3; k <= next.indices.size(); k += 3) face_offsets.push_back(base + static_cast<Index>(k));
+    }
+  }
+
+  // Material ids are numbered in order of first use over the whole file; faces of `next` read before its first
+  // usemtl continue the material in effect at the end of this one.
+  const std::int32_t carried = current_material;
+  std::vector<std::int32_t> ids(next.material_names.size());
+  for (std::size_t m = 0; m < ids.size(); ++m) {
+    auto [it, inserted] =
+        material_ids.try_emplace(next.material_names[m], static_cast<std::int32_t>(material_names.size()));
+    if (inserted) material_names.push_back(next.material_names[m]);
+    ids[m] = it->second;
+  }
+  const auto global = [&](std::int32_t local) {
+    return local == kMaterialFromPreviousPiece ? carried : ids[static_cast<std::size_t>(local)];
+  };
+  for (std::int32_t& m : next.face_materials) m = global(m);
+  append_optional(face_materials, has_materials, faces, next.face_materials, next.has_materials, next_faces, carried);
+  current_material = global(next.current_material);
+
+  merge_pending(v_res, next.v_res);
+  merge_pending(vt_res, next.vt_res);
+  merge_pending(vn_res, next.vn_res);
+  short_faces += next.short_faces;
+  if (mtllib_line == 0) {
+    mtllib_line = next.mtllib_line;
+    mtllib = std::move(next.mtllib);
+  }
+  next = ObjPiece{};  // its memory is not needed any more
+}
+
+/// The mesh of the whole file from its joined pieces: forward references checked, warnings sent, corner
+/// attributes and materials completed.
+IndexedMesh finish(ObjPiece& file, const std::string& name, const ReadOptions& options) {
+  file.v_res.check(file.positions.size(), name, "vertex");
+  file.vt_res.check(file.uv_values.size(), name, "texture coordinate");
+  file.vn_res.check(file.normal_values.size(), name, "normal");
+  if (file.mtllib_line != 0) {
+    io_detail::warn(options, name,
+                    fmt::format("line {}: mtllib '{}' ignored (materials are kept by name only)", file.mtllib_line,
+                                file.mtllib));
+  }
+  if (file.short_faces != 0) {
+    io_detail::warn(options, name, fmt::format("skipped {} faces with fewer than 3 corners", file.short_faces));
+  }
+  IndexedMesh mesh;
+  mesh.positions = std::move(file.positions);
+  mesh.indices = std::move(file.indices);
+  if (file.has_polygons) mesh.face_offsets = std::move(file.face_offsets);
+  if (file.has_colors) mesh.colors = std::move(file.colors);
   const std::size_t corners = mesh.indices.size();
-  finish_corner_attribute(mesh.corner_uvs, uv_values, uv_corners, corners, Vec2(0, 0));
-  finish_corner_attribute(mesh.corner_normals, normal_values, normal_corners, corners, Vec3(0, 0, 0));
-  if (has_materials) {
+  finish_corner_attribute(mesh.corner_uvs, file.uv_values, file.uv_corners, corners, Vec2(0, 0));
+  finish_corner_attribute(mesh.corner_normals, file.normal_values, file.normal_corners, corners, Vec3(0, 0, 0));
+  if (file.has_materials) {
+    mesh.face_materials = std::move(file.face_materials);
+    mesh.material_names = std::move(file.material_names);
     std::int32_t unnamed = -1;
     for (auto& m : mesh.face_materials) {
       if (m >= 0) continue;
@@ -298,6 +384,66 @@ IndexedMesh read_obj(std::span<const std::byte> data, const std::string& name, c
   }
   io_detail::finish_faces(mesh, options);
   return mesh;
+}
+
+/// Parses the pieces side by side and joins them; throws PieceNeedsItsPredecessors or the first piece's error
+/// when the pieces cannot stand for the file.
+IndexedMesh read_pieces(const std::vector<std::span<const char>>& texts, const std::string& name,
+                        const ReadOptions& options) {
+  std::vector<io_detail::ObjLineCounts> counts(texts.size());
+  tbb::parallel_for(std::size_t{0}, texts.size(), [&](std::size_t k) { counts[k] = io_detail::count_obj_lines(texts[k]); });
+  io_detail::ObjLineCounts total;
+  for (const auto& c : counts) total += c;
+
+  std::vector<ObjPiece> pieces(texts.size());
+  tbb::parallel_for(std::size_t{0}, texts.size(), [&](std::size_t k) {
+    ObjPiece& piece = pieces[k];
+    piece.first = k == 0;
+    if (!piece.first) piece.current_material = kMaterialFromPreviousPiece;
+    piece.reserve(piece.first ? total : counts[k]);  // the first piece receives the others
+    std::uint64_t first_line = 1;
+    for (std::size_t j = 0; j < k; ++j) first_line += counts[j].newlines;
+    TextCursor in(std::as_bytes(texts[k]), name);
+    in.set_terminators("/#");
+    in.enable_line_continuations();
+    in.set_line(first_line);
+    piece.parse(in, options);
+  });
+  ObjPiece& file = pieces[0];
+  for (std::size_t k = 1; k < pieces.size(); ++k) file.append(std::move(pieces[k]));
+  // Each piece checked its own counts against the limit; the file's totals are checked by the serial parse.
+  const auto over = [&](std::size_t count) { return count >= options.max_elements; };
+  if (texts.size() > 1 && (over(file.positions.size()) || over(file.uv_values.size()) ||
+                           over(file.normal_values.size()) || over(file.indices.size()))) {
+    throw PieceNeedsItsPredecessors{};
+  }
+  return finish(file, name, options);
+}
+
+}  // namespace
+
+IndexedMesh io_detail::read_obj_in_parts(std::span<const std::byte> data, const std::string& name,
+                                         const ReadOptions& options, std::size_t parts) {
+  const std::span<const char> text(reinterpret_cast<const char*>(data.data()), data.size());
+  if (parts > 1) {
+    const auto texts = split_obj_lines(text, parts);
+    if (texts.size() > 1) {
+      try {
+        return read_pieces(texts, name, options);
+      } catch (const PieceNeedsItsPredecessors&) {
+      } catch (const IoError&) {
+        // A later piece may have failed first: one serial pass names the file's first error.
+      }
+    }
+  }
+  return read_pieces(std::vector<std::span<const char>>{text}, name, options);
+}
+
+IndexedMesh read_obj(std::span<const std::byte> data, const std::string& name, const ReadOptions& options) {
+  // Below a few MiB the second thread's start costs about what it saves.
+  constexpr std::size_t kBytesPerPart = std::size_t{4} << 20;
+  const auto threads = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
+  return io_detail::read_obj_in_parts(data, name, options, std::min(threads, data.size() / kBytesPerPart));
 }
 
 std::string write_obj(const IndexedMesh& mesh, const WriteOptions& options) {

@@ -3,7 +3,10 @@ meshlod_add_test(test_io
   ${CMAKE_CURRENT_LIST_DIR}/io/test_roundtrip.cpp
   ${CMAKE_CURRENT_LIST_DIR}/io/test_formats.cpp
   ${CMAKE_CURRENT_LIST_DIR}/io/test_errors.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/io/test_atomic_file.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/io/test_atomic_file.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/io/test_obj_pieces.cpp)
+# test_obj_pieces checks the OBJ reader's private piece splitting (src/io/detail).
+target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 # Real-world data (scripts/fetch-data.sh); skipped when the cache is absent. Slow: ctest label `integration`.
 add_executable(test_io_data ${CMAKE_CURRENT_LIST_DIR}/io/test_real_data.cpp)

@@ -23,6 +23,8 @@ class TextCursor {
 
   [[nodiscard]] bool at_end() const { return p_ >= end_; }
   [[nodiscard]] std::uint64_t line() const { return line_; }
+  /// Numbers lines from `line` on: a piece of a larger text starts at that text's line.
+  void set_line(std::uint64_t line) { line_ = line; }
   [[nodiscard]] const char* position() const { return p_; }
   [[nodiscard]] std::size_t offset() const { return static_cast<std::size_t>(p_ - begin_); }
   [[nodiscard]] std::size_t remaining() const { return static_cast<std::size_t>(end_ - p_); }
