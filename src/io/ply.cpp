@@ -15,72 +15,22 @@
 #include <optional>
 
 #include "io/detail/common.hpp"
+#include "io/detail/ply_header.hpp"
 #include "io/detail/text_cursor.hpp"
 
 namespace meshlod {
 namespace {
 
+using io_detail::is_float;
+using io_detail::load;
+using io_detail::load_double;
+using io_detail::PlyType;
+using io_detail::type_size;
+using Role = io_detail::PlyRole;
+using Property = io_detail::PlyProperty;
+using Element = io_detail::PlyElement;
+using Encoding = io_detail::PlyEncoding;
 using io_detail::TextCursor;
-
-enum class PlyType : std::uint8_t { int8, uint8, int16, uint16, int32, uint32, float32, float64 };
-
-std::optional<PlyType> parse_type(std::string_view s) {
-  if (s == "char" || s == "int8") return PlyType::int8;
-  if (s == "uchar" || s == "uint8") return PlyType::uint8;
-  if (s == "short" || s == "int16") return PlyType::int16;
-  if (s == "ushort" || s == "uint16") return PlyType::uint16;
-  if (s == "int" || s == "int32") return PlyType::int32;
-  if (s == "uint" || s == "uint32") return PlyType::uint32;
-  if (s == "float" || s == "float32") return PlyType::float32;
-  if (s == "double" || s == "float64") return PlyType::float64;
-  return std::nullopt;
-}
-
-constexpr std::size_t type_size(PlyType t) {
-  switch (t) {
-    case PlyType::int8:
-    case PlyType::uint8: return 1;
-    case PlyType::int16:
-    case PlyType::uint16: return 2;
-    case PlyType::int32:
-    case PlyType::uint32:
-    case PlyType::float32: return 4;
-    case PlyType::float64: return 8;
-  }
-  return 0;
-}
-
-constexpr bool is_float(PlyType t) { return t == PlyType::float32 || t == PlyType::float64; }
-
-/// Where a vertex property's value goes.
-enum class Role : std::uint8_t { skip, x, y, z, nx, ny, nz, red, green, blue, alpha, u, v, channel, indices, texcoord };
-
-struct Property {
-  std::string name;
-  PlyType type = PlyType::float32;
-  bool is_list = false;
-  PlyType count_type = PlyType::uint8;
-  Role role = Role::skip;
-  std::size_t channel = 0;
-};
-
-struct Element {
-  std::string name;
-  std::uint64_t count = 0;
-  std::uint64_t line = 0;
-  std::vector<Property> properties;
-
-  [[nodiscard]] std::uint64_t min_binary_size() const {
-    std::uint64_t size = 0;
-    for (const Property& p : properties) size += type_size(p.is_list ? p.count_type : p.type);
-    return size;
-  }
-  [[nodiscard]] bool is_fixed_size() const {
-    return std::none_of(properties.begin(), properties.end(), [](const Property& p) { return p.is_list; });
-  }
-};
-
-enum class Encoding { ascii, little, big };
 
 Role vertex_role(std::string_view n) {
   if (n == "x") return Role::x;
@@ -107,30 +57,6 @@ float color_scale(PlyType t) {
     case PlyType::int16: return 1.0f / 65535.0f;
     default: return 1.0f;
   }
-}
-
-template <typename T>
-T load(const unsigned char* p, bool swap) {
-  unsigned char bytes[sizeof(T)];
-  std::memcpy(bytes, p, sizeof(T));
-  if (swap) io_detail::swap_bytes(bytes, sizeof(T));
-  T value;
-  std::memcpy(&value, bytes, sizeof(T));
-  return value;
-}
-
-double load_double(const unsigned char* p, PlyType t, bool swap) {
-  switch (t) {
-    case PlyType::int8: return static_cast<std::int8_t>(*p);
-    case PlyType::uint8: return *p;
-    case PlyType::int16: return load<std::int16_t>(p, swap);
-    case PlyType::uint16: return load<std::uint16_t>(p, swap);
-    case PlyType::int32: return load<std::int32_t>(p, swap);
-    case PlyType::uint32: return load<std::uint32_t>(p, swap);
-    case PlyType::float32: return load<float>(p, swap);
-    case PlyType::float64: return load<double>(p, swap);
-  }
-  return 0.0;
 }
 
 /// The mesh being filled, plus what the header said it will contain.
@@ -170,71 +96,11 @@ class PlyReader {
   }
 
   void parse_header() {
-    TextCursor in(data_, name_);
-    if (in.word() != "ply") in.fail("not a PLY file: the first line must be 'ply'");
-    if (!in.at_eol()) in.fail("unexpected text after 'ply'");
-    in.next_line();
-    bool has_format = false;
-    while (true) {
-      if (in.at_end()) in.fail("the header ends without 'end_header'");
-      const std::string_view key = in.word();
-      if (key.empty()) {
-        // blank line: tolerated
-      } else if (key == "comment" || key == "obj_info") {
-        // free text
-      } else if (key == "format") {
-        const std::string_view kind = in.word();
-        if (kind == "ascii") {
-          encoding_ = Encoding::ascii;
-        } else if (kind == "binary_little_endian") {
-          encoding_ = Encoding::little;
-        } else if (kind == "binary_big_endian") {
-          encoding_ = Encoding::big;
-        } else {
-          in.fail(fmt::format("unknown PLY format '{}'", kind));
-        }
-        const std::string_view version = in.word();
-        if (version != "1.0" && version != "1") in.fail(fmt::format("unsupported PLY version '{}'", version));
-        has_format = true;
-      } else if (key == "element") {
-        Element e;
-        e.name = std::string(in.word());
-        if (e.name.empty()) in.fail("element without a name");
-        e.count = in.number<std::uint64_t>("an element count");
-        e.line = in.line();
-        elements_.push_back(std::move(e));
-      } else if (key == "property") {
-        if (elements_.empty()) in.fail("property before any element");
-        Property p;
-        std::string_view type_name = in.word();
-        if (type_name == "list") {
-          p.is_list = true;
-          const std::string_view count_name = in.word();
-          const auto count_type = parse_type(count_name);
-          if (!count_type) in.fail(fmt::format("unknown PLY type '{}'", count_name));
-          if (is_float(*count_type)) in.fail(fmt::format("list count type '{}' is not an integer type", count_name));
-          p.count_type = *count_type;
-          type_name = in.word();
-        }
-        const auto type = parse_type(type_name);
-        if (!type) in.fail(fmt::format("unknown PLY type '{}'", type_name));
-        p.type = *type;
-        p.name = std::string(in.word());
-        if (p.name.empty()) in.fail("property without a name");
-        elements_.back().properties.push_back(std::move(p));
-      } else if (key == "end_header") {
-        if (!in.at_eol()) in.fail("unexpected text after 'end_header'");
-        if (!has_format) in.fail("the header has no 'format' line");
-        header_end_line_ = in.line();
-        in.next_line();
-        body_offset_ = in.offset();
-        return;
-      } else {
-        // Some exporters write free text without "comment" (Blender 2.4: "Created by Blender3D ...").
-        io_detail::warn(options_, name_, fmt::format("line {}: unknown header line '{}' ignored", in.line(), key));
-      }
-      in.next_line();
-    }
+    io_detail::PlyHeader header = io_detail::parse_ply_header(data_, name_, options_);
+    encoding_ = header.encoding;
+    elements_ = std::move(header.elements);
+    header_end_line_ = header.end_header_line;
+    body_offset_ = header.body_offset;
   }
 
   /// Assigns roles and checks the declared counts against the file size before anything is allocated.
