@@ -9,3 +9,4 @@ meshlod_add_test(test_simplify
 target_include_directories(test_simplify PRIVATE ${CMAKE_CURRENT_LIST_DIR})
 meshlod_add_test(test_simplify_seams ${CMAKE_CURRENT_LIST_DIR}/simplify/test_simplify_seams.cpp)
 target_include_directories(test_simplify_seams PRIVATE ${CMAKE_CURRENT_LIST_DIR})
+meshlod_add_test(test_out_of_core ${CMAKE_CURRENT_LIST_DIR}/simplify/test_out_of_core.cpp)

@@ -8,95 +8,17 @@
 #include <limits>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
-
-#include "meshlod/simplify/quadric.hpp"
+#include "simplify/detail/cell_grid.hpp"
 
 namespace meshlod::detail {
 namespace {
 
-// A cell key packs the three cell coordinates in 21 bits each; a locked vertex v gets kLockedBit | v instead.
-constexpr int kAxisBits = 21;
-constexpr std::uint64_t kAxisMax = (std::uint64_t{1} << kAxisBits) - 1;
+// A locked vertex v gets the key kLockedBit | v instead of its cell's (cell keys leave the top bit free).
 constexpr std::uint64_t kLockedBit = std::uint64_t{1} << 63;
-constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
 constexpr int kMaxPasses = 64;       // first search, grid shift 0
 constexpr int kShiftPasses = 16;     // each further grid shift
 constexpr double kTolerance = 0.01;  // the promise: output within 1 % of the target
 constexpr double kGoal = 0.008;      // what the search aims for before it stops early (margin to 1 %)
-
-struct Grid {
-  Vec3 origin = Vec3::Zero();
-  double cell = 1;  // edge length of a cubic cell
-  double inv = 1;
-
-  Grid(const BoundingBox& box, double h, double shift)
-      : origin(box.min - Vec3::Constant(shift * h)), cell(h), inv(1.0 / h) {}
-
-  [[nodiscard]] std::uint64_t axis(double x, double o) const {
-    const double t = std::min((x - o) * inv, static_cast<double>(kAxisMax));
-    return t > 0 ? static_cast<std::uint64_t>(t) : 0;
-  }
-  [[nodiscard]] std::uint64_t key(const Vec3& p) const {
-    return axis(p.x(), origin.x()) | axis(p.y(), origin.y()) << kAxisBits | axis(p.z(), origin.z()) << 2 * kAxisBits;
-  }
-  [[nodiscard]] Vec3 cell_min(std::uint64_t key) const {
-    return origin + cell * Vec3(static_cast<double>(key & kAxisMax), static_cast<double>(key >> kAxisBits & kAxisMax),
-                                static_cast<double>(key >> 2 * kAxisBits & kAxisMax));
-  }
-};
-
-struct Triple {
-  std::uint64_t a = kEmpty, b = kEmpty, c = kEmpty;
-  friend bool operator==(const Triple&, const Triple&) = default;
-};
-
-// The unordered set of three keys, so that duplicates in either orientation compare equal.
-Triple sorted(std::uint64_t a, std::uint64_t b, std::uint64_t c) {
-  if (a > b) std::swap(a, b);
-  if (b > c) std::swap(b, c);
-  if (a > b) std::swap(a, b);
-  return {a, b, c};
-}
-
-std::uint64_t hash(const Triple& t) {
-  std::uint64_t h = t.a * 0x9E3779B97F4A7C15ull ^ t.b * 0xC2B2AE3D27D4EB4Full ^ t.c * 0x165667B19E3779F9ull;
-  return h ^ (h >> 29);
-}
-std::uint64_t hash(std::uint64_t k) {
-  k *= 0x9E3779B97F4A7C15ull;
-  return k ^ (k >> 31);
-}
-
-std::size_t table_size(std::size_t n) {
-  std::size_t size = 16;
-  while (size < 2 * n) size *= 2;
-  return size;
-}
-
-// Open-addressing set of triples (linear probing): flat, no per-element allocation.
-class TripleSet {
- public:
-  void reset(std::size_t n) {
-    slots_.assign(table_size(n), Triple{});
-    mask_ = slots_.size() - 1;
-  }
-  /// True if t was not in the set.
-  bool insert(const Triple& t) {
-    for (std::size_t i = hash(t) & mask_;; i = (i + 1) & mask_) {
-      Triple& s = slots_[i];
-      if (s.a == kEmpty) {
-        s = t;
-        return true;
-      }
-      if (s == t) return false;
-    }
-  }
-
- private:
-  std::vector<Triple> slots_;
-  std::size_t mask_ = 0;
-};
 
 struct Search {
   const IndexedMesh& mesh;
@@ -211,28 +133,6 @@ std::vector<double> vertex_grades(const IndexedMesh& mesh) {
   return grade;
 }
 
-// Lindstrom's representative: the minimiser of Q_c, computed as mean + A⁺(−b − A·mean) with the eigenvalues of A
-// below 1e-3 × the largest truncated, so directions the quadric does not constrain stay at the cell mean (a
-// singular A falls back to the mean); then clamped to the cell, which keeps the per-cell error bound.
-Vec3 quadric_representative(const Quadric& q, const Vec3& mean, const Vec3& lo, const Vec3& hi) {
-  Eigen::Matrix3d a;
-  a << q.a00, q.a01, q.a02, q.a01, q.a11, q.a12, q.a02, q.a12, q.a22;
-  Vec3 p = mean;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-  eig.computeDirect(a);
-  const Vec3 lambda = eig.eigenvalues();
-  const double largest = lambda[2];
-  if (largest > 0 && std::isfinite(largest)) {
-    const Vec3 residual = -Vec3(q.b0, q.b1, q.b2) - a * mean;
-    for (int i = 0; i < 3; ++i) {
-      if (lambda[i] <= 1e-3 * largest) continue;
-      const Vec3 u = eig.eigenvectors().col(i);
-      p += (u.dot(residual) / lambda[i]) * u;
-    }
-  }
-  return p.cwiseMax(lo).cwiseMin(hi);
-}
-
 template <typename T, typename Sum>
 void average_attribute(std::vector<T>& values, const std::vector<Index>& cluster, std::size_t clusters,
                        const std::vector<Index>& counts, const std::vector<Index>& used, Sum zero) {
@@ -260,15 +160,15 @@ void build(IndexedMesh& mesh, const std::vector<std::uint64_t>& keys, const Grid
   std::vector<Index> cluster(nv, kInvalidIndex);
   std::vector<std::uint64_t> cluster_key;
   {
-    std::vector<std::uint64_t> slot_key(table_size(nv), kEmpty);
+    std::vector<std::uint64_t> slot_key(table_size(nv), kEmptyKey);
     std::vector<Index> slot_id(slot_key.size());
     const std::size_t mask = slot_key.size() - 1;
     for (std::size_t v = 0; v < nv; ++v) {
       if (!referenced[v]) continue;
       const std::uint64_t k = keys[v];
       std::size_t i = hash(k) & mask;
-      while (slot_key[i] != kEmpty && slot_key[i] != k) i = (i + 1) & mask;
-      if (slot_key[i] == kEmpty) {
+      while (slot_key[i] != kEmptyKey && slot_key[i] != k) i = (i + 1) & mask;
+      if (slot_key[i] == kEmptyKey) {
         slot_key[i] = k;
         slot_id[i] = static_cast<Index>(cluster_key.size());
         cluster_key.push_back(k);
@@ -297,12 +197,8 @@ void build(IndexedMesh& mesh, const std::vector<std::uint64_t>& keys, const Grid
     std::vector<Quadric> quadric(nc);
     for (std::size_t f = 0; f < nf; ++f) {
       const auto t = mesh.triangle(f);
-      const Vec3& p0 = mesh.positions[t[0]];
-      const Vec3 n = (mesh.positions[t[1]] - p0).cross(mesh.positions[t[2]] - p0);
-      const double len = n.norm();
-      if (!(len > 0)) continue;
-      const Vec3 unit = n / len;
-      const Quadric q = Quadric::plane(unit, -unit.dot(p0), 0.5 * len, 0.5 * len);
+      Quadric q;
+      if (!triangle_quadric(mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]], q)) continue;
       for (const Index v : t) quadric[cluster[v]] += q;
     }
     for (std::size_t c = 0; c < nc; ++c) {
