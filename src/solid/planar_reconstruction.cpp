@@ -5,8 +5,8 @@
 
 #include "meshlod/core/connectivity.hpp"
 #include "meshlod/core/mesh_measures.hpp"
+#include "solid/detail/feasible_simplification.hpp"
 #include "solid/detail/reconstructions.hpp"
-#include "solid/detail/triangle_box_overlap.hpp"
 
 namespace meshlod::solid::detail {
 namespace {
@@ -98,14 +98,18 @@ Vec3 solve_in_box(const Qef& q, const Vec3& mass_point, const Vec3& lo, const Ve
 /// Where each loop's vertex may go: `in_cell`, the QEF minimiser constrained to the loop's cell, under which every
 /// dual quad lies in the convex block of its four grey cells; and `preferred`, the unconstrained minimiser when it
 /// stays within one cell of the loop's cell (a sharp edge or corner of the input passing just beside the cell).
+/// `corner`: its crossings' planes span three directions (a corner of the input in or beside the cell), which the
+/// simplification keeps (an axis-aligned box then keeps its 8 corners and 6 faces even when all cells are grey).
 struct VertexChoices {
   std::vector<Vec3> in_cell, preferred;
+  std::vector<bool> corner;
 };
 
 VertexChoices vertex_choices(const LevelSurface& surface) {
   VertexChoices choices;
   choices.in_cell.resize(surface.loop_count());
   choices.preferred.resize(surface.loop_count());
+  choices.corner.resize(surface.loop_count());
   for (std::size_t l = 0; l < surface.loop_count(); ++l) {
     Qef q;
     Vec3 mass_point = Vec3::Zero();
@@ -125,26 +129,10 @@ VertexChoices vertex_choices(const LevelSurface& surface) {
     const bool near = (free_solution.array() >= (lo - margin).array()).all() &&
                       (free_solution.array() <= (hi + margin).array()).all();
     choices.preferred[l] = near ? free_solution : choices.in_cell[l];
+    const Eigen::Vector3d spread = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(q.ata).eigenvalues();
+    choices.corner[l] = spread[0] > kTruncation * spread[2];  // ascending: all three above the truncation
   }
   return choices;
-}
-
-/// Whether triangle (a, b, c) (grid units) meets no uniform cell of depth `level` beyond its boundary.
-bool is_feasible(const SolidOctree& octree, const LevelSurface& surface, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 lo = a.cwiseMin(b).cwiseMin(c) / surface.cell_side, hi = a.cwiseMax(b).cwiseMax(c) / surface.cell_side;
-  const double half = 0.5 * surface.cell_side * (1 - 1e-7);  // touching a uniform cell's face is allowed
-  for (auto l = static_cast<std::int64_t>(std::floor(lo[2])); l <= static_cast<std::int64_t>(std::floor(hi[2])); ++l) {
-    for (auto j = static_cast<std::int64_t>(std::floor(lo[1])); j <= static_cast<std::int64_t>(std::floor(hi[1])); ++j) {
-      for (auto i = static_cast<std::int64_t>(std::floor(lo[0])); i <= static_cast<std::int64_t>(std::floor(hi[0]));
-           ++i) {
-        if (octree.is_grey(surface.level, i, j, l)) continue;
-        const Vec3 centre = (Vec3(static_cast<double>(i), static_cast<double>(j), static_cast<double>(l)) +
-                             Vec3::Constant(0.5)) * surface.cell_side;
-        if (solid::detail::triangle_overlaps_box(centre, half, a, b, c)) return false;
-      }
-    }
-  }
-  return true;
 }
 
 /// Moves the preferred vertices of every triangle that leaves the grey cells back into their cells, until all
@@ -163,7 +151,7 @@ void make_feasible(const SolidOctree& octree, const LevelSurface& surface, const
     const Index t = pending.back();
     pending.pop_back();
     const auto [a, b, c] = mesh.triangle(t);
-    if (is_feasible(octree, surface, mesh.positions[a], mesh.positions[b], mesh.positions[c])) continue;
+    if (in_grey_cells(octree, surface, mesh.positions[a], mesh.positions[b], mesh.positions[c])) continue;
     for (Index v : {a, b, c}) {
       if (moved[v]) continue;
       moved[v] = true;
@@ -430,13 +418,14 @@ std::vector<bool> drop_straight_vertices(const std::vector<Vec3>& positions, std
 
 }  // namespace
 
-IndexedMesh planar_mesh(const SolidOctree& octree, const LevelSurface& surface) {
+IndexedMesh planar_mesh(const SolidOctree& octree, const LevelSurface& surface, bool simplify) {
   const VertexChoices choices = vertex_choices(surface);
   IndexedMesh triangles = dual_triangles(surface, choices.preferred);
   make_feasible(octree, surface, choices, triangles);
   if (signed_volume(triangles) < 0) {
     for (std::size_t t = 0; t < triangles.face_count(); ++t) std::swap(triangles.indices[3 * t + 1], triangles.indices[3 * t + 2]);
   }
+  if (simplify) simplify_feasibly(octree, surface, choices.corner, triangles);
   const double tolerance = 1e-7 * surface.cell_side;
   CoplanarMerger merger(triangles, tolerance);
   std::vector<Region> regions = merger.regions();

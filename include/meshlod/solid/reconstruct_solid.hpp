@@ -17,7 +17,9 @@
 //             to its cell, which places it on the input's sharp edges and corners; one quad per crossing, lying in
 //             the convex 2×2×1 block of the four grey cells around its edge; then coplanar triangles are merged
 //             into planar polygons and vertices on a straight polygon edge between two polygons dropped, which
-//             leaves the surface exactly where it was, so it stays feasible
+//             leaves the surface exactly where it was, so it stays feasible; before merging, quadric edge
+//             collapses simplify curved parts, each accepted only if every new triangle stays in the grey cells
+//             and every grey cell the surface entered is still entered (feasible_simplification.hpp)
 #include <cstdint>
 
 #include "meshlod/core/indexed_mesh.hpp"
@@ -35,6 +37,9 @@ enum class SolidMethod {
 struct ReconstructSettings {
   SolidMethod method = SolidMethod::marching_cubes;
   int threads = 0;  ///< worker threads, >= 0; 0 = all cores. The result does not depend on it.
+  /// planar only: before merging, collapse edges while P_k stays feasible and keeps entering every grey cell it
+  /// entered (far fewer faces on curved parts); false merges the dual's coplanar faces only.
+  bool simplify = true;
 };
 
 /// P_k and what it was built from.

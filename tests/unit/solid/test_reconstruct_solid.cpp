@@ -9,6 +9,7 @@
 #include "meshlod/core/generators.hpp"
 #include "meshlod/metrics/compare.hpp"
 #include "meshlod/metrics/mesh_info.hpp"
+#include "meshlod/simplify/simplify.hpp"
 #include "solid_test_meshes.hpp"
 
 namespace meshlod::solid::test {
@@ -46,6 +47,23 @@ bool in_grey_cell(const SolidOctree& octree, int level, const Vec3& p) {
   return false;
 }
 
+/// Whether points on every face of `mesh` (a barycentric grid of 45 per triangle of its triangulation) lie in
+/// closed grey cells: independent of the separating-axis test the simplification relies on.
+bool faces_in_grey_cells(const SolidOctree& octree, int level, IndexedMesh mesh) {
+  triangulate(mesh);
+  constexpr int kSteps = 8;
+  for (std::size_t t = 0; t < mesh.face_count(); ++t) {
+    const auto [a, b, c] = mesh.triangle(t);
+    for (int i = 0; i <= kSteps; ++i) {
+      for (int j = 0; i + j <= kSteps; ++j) {
+        const Vec3 p = (mesh.positions[a] * (kSteps - i - j) + mesh.positions[b] * i + mesh.positions[c] * j) / kSteps;
+        if (!in_grey_cell(octree, level, octree.to_grid_units(p))) return false;
+      }
+    }
+  }
+  return true;
+}
+
 class ReconstructSolid : public ::testing::TestWithParam<SolidMethod> {};
 
 // Every level of every solid: a closed, oriented 2-manifold whose vertices lie in grey cells, within the bound of
@@ -65,6 +83,7 @@ TEST_P(ReconstructSolid, IsAFeasibleClosedManifoldWithinTheBound) {
       ASSERT_TRUE(info.volume.has_value());
       EXPECT_GT(*info.volume, 0);
       for (const Vec3& v : p.mesh.positions) ASSERT_TRUE(in_grey_cell(octree, level, octree.to_grid_units(v)));
+      ASSERT_TRUE(faces_in_grey_cells(octree, level, p.mesh));
       const CompareResult distance = compare(solid.mesh, p.mesh, {.samples = 20000});
       EXPECT_LE(distance.b_to_a.max, p.error_bound);
       EXPECT_LE(distance.hausdorff, p.error_bound);
@@ -119,6 +138,39 @@ TEST(ReconstructSolidPlanar, RotatedBoxFaceCountDoesNotGrowWithDepth) {
     faces.push_back(reconstruct_solid(octree, level, {.method = SolidMethod::planar}).mesh.face_count());
   }
   for (std::size_t f : faces) EXPECT_EQ(f, faces.back());
+}
+
+// The feasible simplification removes most of the dual's faces on curved solids and keeps the bound both ways.
+TEST(ReconstructSolidPlanar, SimplificationLeavesFewerFacesOnCurvedSolids) {
+  for (const auto& [name, mesh] : {std::pair{"sphere", generate::icosphere(4)},
+                                   std::pair{"torus", generate::torus(64, 32, 1.0, 0.4)}}) {
+    const SolidOctree octree(mesh, {.depth = 6});
+    for (int level : {4, 6}) {
+      SCOPED_TRACE(std::string(name) + " level " + std::to_string(level));
+      const SolidLevel merged_only =
+          reconstruct_solid(octree, level, {.method = SolidMethod::planar, .simplify = false});
+      const SolidLevel simplified = reconstruct_solid(octree, level, {.method = SolidMethod::planar});
+      EXPECT_LT(4 * simplified.mesh.face_count(), merged_only.mesh.face_count());
+      const MeshInfo info = mesh_info(simplified.mesh);
+      EXPECT_TRUE(info.closed && info.manifold && info.oriented);
+      EXPECT_EQ(info.genus, mesh_info(mesh).genus);
+      EXPECT_LE(compare(mesh, simplified.mesh, {.samples = 20000}).hausdorff, simplified.error_bound);
+    }
+  }
+}
+
+// The collapse hook the simplification relies on: an observer refusing every collapse leaves the mesh as it was.
+TEST(ReconstructSolidPlanar, RefusingEveryCollapseLeavesTheMeshUnchanged) {
+  struct RefuseAll final : SimplifyObserver {
+    bool allow_collapse(Index, Index, const Vec3&) override { return false; }
+  } refuse_all;
+  const IndexedMesh original = generate::icosphere(2);
+  IndexedMesh mesh = original;
+  const SimplifyResult result = simplify(mesh, {.target_faces = 4}, &refuse_all);
+  EXPECT_EQ(result.collapses, 0u);
+  EXPECT_GT(result.rejected_by(RejectReason::observer), 0u);
+  EXPECT_EQ(mesh.positions, original.positions);
+  EXPECT_EQ(mesh.indices, original.indices);
 }
 
 TEST(ReconstructSolid, MarchingCubesOfABoxGrowsWithTheLevel) {

@@ -1,0 +1,25 @@
+#pragma once
+// Face-minimising simplification of a feasible polyhedron that keeps it feasible (see reconstruct_solid.hpp).
+//
+//   quadric edge collapses (simplify(), method qem: manifoldness and genus kept, flips refused), each accepted only if
+//     every new triangle overlaps no uniform cell of depth k (exact separating-axis test against the cell shrunk by
+//     a rounding margin): P_k stays in the union of the closed grey cells, dist(P_k -> P) <= the cell diagonal
+//     every grey cell the surface entered before still holds a triangle after: dist(P -> P_k) stays within the
+//     diagonal for the input points in those cells (the cells of features the grid cannot represent stay lost)
+#include "meshlod/core/indexed_mesh.hpp"
+#include "solid/detail/level_surface.hpp"
+
+namespace meshlod::solid::detail {
+
+/// Whether triangle (a, b, c) (grid units) meets no uniform cell of depth surface.level beyond its boundary, i.e.
+/// lies in the union of the closed grey cells.
+[[nodiscard]] bool in_grey_cells(const SolidOctree& octree, const LevelSurface& surface, const Vec3& a, const Vec3& b,
+                                 const Vec3& c);
+
+/// Collapses edges of the closed triangle mesh `mesh` (grid units, every triangle in the grey cells of depth
+/// surface.level) while both conditions above hold, until no collapse is accepted; `locked` vertices (one entry per
+/// vertex) keep their place. Positions stay in grid units.
+void simplify_feasibly(const SolidOctree& octree, const LevelSurface& surface, std::vector<bool> locked,
+                       IndexedMesh& mesh);
+
+}  // namespace meshlod::solid::detail
