@@ -8,10 +8,13 @@
 
 #include <fmt/format.h>
 
-#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/task_arena.h>
 
 #include <algorithm>
+#include <exception>
+#include <system_error>
+#include <thread>
 #include <string_view>
 #include <unordered_map>
 
@@ -386,17 +389,47 @@ IndexedMesh finish(ObjPiece& file, const std::string& name, const ReadOptions& o
   return mesh;
 }
 
+/// Runs f(0) … f(n−1), f(0) on the calling thread and each other on a thread of its own, then rethrows the first
+/// exception in piece order. Plain threads rather than TBB tasks: a thread that finishes first blocks in join()
+/// where a TBB worker spins for more work, and on a busy machine that spinning took CPU time from the piece still
+/// being parsed.
+template <typename F>
+void for_each_piece(std::size_t n, const F& f) {
+  std::vector<std::exception_ptr> errors(n);
+  const auto run = [&](std::size_t k) {
+    try {
+      f(k);
+    } catch (...) {
+      errors[k] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> threads;
+  threads.reserve(n);
+  for (std::size_t k = 1; k < n; ++k) {
+    try {
+      threads.emplace_back(run, k);
+    } catch (const std::system_error&) {
+      run(k);  // no thread to be had: parse it here
+    }
+  }
+  run(0);
+  for (std::thread& t : threads) t.join();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+}
+
 /// Parses the pieces side by side and joins them; throws PieceNeedsItsPredecessors or the first piece's error
 /// when the pieces cannot stand for the file.
 IndexedMesh read_pieces(const std::vector<std::span<const char>>& texts, const std::string& name,
                         const ReadOptions& options) {
   std::vector<io_detail::ObjLineCounts> counts(texts.size());
-  tbb::parallel_for(std::size_t{0}, texts.size(), [&](std::size_t k) { counts[k] = io_detail::count_obj_lines(texts[k]); });
+  for_each_piece(texts.size(), [&](std::size_t k) { counts[k] = io_detail::count_obj_lines(texts[k]); });
   io_detail::ObjLineCounts total;
   for (const auto& c : counts) total += c;
 
   std::vector<ObjPiece> pieces(texts.size());
-  tbb::parallel_for(std::size_t{0}, texts.size(), [&](std::size_t k) {
+  for_each_piece(texts.size(), [&](std::size_t k) {
     ObjPiece& piece = pieces[k];
     piece.first = k == 0;
     if (!piece.first) piece.current_material = kMaterialFromPreviousPiece;
@@ -442,7 +475,10 @@ IndexedMesh io_detail::read_obj_in_parts(std::span<const std::byte> data, const 
 IndexedMesh read_obj(std::span<const std::byte> data, const std::string& name, const ReadOptions& options) {
   // Below a few MiB the second thread's start costs about what it saves.
   constexpr std::size_t kBytesPerPart = std::size_t{4} << 20;
-  const auto threads = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
+  // As many pieces as the caller lets TBB use threads (a task_arena or a global_control limits it).
+  const auto threads = std::min(
+      static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()),
+      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
   return io_detail::read_obj_in_parts(data, name, options, std::min(threads, data.size() / kBytesPerPart));
 }
 
