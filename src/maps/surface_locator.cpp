@@ -20,29 +20,41 @@ SurfaceLocator::~SurfaceLocator() = default;
 SurfaceLocator::SurfaceLocator(const IndexedMesh& original, const Hierarchy& hierarchy)
     : original_(original), hierarchy_(hierarchy), charts_(std::make_unique<detail::BaseCharts>(hierarchy)) {
   stars_.resize(hierarchy.base.vertex_count());
-  // Each original triangle joins the star of every base vertex all three of its vertices map around.
+  extensions_.resize(hierarchy.base.vertex_count());
+  // Each original triangle joins the star of every base vertex all three of its vertices map around, and the
+  // extension of every base vertex whose extended chart (but not its star) holds them.
   std::vector<Index> candidates;
   for (Index f = 0; f < original.face_count(); ++f) {
     const auto t = original.triangle(f);
-    charts_->candidate_charts(t, candidates);
+    candidates.clear();
+    for (const Index v : t) charts_->add_extended_candidates(hierarchy.parameter[v], candidates);
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
     bool is_held = false, is_positive = false;
     for (const Index x : candidates) {
-      Vec2 a, b, c;
-      if (!charts_->original_point(x, t[0], a) || !charts_->original_point(x, t[1], b) ||
-          !charts_->original_point(x, t[2], c)) {
-        continue;
+      std::array<Vec2, 3> p;
+      int in_star = 0;
+      bool is_extended = true;
+      for (int k = 0; k < 3 && is_extended; ++k) {
+        if (charts_->original_point(x, t[k], p[k])) {
+          ++in_star;
+        } else {
+          is_extended = charts_->extended_point(x, hierarchy.parameter[t[k]], p[k]);
+        }
       }
-      is_held = true;
+      if (!is_extended) continue;
+      is_held = is_held || in_star == 3;
       // A triangle flipped or collapsed in the chart cannot hold a point.
-      if (!(orient2d_fast(a, b, c) > 0)) continue;
-      is_positive = true;
-      Star& star = stars_[x];
+      if (!(orient2d_fast(p[0], p[1], p[2]) > 0)) continue;
+      is_positive = is_positive || in_star == 3;
+      Star& star = in_star == 3 ? stars_[x] : extensions_[x];
       star.faces.push_back(f);
-      star.corners.insert(star.corners.end(), {a, b, c});
+      star.corners.insert(star.corners.end(), p.begin(), p.end());
     }
     folded_triangles_ += is_held && !is_positive;
   }
   for (Star& star : stars_) build_grid(star);
+  for (Star& star : extensions_) build_grid(star);
 }
 
 void SurfaceLocator::build_grid(Star& star) const {
@@ -110,15 +122,74 @@ double SurfaceLocator::search(const Star& star, const Vec2& q, SurfacePoint& out
   return best;
 }
 
+double SurfaceLocator::nearest(const Star& star, const Vec2& q, SurfacePoint& out) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < star.faces.size(); ++k) {
+    const Vec2* c = &star.corners[3 * k];
+    Vec3 w = detail::barycentric_2d(q, c[0], c[1], c[2]);
+    if (w.minCoeff() < 0) {
+      // Outside: the nearest point lies on an edge.
+      double edge_best = std::numeric_limits<double>::infinity();
+      for (int e = 0; e < 3; ++e) {
+        const Vec2 a = c[e], d = c[(e + 1) % 3] - c[e];
+        const double s = std::clamp((q - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+        const double distance = (a + s * d - q).squaredNorm();
+        if (distance < edge_best) {
+          edge_best = distance;
+          w = Vec3::Zero();
+          w[e] = 1 - s;
+          w[(e + 1) % 3] = s;
+        }
+      }
+      if (!(edge_best < best)) continue;
+      best = edge_best;
+    } else {
+      best = 0;
+    }
+    out.face = star.faces[k];
+    out.barycentric = w;
+    if (best == 0) break;
+  }
+  return best;
+}
+
+void SurfaceLocator::locate_nearest(const DomainPoint& p, const std::vector<Index>& charts, SurfacePoint& out) const {
+  // Chart distances are compared in 3D units: a chart's scale at p is the ratio of p's base triangle's area in 3D
+  // to its area in the chart.
+  const auto t = hierarchy_.base.triangle(p.face);
+  const auto& b = hierarchy_.base.positions;
+  const double area = (b[t[1]] - b[t[0]]).cross(b[t[2]] - b[t[0]]).norm();
+  double best = std::numeric_limits<double>::infinity();
+  for (const Index x : charts) {
+    std::array<Vec2, 3> corner;
+    Vec2 q;
+    bool is_held = charts_->extended_point(x, p, q);
+    for (int k = 0; k < 3 && is_held; ++k) {
+      is_held = charts_->extended_point(x, {p.face, Vec3::Unit(k)}, corner[static_cast<std::size_t>(k)]);
+    }
+    const double chart_area = is_held ? std::abs(orient2d_fast(corner[0], corner[1], corner[2])) : 0;
+    if (!(chart_area > 0)) continue;
+    const double scale = area / chart_area;
+    for (const Star* star : {&stars_[x], &extensions_[x]}) {
+      SurfacePoint candidate;
+      const double distance = nearest(*star, q, candidate) * scale;
+      if (distance < best) {
+        best = distance;
+        out = candidate;
+      }
+    }
+  }
+}
+
 SurfacePoint SurfaceLocator::locate(const DomainPoint& p) const {
   const auto t = hierarchy_.base.triangle(p.face);
   std::array<int, 3> order{0, 1, 2};
   std::sort(order.begin(), order.end(), [&](int a, int b) { return p.barycentric[a] > p.barycentric[b]; });
   SurfacePoint best;
   double best_score = -std::numeric_limits<double>::infinity();
-  auto try_chart = [&](Index x, const Vec2& q) {
+  auto try_chart = [&](const Star& star, const Vec2& q) {
     SurfacePoint candidate;
-    const double score = search(stars_[x], q, candidate);
+    const double score = search(star, q, candidate);
     if (score > best_score) {
       best_score = score;
       best = candidate;
@@ -128,25 +199,37 @@ SurfacePoint SurfaceLocator::locate(const DomainPoint& p) const {
   bool found = false;
   for (std::size_t i = 0; i < 3 && !found; ++i) {
     const Index x = t[static_cast<std::size_t>(order[i])];
-    found = try_chart(x, charts_->domain_point(x, p));
+    found = try_chart(stars_[x], charts_->domain_point(x, p));
   }
+  std::vector<Index> others;
   if (!found && p.barycentric.minCoeff() == 0) {
     // On a base edge or vertex: the charts of the triangles on the other side hold the point too, and an original
     // triangle straddling the edge may be laid out the right way round only there.
-    std::vector<Index> others;
     charts_->add_candidates(p, others);
     std::sort(others.begin(), others.end());
     others.erase(std::unique(others.begin(), others.end()), others.end());
     for (const Index x : others) {
       Vec2 q;
       if (x == t[0] || x == t[1] || x == t[2] || !charts_->domain_point_in(x, p, q)) continue;
-      if (try_chart(x, q)) break;
+      if ((found = try_chart(stars_[x], q))) break;
     }
   }
-  best.is_exact = best_score >= kInsideTolerance;
+  if (!found) {
+    // The triangles leaving the stars, in the extended charts.
+    others.clear();
+    charts_->add_extended_candidates(p, others);
+    std::sort(others.begin(), others.end());
+    others.erase(std::unique(others.begin(), others.end()), others.end());
+    for (const Index x : others) {
+      Vec2 q;
+      if (charts_->extended_point(x, p, q) && (found = try_chart(extensions_[x], q))) break;
+    }
+    if (!found) locate_nearest(p, others, best);
+  }
+  best.is_exact = found;
   if (best.face == kInvalidIndex) {
-    // No original triangle around any corner (cannot happen for a hierarchy built from `original`): the point of
-    // the flat base triangle is the best estimate.
+    // No original triangle in any chart around p (cannot happen for a hierarchy built from `original`): the point
+    // of the flat base triangle is the best estimate.
     const auto& b = hierarchy_.base.positions;
     best.position = p.barycentric[0] * b[t[0]] + p.barycentric[1] * b[t[1]] + p.barycentric[2] * b[t[2]];
     return best;

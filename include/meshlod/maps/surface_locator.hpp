@@ -15,11 +15,14 @@
 ///   locate(T, b): for the corners X of T in decreasing b: the original triangle of star(X) containing b's chart
 ///                 point; its barycentrics give the surface point
 ///
-/// An original triangle straddling base triangles lies in the star of a corner they share, so a point is found in
-/// the chart of one of its triangle's corners unless an original triangle spans base triangles around no common
-/// vertex (very coarse input); then the nearest triangle (largest smallest barycentric) is used and the point is
-/// reported as approximate.
-/// Memory: O(original triangles) (each in at most three stars). locate() is const and thread-safe.
+/// An original triangle straddling base triangles lies in the star of a corner they share, unless it reaches
+/// beyond the star of every base vertex (base triangles hardly larger than it, where the hierarchy stopped early),
+/// and the charts of neighbouring corners lay a straddling triangle out differently, which leaves thin gaps along
+/// chart rims. So a point that no star holds is looked up in the extended charts (BaseCharts: the base triangles
+/// across a star's rim unfolded onto it), which hold the triangles leaving the star, of T's corners and of the
+/// far corners across T's edges. A point in none of them goes to the triangle nearest to it in a chart (chart
+/// distances scaled to 3D by T's area ratio) and is reported as approximate.
+/// Memory: O(original triangles) (each in a few stars). locate() is const and thread-safe.
 namespace meshlod::maps {
 
 namespace detail {
@@ -65,11 +68,16 @@ class SurfaceLocator {
   void build_grid(Star& star) const;
   /// Best triangle of the star at q: returns the smallest barycentric (−inf if none) and fills `out`.
   double search(const Star& star, const Vec2& q, SurfacePoint& out) const;
+  /// The point of the star's triangles nearest to q; returns the squared distance (inf if none).
+  double nearest(const Star& star, const Vec2& q, SurfacePoint& out) const;
+  /// Fills `out` with the nearest original triangle over the extended charts of p's candidates.
+  void locate_nearest(const DomainPoint& p, const std::vector<Index>& charts, SurfacePoint& out) const;
 
   const IndexedMesh& original_;
   const Hierarchy& hierarchy_;
   std::unique_ptr<detail::BaseCharts> charts_;
   std::vector<Star> stars_;
+  std::vector<Star> extensions_;  ///< per base vertex: the triangles leaving its star, in its extended chart
   std::size_t folded_triangles_ = 0;
 };
 

@@ -68,6 +68,38 @@ BaseCharts::BaseCharts(const Hierarchy& hierarchy) : hierarchy_(hierarchy) {
     star_faces_[x] = topology.vertex_faces(x);
     is_open_[x] = topology.is_boundary_vertex(x);
   }
+  across_.assign(base.face_count(), {kInvalidIndex, kInvalidIndex, kInvalidIndex});
+  for (Index h = 0; h < topology.halfedge_count(); ++h) {
+    if (const Index o = topology.opposite(h); o != kInvalidIndex) across_[h / 3][h % 3] = topology.source(Connectivity::prev(o));
+  }
+  outer_.resize(base.vertex_count());
+  for (Index x = 0; x < base.vertex_count(); ++x) {
+    for (const Index g : star_faces_[x]) {
+      // The rim edge a -> b of star face (x, a, b) and the face (b, a, apex) across it.
+      const auto t = base.triangle(g);
+      const int k = t[0] == x ? 0 : t[1] == x ? 1 : 2;
+      const Index h = 3 * g + static_cast<Index>((k + 1) % 3);
+      const Index o = topology.opposite(h);
+      if (o == kInvalidIndex) continue;
+      const Index face = Connectivity::face(o), apex = topology.source(Connectivity::prev(o));
+      if (apex == x || std::any_of(outer_[x].begin(), outer_[x].end(), [&](const Outer& e) { return e.face == face; })) {
+        continue;
+      }
+      if (const Vec2* p = base_point(x, apex)) {
+        outer_[x].push_back({face, apex, *p});
+        continue;
+      }
+      // Unfold: the apex goes to the far side of the rim edge, the triangle keeping its 3D shape.
+      const Index a = topology.source(h), b = topology.target(h);
+      const Vec2 pa = *base_point(x, a), edge = *base_point(x, b) - pa;
+      const Vec3 e3 = base.positions[b] - base.positions[a], d3 = base.positions[apex] - base.positions[a];
+      const double length2 = e3.squaredNorm();
+      if (!(length2 > 0) || !(edge.squaredNorm() > 0)) continue;
+      const double along = d3.dot(e3) / length2;
+      const double across = (d3 - along * e3).norm() / std::sqrt(length2);
+      outer_[x].push_back({face, apex, pa + along * edge + across * Vec2(edge.y(), -edge.x())});
+    }
+  }
 }
 
 const Vec2* BaseCharts::base_point(Index x, Index b) const {
@@ -125,6 +157,36 @@ void BaseCharts::add_candidates(const DomainPoint& d, std::vector<Index>& out) c
     if (on_rim && d.barycentric[k] > 0) {
       for (const auto& entry : charts_[t[k]]) out.push_back(entry.first);
     }
+  }
+}
+
+bool BaseCharts::extended_point(Index x, const DomainPoint& d, Vec2& out) const {
+  if (domain_point_in(x, d, out)) return true;
+  if (d.face == kInvalidIndex) return false;
+  const auto t = hierarchy_.base.triangle(d.face);
+  for (const Outer& outer : outer_[x]) {
+    const auto corners = hierarchy_.base.triangle(outer.face);
+    // d's triangle, or a point of d's triangle on an edge or corner of this one.
+    bool is_held = true;
+    for (int k = 0; k < 3 && is_held; ++k) {
+      is_held = outer.face == d.face || d.barycentric[k] == 0 ||
+                std::find(corners.begin(), corners.end(), t[k]) != corners.end();
+    }
+    if (!is_held) continue;
+    out = Vec2::Zero();
+    for (int k = 0; k < 3; ++k) {
+      if (d.barycentric[k] != 0) out += d.barycentric[k] * (t[k] == outer.apex ? outer.position : *base_point(x, t[k]));
+    }
+    return true;
+  }
+  return false;
+}
+
+void BaseCharts::add_extended_candidates(const DomainPoint& d, std::vector<Index>& out) const {
+  add_candidates(d, out);
+  if (d.face == kInvalidIndex) return;
+  for (const Index x : across_[d.face]) {
+    if (x != kInvalidIndex) out.push_back(x);
   }
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <utility>
@@ -10,6 +11,11 @@
 /// A chart per base vertex X: X's base 1-ring flattened with z^a (a half disk on the boundary, a lone boundary
 /// triangle as it is, an even spread when the conformal layout is not star-shaped). Every base triangle around X
 /// maps linearly into it, and so does every original vertex mapped into those triangles.
+///
+/// The extended chart of X adds the base triangles across the rim of X's star, each unfolded flat across its rim
+/// edge with its own shape (a hinge map). Where base triangles are not much larger than the original triangles
+/// (the normal-cone rule keeps them small where the surface bends), an original triangle can reach beyond the
+/// star of every base vertex; the extended chart still holds it.
 namespace meshlod::maps::detail {
 
 class BaseCharts {
@@ -25,6 +31,12 @@ class BaseCharts {
   bool domain_point_in(Index x, const DomainPoint& d, Vec2& out) const;
   /// Appends the base vertices whose charts may hold d (unsorted, with repeats).
   void add_candidates(const DomainPoint& d, std::vector<Index>& out) const;
+  /// Chart position of domain point d in X's extended chart; false if d lies neither in X's star nor in a base
+  /// triangle across its rim.
+  bool extended_point(Index x, const DomainPoint& d, Vec2& out) const;
+  /// Appends the base vertices whose extended charts may hold d: those of add_candidates() and the far corners
+  /// of the base triangles across d's triangle's edges.
+  void add_extended_candidates(const DomainPoint& d, std::vector<Index>& out) const;
   /// The base vertices whose charts may hold all of `vertices` (original vertices), sorted, into `out`.
   void candidate_charts(std::span<const Index> vertices, std::vector<Index>& out) const;
   /// Chart position of a domain point whose triangle has X as a corner.
@@ -39,6 +51,14 @@ class BaseCharts {
   std::vector<std::vector<std::pair<Index, Vec2>>> charts_;
   std::vector<std::uint8_t> is_open_;
   std::vector<std::vector<Index>> star_faces_;               ///< per base vertex: the base triangles around it
+  /// A base triangle across the rim of a star and the chart position of its corner off the rim.
+  struct Outer {
+    Index face;
+    Index apex;
+    Vec2 position;
+  };
+  std::vector<std::vector<Outer>> outer_;             ///< per base vertex: the triangles across its star's rim
+  std::vector<std::array<Index, 3>> across_;          ///< per base triangle: the far corner across each edge
 };
 
 /// Barycentric coordinates of q in the counter-clockwise triangle (a, b, c).

@@ -44,6 +44,18 @@ TEST(UniformRemesh, SubdivisionConnectivityOnTheOriginalSurface) {
   }
 }
 
+TEST(UniformRemesh, EveryDomainPointFoundOnAFineBase) {
+  // A tight normal cone stops the hierarchy early, so base triangles are hardly larger than the original ones and
+  // original triangles reach beyond the stars of the base vertices: the extended charts must still hold them.
+  for (const std::size_t i : {1u, 2u}) {
+    const test::MapsMesh subject = test::maps_suite()[i];
+    SCOPED_TRACE(subject.name);
+    const Hierarchy h = build_hierarchy(subject.mesh, {.max_normal_cone_degrees = 75});
+    const RemeshResult r = uniform_remesh(subject.mesh, h, 3);
+    EXPECT_EQ(r.approximate_points, 0u);
+  }
+}
+
 TEST(UniformRemesh, ThreeHoledTorusOfThePaper) {
   // Lee et al. 1998, Table 1: 11,776 triangles, 120 base triangles, uniform level 4 = 30,720 triangles.
   const IndexedMesh torus = test::smooth_three_holed_torus(4);
