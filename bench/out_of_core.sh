@@ -20,13 +20,13 @@ echo "generated $(stat -c %s "$work/in.ply") bytes in $(echo "$gen_end - $gen_st
 cat "$work/json"
 grep -E "Maximum resident set size|Elapsed \(wall clock\)" "$work/time"
 j=$(cat "$work/json")
-echo "| input triangles | clustered | output | wall s | peak RSS MB | M tri/s | vertices ms | grid ms | faces ms | representatives ms | qem ms |"
+echo "| input triangles | clustered | output | wall s | peak RSS MB | M tri/s | vertices ms | grid ms | faces ms | representatives ms | in-core (pair) ms |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 echo "| $(echo "$j" | jq .input_faces) | $(echo "$j" | jq .clustered_faces) | $(echo "$j" | jq .output_faces) |" \
      "$(echo "$j" | jq '.time_ms / 1000 * 10 | round / 10') |" \
      "$(grep "Maximum resident" "$work/time" | awk '{printf "%.0f", $NF / 1024}') |" \
      "$(echo "$j" | jq '.throughput / 1e4 | round / 100') |" \
-     "$(echo "$j" | jq -r '.stages_ms | [.vertices, .grid, .faces, .representatives, .qem] | map(round) | join(" | ")') |"
+     "$(echo "$j" | jq -r '.stages_ms | [.vertices, .grid, .faces, .representatives, .in_core] | map(round) | join(" | ")') |"
 if [ "$measure" = "--compare" ]; then
   /usr/bin/time -v "$bin" simplify "$work/in.ply" "$work/incore.ply" --faces "$target" --json --quiet \
     >"$work/incore_json" 2>"$work/incore_time"

@@ -35,7 +35,7 @@ const char* reject_reason_name(RejectReason reason) {
   return "unknown";
 }
 
-// --out-of-core: the input is streamed, never loaded (quadric clustering, then qem on its result).
+// --out-of-core: the input is streamed, never loaded (quadric clustering, then pair contraction on its result).
 int run_out_of_core_simplify(const std::string& input, const std::string& output, const OutOfCoreSettings& settings,
                              const CommonOptions& common, const WriteOptions& write) {
   IndexedMesh mesh;
@@ -51,7 +51,7 @@ int run_out_of_core_simplify(const std::string& input, const std::string& output
   j["clustered_faces"] = r.clustered_faces;
   j["output_vertices"] = r.output_vertices;
   j["output_faces"] = r.output_faces;
-  j["collapses"] = r.qem.collapses;
+  j["collapses"] = r.in_core.collapses;
   j["stop_reason"] = stop_reason_name(r.stop_reason);
   j["error"] = r.error;
   j["error_absolute"] = r.error_absolute;
@@ -62,13 +62,13 @@ int run_out_of_core_simplify(const std::string& input, const std::string& output
   j["peak_rss_bytes"] = r.peak_rss_bytes;
   j["streaming_peak_bytes"] = r.streaming_peak_bytes;
   j["stages_ms"] = {{"vertices", r.vertices_ms}, {"grid", r.grid_ms}, {"faces", r.faces_ms},
-                    {"representatives", r.representatives_ms}, {"qem", r.qem_ms}};
+                    {"representatives", r.representatives_ms}, {"in_core", r.in_core_ms}};
   print_line(common, fmt::format("{} -> {}: {} -> {} -> {} faces in {:.1f} ms ({:.2f} M triangles/s, peak RSS {:.0f} MB; "
                                  "out-of-core; stopped: {})",
                                  input, output, r.input_faces, r.clustered_faces, r.output_faces, r.time_ms,
                                  r.triangles_per_second * 1e-6, static_cast<double>(r.peak_rss_bytes) / 1e6,
                                  stop_reason_name(r.stop_reason)));
-  print_line(common, fmt::format("  error bound: {:.3e} of the diagonal (clustering cell diagonal + qem)", r.error));
+  print_line(common, fmt::format("  error: {:.3e} of the diagonal (clustering cell diagonal + pair contraction)", r.error));
   if (common.json) print_json(j);
   return static_cast<int>(kSuccess);
 }
@@ -125,15 +125,15 @@ Action add_simplify_command(CLI::App& app) {
   command->add_flag("--measure", options->measure,
                     "Measure the result against the input with compare (Hausdorff, mean, RMS) and check validity");
   command->add_flag("--out-of-core", options->out_of_core,
-                    "Stream a binary PLY too large for memory: quadric clustering, then qem (--method qem only)");
+                    "Stream a binary PLY too large for memory: quadric clustering, then pair contraction");
   command->add_option("--cluster-faces", options->cluster_faces,
-                      "--out-of-core: faces of the clustered mesh before qem (default 4 x the target, at most 4M)");
+                      "--out-of-core: faces of the clustered mesh (default 2 x the target, at most 4M)");
   add_write_flags(*command, options->write);
   add_common_flags(*command, options->common);
   return [options] {
     if (options->out_of_core) {
       if (options->method != "qem" || options->measure) {
-        std::fputs("meshlod simplify: --out-of-core runs clustering then qem: no --method, no --measure\n", stderr);
+        std::fputs("meshlod simplify: --out-of-core runs clustering then pair: no --method, no --measure\n", stderr);
         return static_cast<int>(kUsageError);
       }
       return run_out_of_core_simplify(options->input, options->output,

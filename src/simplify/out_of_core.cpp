@@ -1,4 +1,5 @@
-// Out-of-core simplification: quadric clustering streamed from a binary PLY (Lindstrom 2000), then in-core qem.
+// Out-of-core simplification: quadric clustering streamed from a binary PLY (Lindstrom 2000), then in-core pair
+// contraction.
 // The algorithm is drawn in include/meshlod/simplify/out_of_core.hpp; the grid, the face quadric and the cell
 // representative are the in-core cluster method's (simplify/detail/cell_grid.hpp).
 #include "meshlod/simplify/out_of_core.hpp"
@@ -244,7 +245,7 @@ OutOfCoreResult cluster_out_of_core(const std::filesystem::path& input, IndexedM
   std::size_t cluster_faces = settings.cluster_faces;
   if (cluster_faces == 0) {
     const std::size_t target = final_target(settings.simplify, in.face_count());
-    cluster_faces = std::min(4 * target, std::max(kDefaultClusterCap, target));
+    cluster_faces = std::min(2 * target, std::max(kDefaultClusterCap, target));
   }
   const std::size_t expected_cells = std::max<std::size_t>(cluster_faces / 2, 1);
   double h = settings.cell_size;
@@ -333,29 +334,31 @@ OutOfCoreResult simplify_out_of_core(const std::filesystem::path& input, Indexed
                                      const OutOfCoreSettings& settings) {
   OutOfCoreResult result = cluster_out_of_core(input, output, settings);
   SimplifySettings s = settings.simplify;
-  s.method = SimplifyMethod::qem;
+  // Pair contraction, not qem: clustering leaves folds and non-manifold edges inside cells, whose vertices qem keeps
+  // fixed (it stalled at 4.2 M of a 1 M target on the 200 M-triangle torus); pairs closer than a cell may fuse them.
+  s.method = SimplifyMethod::pair;
   s.progress = {};
-  // The target counts the input's triangles, and a relative error the input's diagonal: both fixed here, since
-  // the qem stage sees only the clustered mesh.
+  // The target counts the input's triangles, and relative lengths the input's diagonal: both fixed here, since
+  // the in-core stage sees only the clustered mesh.
   s.target_faces = final_target(settings.simplify, result.input_faces);
   s.target_ratio = 0;
-  if (!s.error_is_absolute && std::isfinite(s.max_error)) {
-    s.max_error *= result.diagonal;
-    s.error_is_absolute = true;
-  }
+  const double unit = s.error_is_absolute ? 1.0 : result.diagonal;
+  if (std::isfinite(s.max_error)) s.max_error *= unit;
+  s.pair_distance = s.pair_distance > 0 ? s.pair_distance * unit : result.cell_size;
+  s.error_is_absolute = true;
   const Clock::time_point start = Clock::now();
   if (output.face_count() > s.target_faces) {
-    result.qem = simplify(output, s);
-    result.stop_reason = result.qem.stop_reason;
+    result.in_core = simplify(output, s);
+    result.stop_reason = result.in_core.stop_reason;
   } else {
     result.stop_reason = settings.simplify.target_faces > 0 ? StopReason::target_faces : StopReason::target_ratio;
   }
-  result.qem_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  result.in_core_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   result.output_vertices = output.vertex_count();
   result.output_faces = output.face_count();
-  result.error_absolute += result.qem.error_absolute;
+  result.error_absolute += result.in_core.error_absolute;
   result.error = result.error_absolute / result.diagonal;
-  result.time_ms += result.qem_ms;
+  result.time_ms += result.in_core_ms;
   result.triangles_per_second =
       result.time_ms > 0 ? 1e3 * static_cast<double>(result.input_faces) / result.time_ms : 0.0;
   result.peak_rss_bytes = peak_rss_bytes();

@@ -1,7 +1,7 @@
 #pragma once
 
 /// Simplification of meshes larger than memory: Lindstrom's out-of-core quadric clustering (OoCS), streamed from a
-/// binary PLY file, followed by in-core qem on its result.
+/// binary PLY file, followed by in-core quadric pair contraction (SimplifyMethod::pair) on its result.
 ///
 ///     pass 1  stream the vertex element in fixed-size chunks: positions kept as float (12 B per vertex), bounding box
 ///     grid    cell size h: given, or searched on the kept positions until about cluster_faces / 2 cells are occupied
@@ -11,10 +11,13 @@
 ///                 keep (c0, c1, c2) if the cells are distinct and not yet kept in either orientation
 ///     cells   mean of each cell's vertices (a pass over the kept positions); representative = argmin Q_c by the
 ///             eigen-truncated pseudo-inverse about the mean, clamped to the cell (the in-core cluster method's code)
-///     qem     the positions are freed; simplify() with method qem on the clustered mesh, to the caller's target
+///     in core the positions are freed; simplify() with method pair (pair distance: one cell) on the clustered mesh,
+///             to the caller's target. Not qem: clustering leaves folds and non-manifold edges inside cells, whose
+///             vertices qem keeps fixed (on the 200 M-triangle test torus it stalled at 4.2 M faces of a 1 M target);
+///             pairs closer than a cell may fuse them and change the topology at that scale
 ///
-/// Memory: 12 B per input vertex + about 130 B per occupied cell + 16 B per kept triangle, then the in-core qem of
-/// the clustered mesh; the file is read through one chunk buffer (never mapped), so its size does not count.
+/// Memory: 12 B per input vertex + about 130 B per occupied cell + 16 B per kept triangle, then the in-core stage on
+/// the clustered mesh (about 270 B per face); the file is read through one chunk buffer (never mapped), so its size does not count.
 ///
 /// For the same grid the clustered mesh equals SimplifyMethod::cluster's with quadric representatives (same cells,
 /// same representatives, the same faces up to vertex order) when every vertex is used by a face and the file stores
@@ -33,10 +36,12 @@ namespace meshlod {
 /// Options of cluster_out_of_core() and simplify_out_of_core(). Aggregate: use designated initializers.
 struct OutOfCoreSettings {
   /// The in-core stage: its stop rules (target_faces, target_ratio of the input triangles, max_error), options and
-  /// threads. `method` is ignored (always qem); locked_vertices must be empty; progress is not called.
+  /// threads. `method` is ignored (always pair); pair_distance 0 means one cell size; locked_vertices must be empty;
+  /// progress is not called.
   SimplifySettings simplify{};
-  /// Faces the clustering aims for (within a few percent for a closed surface). 0 = 4 × the final target, but no
-  /// more than max(4 000 000, the target) (the in-core stage's memory grows with it).
+  /// Faces the clustering aims for (it occupies cluster_faces / 2 cells; a closed surface clusters to 2–2.5 faces per
+  /// cell). 0 = 2 × the final target, but no more than max(4 000 000, the target) (the in-core stage's memory and
+  /// time grow with it).
   std::size_t cluster_faces = 0;
   /// Edge length of a grid cell, in mesh units; 0 = chosen for cluster_faces. The grid's origin is the bounding
   /// box's minimum corner, as in SimplifyMethod::cluster's error-bound grid.
@@ -56,18 +61,18 @@ struct OutOfCoreResult {
   std::size_t output_faces = 0;
   double cell_size = 0.0;  ///< grid cell edge length, mesh units
   double diagonal = 0.0;   ///< the input's bounding-box diagonal (all vertices), mesh units
-  /// Error bound of the clustering (the cell diagonal, relative to the input's bounding-box diagonal) plus the qem
-  /// stage's error (SimplifyResult::error); error_absolute is the same sum in mesh units.
+  /// Error bound of the clustering (the cell diagonal, relative to the input's bounding-box diagonal) plus the
+  /// in-core stage's error (SimplifyResult::error); error_absolute is the same sum in mesh units.
   double error = 0.0;
   double error_absolute = 0.0;
-  StopReason stop_reason = StopReason::no_legal_collapse;  ///< the qem stage's; target_* when it had nothing to do
-  SimplifyResult qem;  ///< the in-core stage's own result (empty for cluster_out_of_core)
+  StopReason stop_reason = StopReason::no_legal_collapse;  ///< the in-core stage's; target_* when it had nothing to do
+  SimplifyResult in_core;  ///< the in-core stage's own result (empty for cluster_out_of_core)
 
   double vertices_ms = 0.0;         ///< pass 1: vertex element read, bounding box
   double grid_ms = 0.0;             ///< cell-size search
   double faces_ms = 0.0;            ///< pass 2: face element read, quadrics, kept triangles
   double representatives_ms = 0.0;  ///< cell means, representatives, clustered mesh
-  double qem_ms = 0.0;              ///< the in-core qem stage
+  double in_core_ms = 0.0;          ///< the in-core pair-contraction stage
   double time_ms = 0.0;             ///< all stages, file reading included
   double triangles_per_second = 0.0;  ///< input_faces / time_ms
   /// Largest sum of the streaming stages' arrays (positions, cell table, quadrics, kept triangles, read buffer), bytes.
@@ -85,8 +90,8 @@ struct OutOfCoreResult {
 OutOfCoreResult cluster_out_of_core(const std::filesystem::path& input, IndexedMesh& output,
                                     const OutOfCoreSettings& settings = {});
 
-/// cluster_out_of_core(), then simplify() with method qem on the clustered mesh to settings.simplify's target
-/// (a target_ratio counts the input's triangles). Throws as cluster_out_of_core() and simplify().
+/// cluster_out_of_core(), then simplify() with method pair on the clustered mesh to settings.simplify's target
+/// (a target_ratio counts the input's triangles; relative lengths the input's diagonal). Throws as cluster_out_of_core() and simplify().
 OutOfCoreResult simplify_out_of_core(const std::filesystem::path& input, IndexedMesh& output,
                                      const OutOfCoreSettings& settings = {});
 

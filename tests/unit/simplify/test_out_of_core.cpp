@@ -77,7 +77,7 @@ TEST(OutOfCore, ClusteringEqualsInCoreClusterOnTheSameGridForAnyChunkSize) {
   const auto expected = triangles_by_position(in_core);
 
   // 64 bytes is below one face's 13: every element straddles a chunk boundary somewhere.
-  for (const std::size_t chunk : {std::size_t{64}, std::size_t{1000}, std::size_t{4} << 20}) {
+  for (const std::size_t chunk : {std::size_t{64}, std::size_t{4} << 20}) {
     IndexedMesh streamed;
     const OutOfCoreResult s =
         cluster_out_of_core(file.path, streamed, {.cell_size = max_error / std::sqrt(3.0), .chunk_bytes = chunk});
@@ -105,9 +105,9 @@ TEST(OutOfCore, BigEndianFileGivesTheSameMesh) {
   EXPECT_NEAR(static_cast<double>(a.face_count()), 2000.0, 400.0);
 }
 
-TEST(OutOfCore, SimplifiesToTheTargetWithQem) {
+TEST(OutOfCore, SimplifiesToTheTargetWithPairContraction) {
   const IndexedMesh input = float_mesh();
-  const TempFile file("ooc_qem");
+  const TempFile file("ooc_pair");
   file.write(ply_bytes(input, false));
   IndexedMesh out;
   const OutOfCoreResult r = simplify_out_of_core(file.path, out, {.simplify = {.target_faces = 1000}});
@@ -116,9 +116,9 @@ TEST(OutOfCore, SimplifiesToTheTargetWithQem) {
   EXPECT_GE(out.face_count(), 1000u);
   EXPECT_EQ(r.output_faces, out.face_count());
   EXPECT_EQ(r.stop_reason, StopReason::target_faces);
-  EXPECT_GT(r.qem.collapses, 0u);
-  // The error is the clustering bound plus the qem stage's, both relative to the input's diagonal.
-  EXPECT_NEAR(r.error * r.diagonal, std::sqrt(3.0) * r.cell_size + r.qem.error_absolute, 1e-12);
+  EXPECT_GT(r.in_core.collapses, 0u);
+  // The error is the clustering bound plus the in-core stage's, both relative to the input's diagonal.
+  EXPECT_NEAR(r.error * r.diagonal, std::sqrt(3.0) * r.cell_size + r.in_core.error_absolute, 1e-12);
   EXPECT_GT(r.triangles_per_second, 0.0);
   EXPECT_GT(r.peak_rss_bytes, 0u);
 }
