@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "meshlod/simplify/simplify.hpp"
@@ -14,26 +15,83 @@ namespace {
 /// uniform cell's face stays feasible, and one that only touches a grey cell's face does not count as entering it.
 double shrunk_half(const LevelSurface& surface) { return 0.5 * surface.cell_side * (1 - 1e-7); }
 
-/// Visits the cells of depth surface.level in the bounding box of (a, b, c) that the triangle enters:
-/// visit(grey index or kInvalidIndex for a uniform cell or one outside the root); stops when visit returns false.
+/// Visits the cells of depth surface.level that the triangle (a, b, c) enters: visit(grey index, or kInvalidIndex
+/// for a uniform cell or one outside the root); stops when visit returns false. Cells are scanned in columns along
+/// the axis w nearest the triangle's normal, each column only over the range its plane crosses there (the whole
+/// bounding box for a degenerate triangle), so the work follows the triangle's area rather than its box's volume.
 template <class Visit>
 bool for_each_entered_cell(const SolidOctree& octree, const LevelSurface& surface, const Vec3& a, const Vec3& b,
                            const Vec3& c, Visit&& visit) {
-  const Vec3 lo = a.cwiseMin(b).cwiseMin(c) / surface.cell_side, hi = a.cwiseMax(b).cwiseMax(c) / surface.cell_side;
+  const double side = surface.cell_side;
+  const Vec3 lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
+  const Vec3 normal = (b - a).cross(c - a);
+  int w = 2;
+  normal.cwiseAbs().maxCoeff(&w);
+  const int u = (w + 1) % 3, v = (w + 2) % 3;
+  const bool flat = std::abs(normal[w]) > 1e-12 * (hi - lo).squaredNorm();
+  const double margin = 1e-6 * side;
   const std::vector<std::uint64_t>& grey = octree.grey_cells(surface.level);
   const std::int64_t cells = std::int64_t{1} << surface.level;
   const double half = shrunk_half(surface);
-  for (auto l = static_cast<std::int64_t>(std::floor(lo[2])); l <= static_cast<std::int64_t>(std::floor(hi[2])); ++l) {
-    for (auto j = static_cast<std::int64_t>(std::floor(lo[1])); j <= static_cast<std::int64_t>(std::floor(hi[1])); ++j) {
-      for (auto i = static_cast<std::int64_t>(std::floor(lo[0])); i <= static_cast<std::int64_t>(std::floor(hi[0]));
-           ++i) {
-        const Vec3 centre = (Vec3(static_cast<double>(i), static_cast<double>(j), static_cast<double>(l)) +
-                             Vec3::Constant(0.5)) * surface.cell_side;
-        if (!triangle_overlaps_box(centre, half, a, b, c)) continue;
+  const double inset = 0.5 * side - half;  // how far the shrunk cell's faces lie inside the cell's
+  const auto cell_of = [&](double x) { return static_cast<std::int64_t>(std::floor(x / side)); };
+  // The plane's w over the rectangle [u0, u1] x [v0, v1]: its range is reached at the corners.
+  const auto plane_range = [&](double u0, double u1, double v0, double v1) {
+    std::pair<double, double> range{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+    for (int corner = 0; corner < 4; ++corner) {
+      const double x_u = ((corner & 1) ? u1 : u0) - a[u], x_v = ((corner >> 1) ? v1 : v0) - a[v];
+      const double x_w = a[w] - (normal[u] * x_u + normal[v] * x_v) / normal[w];
+      range = {std::min(range.first, x_w), std::max(range.second, x_w)};
+    }
+    return range;
+  };
+  // Whether (x_u, x_v) lies inside the triangle's projection along w by more than a rounding margin.
+  const Vec3* corners[3] = {&a, &b, &c};
+  const auto inside_projection = [&](double x_u, double x_v) {
+    for (int e = 0; e < 3; ++e) {
+      const Vec3& p = *corners[e];
+      const Vec3& q = *corners[(e + 1) % 3];
+      const double edge = (q[u] - p[u]) * (x_v - p[v]) - (q[v] - p[v]) * (x_u - p[u]);
+      if (!(edge * normal[w] > 1e-9 * side * (std::abs(q[u] - p[u]) + std::abs(q[v] - p[v])) * std::abs(normal[w]))) {
+        return false;
+      }
+    }
+    return true;
+  };
+  for (std::int64_t cu = cell_of(lo[u]); cu <= cell_of(hi[u]); ++cu) {
+    for (std::int64_t cv = cell_of(lo[v]); cv <= cell_of(hi[v]); ++cv) {
+      const double u0 = static_cast<double>(cu) * side, v0 = static_cast<double>(cv) * side;
+      double w_lo = lo[w], w_hi = hi[w];
+      // A column wholly inside the triangle's projection: over its shrunk cross-section the triangle is the plane,
+      // so a cell is entered iff its shrunk w-interval meets the plane's range there; no separating-axis test.
+      bool interior = false;
+      std::pair<double, double> reach{};
+      if (flat) {
+        const auto [plane_lo, plane_hi] = plane_range(u0, u0 + side, v0, v0 + side);
+        w_lo = std::max(w_lo, plane_lo - margin);
+        w_hi = std::min(w_hi, plane_hi + margin);
+        interior = inside_projection(u0, v0) && inside_projection(u0 + side, v0) &&
+                   inside_projection(u0, v0 + side) && inside_projection(u0 + side, v0 + side);
+        if (interior) reach = plane_range(u0 + inset, u0 + side - inset, v0 + inset, v0 + side - inset);
+      }
+      for (std::int64_t cw = cell_of(w_lo); cw <= cell_of(w_hi); ++cw) {
+        if (interior) {
+          const double cell_lo = static_cast<double>(cw) * side + inset, cell_hi = cell_lo + side - 2 * inset;
+          if (cell_hi < reach.first - margin || cell_lo > reach.second + margin) continue;  // not entered
+          if (!(cell_lo < reach.second - margin && cell_hi > reach.first + margin)) interior = false;  // too close
+        }
+        std::int64_t cell[3];
+        cell[u] = cu;
+        cell[v] = cv;
+        cell[w] = cw;
+        const Vec3 centre = (Vec3(static_cast<double>(cell[0]), static_cast<double>(cell[1]),
+                                  static_cast<double>(cell[2])) + Vec3::Constant(0.5)) * side;
+        if (!interior && !triangle_overlaps_box(centre, half, a, b, c)) continue;
         Index index = kInvalidIndex;
-        if (i >= 0 && j >= 0 && l >= 0 && i < cells && j < cells && l < cells) {
-          const std::uint64_t key = SolidOctree::key(static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(j),
-                                                     static_cast<std::uint64_t>(l));
+        if (std::min({cell[0], cell[1], cell[2]}) >= 0 && std::max({cell[0], cell[1], cell[2]}) < cells) {
+          const std::uint64_t key = SolidOctree::key(static_cast<std::uint64_t>(cell[0]),
+                                                     static_cast<std::uint64_t>(cell[1]),
+                                                     static_cast<std::uint64_t>(cell[2]));
           const auto it = std::lower_bound(grey.begin(), grey.end(), key);
           if (it != grey.end() && *it == key) index = static_cast<Index>(it - grey.begin());
         }
@@ -68,15 +126,21 @@ class FeasibleCollapses final : public SimplifyObserver {
   bool allow_collapse(Index kept, Index removed, const Vec3& new_position) override {
     pending_ = {kept, removed};
     delta_.clear();
-    for (const Index v : {kept, removed}) {
-      for (const Index f : faces_of_[v]) {
-        const Index* t = &corners_[3 * f];
-        if (t[0] == kInvalidIndex || (v == removed && (t[0] == kept || t[1] == kept || t[2] == kept))) continue;
-        count(positions_[t[0]], positions_[t[1]], positions_[t[2]], -1);
-        if (v == kept && (t[0] == removed || t[1] == removed || t[2] == removed)) continue;  // deleted face
-        Vec3 p[3];
-        for (int k = 0; k < 3; ++k) p[k] = t[k] == kept || t[k] == removed ? new_position : positions_[t[k]];
-        if (!count(p[0], p[1], p[2], +1)) return false;
+    // New triangles first: a refused collapse (the usual case late in the run) then costs no old ones.
+    for (const bool after : {true, false}) {
+      for (const Index v : {kept, removed}) {
+        for (const Index f : faces_of_[v]) {
+          const Index* t = &corners_[3 * f];
+          if (t[0] == kInvalidIndex || (v == removed && (t[0] == kept || t[1] == kept || t[2] == kept))) continue;
+          if (!after) {
+            count(positions_[t[0]], positions_[t[1]], positions_[t[2]], -1);
+            continue;
+          }
+          if (v == kept && (t[0] == removed || t[1] == removed || t[2] == removed)) continue;  // deleted face
+          Vec3 p[3];
+          for (int k = 0; k < 3; ++k) p[k] = t[k] == kept || t[k] == removed ? new_position : positions_[t[k]];
+          if (!count(p[0], p[1], p[2], +1)) return false;
+        }
       }
     }
     std::sort(delta_.begin(), delta_.end());

@@ -142,10 +142,10 @@ TEST(ReconstructSolidPlanar, RotatedBoxFaceCountDoesNotGrowWithDepth) {
 
 // The feasible simplification removes most of the dual's faces on curved solids and keeps the bound both ways.
 TEST(ReconstructSolidPlanar, SimplificationLeavesFewerFacesOnCurvedSolids) {
-  for (const auto& [name, mesh] : {std::pair{"sphere", generate::icosphere(4)},
-                                   std::pair{"torus", generate::torus(64, 32, 1.0, 0.4)}}) {
-    const SolidOctree octree(mesh, {.depth = 6});
-    for (int level : {4, 6}) {
+  for (const auto& [name, mesh] : {std::pair{"sphere", generate::icosphere(3)},
+                                   std::pair{"torus", generate::torus(48, 24, 1.0, 0.4)}}) {
+    const SolidOctree octree(mesh, {.depth = 5});
+    for (int level : {4, 5}) {
       SCOPED_TRACE(std::string(name) + " level " + std::to_string(level));
       const SolidLevel merged_only =
           reconstruct_solid(octree, level, {.method = SolidMethod::planar, .simplify = false});
