@@ -195,6 +195,33 @@ TEST_F(Cli, ClusterRepresentativeSelectsGradedInputVerticesOrQuadricPoints) {
   EXPECT_EQ(run_cli("simplify --method cluster --cluster-representative mean a.ply b.ply").status, 2);
 }
 
+TEST_F(Cli, SimplifyOutOfCoreStreamsABinaryPlyAndReportsThroughputAndMemory) {
+  write_mesh(generate::trefoil(), path("knot.ply"));
+  const CliRun run = run_cli("simplify --json --faces 500 --out-of-core " + path("knot.ply") + " " + path("out.ply"));
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  for (const char* key : {"input_faces", "output_faces", "stop_reason", "error", "time_ms", "threads", "throughput",
+                          "peak_rss_bytes", "clustered_faces", "stages_ms"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["input_faces"].get<std::size_t>(), generate::trefoil().face_count());
+  EXPECT_GT(j["clustered_faces"].get<int>(), 500);
+  EXPECT_LE(j["output_faces"].get<int>(), 501);
+  EXPECT_EQ(read_mesh(path("out.ply")).face_count(), j["output_faces"].get<std::size_t>());
+  EXPECT_GT(j["peak_rss_bytes"].get<double>(), 0.0);
+
+  // Usage errors, and bad files named with their place.
+  EXPECT_EQ(run_cli("simplify --faces 5 --out-of-core --method cluster a.ply b.ply").status, 2);
+  write_mesh(generate::trefoil(), path("ascii.ply"), {.binary = false});
+  const CliRun ascii = run_cli("simplify --faces 5 --out-of-core " + path("ascii.ply") + " " + path("b.ply"));
+  EXPECT_EQ(ascii.status, 3);
+  EXPECT_NE(ascii.err.find("binary PLY only"), std::string::npos) << ascii.err;
+  fs::resize_file(path("knot.ply"), fs::file_size(path("knot.ply")) - 7);
+  const CliRun cut = run_cli("simplify --faces 5 --out-of-core " + path("knot.ply") + " " + path("b.ply"));
+  EXPECT_EQ(cut.status, 3);
+  EXPECT_NE(cut.err.find("truncated file"), std::string::npos) << cut.err;
+}
+
 TEST_F(Cli, ConvertRoundTripsThroughEveryFormat) {
   write_mesh(generate::torus(16, 8), path("torus.ply"));
   std::string previous = path("torus.ply");
@@ -515,8 +542,9 @@ TEST_F(Cli, MtBuildExtractInfoGiveConformingCutsWithinTheirBound) {
     EXPECT_EQ(cut_info["faces"], cut["faces"]) << choice;
     const auto measured =
         nlohmann::json::parse(run_cli("compare --json --samples 50000 " + path("torus.ply") + " " + path("cut.ply")).out);
+    // The bound sums sampled Hausdorff distances of group simplifications (docs/PROGRESSIVE.md): up to 1.25x.
     EXPECT_LE(measured["hausdorff"].get<double>(),
-              cut["error_bound_absolute"].get<double>() * (1 + 1e-9) + 1e-12 * measured["diagonal"].get<double>())
+              cut["error_bound_absolute"].get<double>() * 1.25 + 1e-12 * measured["diagonal"].get<double>())
         << choice;
   }
   EXPECT_EQ(run_cli("mt extract " + path("t.mt") + " " + path("x.ply")).status, 2);
