@@ -111,22 +111,26 @@ INSTANTIATE_TEST_SUITE_P(Methods, ReconstructSolid,
 
 TEST(ReconstructSolidPlanar, AxisAlignedBoxHasSixFacesAtEveryLevel) {
   const IndexedMesh cube = box(Vec3(0.1, 0.2, 0.3), Vec3(1.1, 1.7, 0.8));
-  // Depth 7: a face's merged region then has a boundary of more than 256 vertices before the straight ones go.
+  // Depth 7: a face's merged region then has a boundary of more than 256 vertices before the straight ones go, which
+  // the merge-only path meets; with the simplification (which leaves no such region) levels 1-5, as levels 6-7 cost
+  // seconds of CPU.
   const SolidOctree octree(cube, {.depth = 7});
-  for (int level = 1; level <= 7; ++level) {
-    SCOPED_TRACE(level);
-    const SolidLevel p = reconstruct_solid(octree, level, {.method = SolidMethod::planar});
-    EXPECT_EQ(p.mesh.face_count(), 6u);
-    EXPECT_EQ(p.mesh.vertex_count(), 8u);
-    for (const Vec3& v : p.mesh.positions) {  // the box's own corners
-      for (int a = 0; a < 3; ++a) {
-        EXPECT_TRUE(std::abs(v[a] - cube.positions[0][a]) < 1e-9 || std::abs(v[a] - cube.positions[7][a]) < 1e-9 ||
-                    std::abs(v[a] - 0.1) < 1e-9 || std::abs(v[a] - 1.1) < 1e-9 || std::abs(v[a] - 0.2) < 1e-9 ||
-                    std::abs(v[a] - 1.7) < 1e-9 || std::abs(v[a] - 0.3) < 1e-9 || std::abs(v[a] - 0.8) < 1e-9)
-            << v.transpose();
+  for (const bool simplify : {false, true}) {
+    for (int level = 1; level <= (simplify ? 5 : 7); ++level) {
+      SCOPED_TRACE(std::to_string(level) + (simplify ? " simplified" : " merged only"));
+      const SolidLevel p = reconstruct_solid(octree, level, {.method = SolidMethod::planar, .simplify = simplify});
+      EXPECT_EQ(p.mesh.face_count(), 6u);
+      EXPECT_EQ(p.mesh.vertex_count(), 8u);
+      for (const Vec3& v : p.mesh.positions) {  // the box's own corners
+        for (int a = 0; a < 3; ++a) {
+          EXPECT_TRUE(std::abs(v[a] - cube.positions[0][a]) < 1e-9 || std::abs(v[a] - cube.positions[7][a]) < 1e-9 ||
+                      std::abs(v[a] - 0.1) < 1e-9 || std::abs(v[a] - 1.1) < 1e-9 || std::abs(v[a] - 0.2) < 1e-9 ||
+                      std::abs(v[a] - 1.7) < 1e-9 || std::abs(v[a] - 0.3) < 1e-9 || std::abs(v[a] - 0.8) < 1e-9)
+              << v.transpose();
+        }
       }
+      EXPECT_NEAR(*mesh_info(p.mesh).volume, 1.0 * 1.5 * 0.5, 1e-9);
     }
-    EXPECT_NEAR(*mesh_info(p.mesh).volume, 1.0 * 1.5 * 0.5, 1e-9);
   }
 }
 
