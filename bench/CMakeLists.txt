@@ -41,6 +41,8 @@ meshlod_add_bench(meshlod_bench_cluster SOURCES cluster_bench.cpp LIBS meshoptim
 
 # multires: .pm bits per vertex and refinement rate beside OpenMesh-mkbalancedpm (run in the same process).
 meshlod_add_bench(meshlod_bench_multires SOURCES multires_bench.cpp)
+# multi-triangulation: build vs plain simplify, .mt bytes vs PLY, extraction rate of a ~1 M-triangle cut.
+meshlod_add_bench(meshlod_bench_mt SOURCES mt_bench.cpp)
 
 # kd-tree: meshlod's KdTree (ICP's nearest-neighbour search) against nanoflann (header-only, libnanoflann-dev).
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp)

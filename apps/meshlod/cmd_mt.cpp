@@ -58,39 +58,40 @@ Json mt_json(const MultiTriangulation& mt) {
   return {{"nodes", mt.node_count()},          {"arcs", mt.arc_count()},
           {"triangles", mt.triangle_count()},  {"vertices", mt.vertex_count()},
           {"base_faces", mt.base_faces()},     {"faces", mt.full_faces()},
-          {"base_error", mt.node_count() ? mt.node_error(0) / std::max(mt.diagonal(), 1e-300) : 0.0},
-          {"diagonal", mt.diagonal()}};
+          {"base_error", mt.base_error() / std::max(mt.diagonal(), 1e-300)},
+          {"diagonal", mt.diagonal()},         {"clusters", mt.node_count()},
+          {"groups", mt.group_count()},        {"levels", mt.level_count()},
+          {"roots", mt.root_count()}};
 }
 
 Action add_mt_build(CLI::App& mt_app) {
   struct Options {
     CommonOptions common;
     std::string input, output;
-    std::size_t base_faces = 1;
-    int samples = 4;
+    std::size_t base_faces = 1, cluster_triangles = 128, group_clusters = 8;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* c = mt_app.add_subcommand("build", "Record a half-edge simplification as a multi-triangulation (.mt)");
+  CLI::App* c = mt_app.add_subcommand("build", "Build the cluster DAG of a mesh as a multi-triangulation (.mt)");
   c->add_option("IN", o->input, "Input mesh file")->required();
   c->add_option("OUT", o->output, "Output .mt file")->required();
-  c->add_option("--base-faces", o->base_faces, "Simplify down to this many faces (as far as the topology allows)");
-  c->add_option("--samples-per-edge", o->samples, "Barycentric grid of the error samples per triangle")
-      ->check(CLI::Range(1, 16));
+  c->add_option("--base-faces", o->base_faces, "Stop adding levels at this many faces (as far as the topology allows)");
+  c->add_option("--cluster-triangles", o->cluster_triangles, "Largest cluster, in triangles")->check(CLI::Range(4, 256));
+  c->add_option("--group-clusters", o->group_clusters, "Clusters simplified together")->check(CLI::Range(1, 64));
   add_common_flags(*c, o->common);
   return [o] {
     const IndexedMesh mesh = read_input(o->input, o->common);
-    MultiTriangulationSettings settings;
-    settings.simplify.target_faces = std::max<std::size_t>(1, o->base_faces);
-    settings.samples_per_edge = o->samples;
+    const MultiTriangulationSettings settings{.cluster_triangles = o->cluster_triangles,
+                                              .group_clusters = o->group_clusters,
+                                              .base_faces = std::max<std::size_t>(1, o->base_faces)};
     const auto t0 = std::chrono::steady_clock::now();
     const MultiTriangulation mt = MultiTriangulation::build(mesh, settings);
     const double build_ms = mt_ms_since(t0);
     const auto bytes = encode_multi_triangulation(mt);
     write_multi_triangulation(mt, o->output);
-    print_line(o->common, fmt::format("{} -> {}: {} nodes, {} arcs, {} triangles; base {} faces -> {} faces; "
-                                      "{} bytes; build {:.1f} ms",
-                                      o->input, o->output, mt.node_count(), mt.arc_count(), mt.triangle_count(),
-                                      mt.base_faces(), mt.full_faces(), bytes.size(), build_ms));
+    print_line(o->common, fmt::format("{} -> {}: {} clusters in {} groups over {} levels, {} triangles; base {} faces "
+                                      "-> {} faces; {} bytes; build {:.1f} ms",
+                                      o->input, o->output, mt.node_count(), mt.group_count(), mt.level_count(),
+                                      mt.triangle_count(), mt.base_faces(), mt.full_faces(), bytes.size(), build_ms));
     if (o->common.json) {
       Json j = mt_json(mt);
       j["input"] = o->input;
@@ -146,14 +147,15 @@ Action add_mt_extract(CLI::App& mt_app) {
     const double extract_ms = mt_ms_since(t0);
     write_mesh(cut.mesh, o->output, o->write);
     const double rate = extract_ms > 0 ? static_cast<double>(cut.mesh.face_count()) / (extract_ms / 1000.0) : 0.0;
-    print_line(o->common, fmt::format("{} -> {}: {} faces, {} vertices, {} of {} nodes applied, error bound {:.3e} of "
-                                      "the diagonal; extract {:.3f} ms ({:.3g} faces/s)",
-                                      o->input, o->output, cut.mesh.face_count(), cut.mesh.vertex_count(),
-                                      cut.nodes_applied, mt.node_count(), cut.error_bound, extract_ms, rate));
+    print_line(o->common, fmt::format("{} -> {}: {} faces, {} vertices, {} clusters, {} of {} groups refined, error "
+                                      "bound {:.3e} of the diagonal; extract {:.3f} ms ({:.3g} faces/s)",
+                                      o->input, o->output, cut.mesh.face_count(), cut.mesh.vertex_count(), cut.clusters,
+                                      cut.nodes_applied, mt.group_count(), cut.error_bound, extract_ms, rate));
     if (o->common.json) {
       print_json({{"input", o->input}, {"output", o->output}, {"mode", view_dependent ? "view" : "error"},
                   {"faces", cut.mesh.face_count()}, {"vertices", cut.mesh.vertex_count()},
-                  {"nodes_applied", cut.nodes_applied}, {"nodes", mt.node_count()},
+                  {"nodes_applied", cut.nodes_applied}, {"nodes", mt.node_count()}, {"clusters", cut.clusters},
+                  {"groups", mt.group_count()},
                   {"error_bound", cut.error_bound}, {"error_bound_absolute", cut.error_bound_absolute},
                   {"extract_ms", extract_ms}, {"faces_per_second", rate}});
     }
@@ -173,10 +175,10 @@ Action add_mt_info(CLI::App& mt_app) {
   return [o] {
     const MultiTriangulation mt = read_multi_triangulation(o->input);
     const auto bytes = std::filesystem::file_size(o->input);
-    print_line(o->common, fmt::format("{}: {} nodes, {} arcs, {} triangles, {} vertices; base {} faces, full {} "
-                                      "faces; {} bytes",
-                                      o->input, mt.node_count(), mt.arc_count(), mt.triangle_count(),
-                                      mt.vertex_count(), mt.base_faces(), mt.full_faces(), bytes));
+    print_line(o->common, fmt::format("{}: {} clusters in {} groups over {} levels, {} arcs, {} triangles, {} vertices; "
+                                      "base {} faces, full {} faces; {} bytes",
+                                      o->input, mt.node_count(), mt.group_count(), mt.level_count(), mt.arc_count(),
+                                      mt.triangle_count(), mt.vertex_count(), mt.base_faces(), mt.full_faces(), bytes));
     if (o->common.json) {
       Json j = mt_json(mt);
       j["input"] = o->input;

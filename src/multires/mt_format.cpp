@@ -11,10 +11,10 @@
 namespace meshlod {
 namespace {
 
-// Header: magic "MESHLOD\x1fMT\0\0" (12 bytes), u32 version, then u64 base_vertices, splits, base_faces,
-// full_faces, repoints, and f64 diagonal: 64 bytes.
+// Header: magic "MESHLOD\x1fMT\0\0" (12 bytes), u32 version, then u64 vertices, clusters, groups, cluster vertex
+// references, triangles, and f64 diagonal: 64 bytes.
 constexpr char kMagic[12] = {'M', 'E', 'S', 'H', 'L', 'O', 'D', '\x1f', 'M', 'T', '\0', '\0'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 1 was the per-collapse DAG (vertex splits)
 constexpr std::size_t kHeaderBytes = 64;
 
 class Writer {
@@ -69,24 +69,25 @@ class Reader {
 
 std::vector<std::byte> encode_multi_triangulation(const MultiTriangulation& mt) {
   const MultiTriangulationData& d = mt.data();
-  const ProgressiveMesh::Data& s = d.splits;
   Writer w;
   for (const char c : kMagic) w.put(c);
   w.put(kVersion);
-  w.put(static_cast<std::uint64_t>(s.base_vertices));
-  w.put(static_cast<std::uint64_t>(s.split_vertex.size()));
-  w.put(static_cast<std::uint64_t>(s.face_offset.front()));
-  w.put(static_cast<std::uint64_t>(s.face_offset.back()));
-  w.put(static_cast<std::uint64_t>(s.repoint_corner.size()));
+  w.put(static_cast<std::uint64_t>(d.positions.size()));
+  w.put(static_cast<std::uint64_t>(d.cluster_maker.size()));
+  w.put(static_cast<std::uint64_t>(d.group_error.size()));
+  w.put(static_cast<std::uint64_t>(d.cluster_vertices.size()));
+  w.put(static_cast<std::uint64_t>(d.cluster_corners.size() / 3));
   w.put(d.diagonal);
-  w.put_positions(s.base_positions);
-  w.put_positions(s.split_position);
-  w.put_indices(s.corners);
-  w.put_indices(s.face_offset);
-  w.put_indices(s.split_vertex);
-  w.put_indices(s.repoint_offset);
-  w.put_indices(s.repoint_corner);
-  for (const double e : d.node_error) w.put(e);
+  w.put_positions(d.positions);
+  for (const double e : d.group_error) w.put(e);
+  w.put_positions(d.group_center);
+  for (const double r : d.group_radius) w.put(r);
+  w.put_indices(d.cluster_vertex_offset);
+  w.put_indices(d.cluster_triangle_offset);
+  w.put_indices(d.cluster_maker);
+  w.put_indices(d.cluster_consumer);
+  w.put_indices(d.cluster_vertices);
+  for (const std::uint8_t c : d.cluster_corners) w.put(c);
   return std::move(w.out_);
 }
 
@@ -101,46 +102,38 @@ MultiTriangulation decode_multi_triangulation(std::span<const std::byte> in, con
   if (std::memcmp(in.data(), kMagic, sizeof kMagic) != 0) throw r.fail("not a meshlod .mt file (bad magic)");
   r.pos_ = sizeof kMagic;
   if (const auto version = r.get<std::uint32_t>(); version != kVersion) {
-    throw r.fail("unsupported .mt version " + std::to_string(version));
+    throw r.fail("unsupported .mt version " + std::to_string(version) + " (this meshlod reads version " +
+                 std::to_string(kVersion) + "; version 1 was the per-collapse DAG: rebuild the file with meshlod mt build)");
   }
-  const auto base_v = r.get<std::uint64_t>(), n = r.get<std::uint64_t>(), base_f = r.get<std::uint64_t>(),
-             full_f = r.get<std::uint64_t>(), repoints = r.get<std::uint64_t>();
+  const auto v_count = r.get<std::uint64_t>(), c_count = r.get<std::uint64_t>(), g_count = r.get<std::uint64_t>(),
+             refs = r.get<std::uint64_t>(), t_count = r.get<std::uint64_t>();
   const auto diagonal = r.get<double>();
   // Every count is bounded by the image size before it sizes an allocation (no overflow: each is < 2^40).
   constexpr std::uint64_t kLimit = std::uint64_t{1} << 40;
-  if (base_v >= kLimit || n >= kLimit || base_f >= kLimit || full_f >= kLimit || repoints >= kLimit ||
-      full_f < base_f) {
+  if (v_count >= kLimit || c_count >= kLimit || g_count >= kLimit || refs >= kLimit || t_count >= kLimit) {
     throw r.fail("header counts out of range");
   }
-  const std::uint64_t expected = kHeaderBytes + 24 * (base_v + n) + 12 * full_f + 4 * (n + 1) + 4 * n +
-                                 4 * (n + 1) + 4 * repoints + 8 * n;
+  const std::uint64_t expected =
+      kHeaderBytes + 24 * v_count + 40 * g_count + 8 * (c_count + 1) + 8 * c_count + 4 * refs + 3 * t_count;
   if (expected != in.size()) {
     throw r.fail("the header's counts need " + std::to_string(expected) + " bytes, the file has " +
                  std::to_string(in.size()));
   }
   MultiTriangulationData d;
   d.diagonal = diagonal;
-  ProgressiveMesh::Data& s = d.splits;
-  s.base_vertices = base_v;
-  r.get_positions(s.base_positions, base_v);
-  r.get_positions(s.split_position, n);
-  r.get_indices(s.corners, 3 * full_f);
-  r.get_indices(s.face_offset, n + 1);
-  r.get_indices(s.split_vertex, n);
-  r.get_indices(s.repoint_offset, n + 1);
-  r.get_indices(s.repoint_corner, repoints);
-  d.node_error.resize(n);
-  for (double& e : d.node_error) e = r.get<double>();
-  if (s.face_offset.front() != base_f || s.face_offset.back() != full_f) {
-    r.pos_ = kHeaderBytes;
-    throw r.fail("face offsets disagree with the header's face counts");
-  }
-  for (const Vec3& p : s.base_positions) {
-    if (!p.allFinite()) throw r.fail("a position is not finite");
-  }
-  for (const Vec3& p : s.split_position) {
-    if (!p.allFinite()) throw r.fail("a position is not finite");
-  }
+  r.get_positions(d.positions, v_count);
+  d.group_error.resize(g_count);
+  for (double& e : d.group_error) e = r.get<double>();
+  r.get_positions(d.group_center, g_count);
+  d.group_radius.resize(g_count);
+  for (double& x : d.group_radius) x = r.get<double>();
+  r.get_indices(d.cluster_vertex_offset, c_count + 1);
+  r.get_indices(d.cluster_triangle_offset, c_count + 1);
+  r.get_indices(d.cluster_maker, c_count);
+  r.get_indices(d.cluster_consumer, c_count);
+  r.get_indices(d.cluster_vertices, refs);
+  d.cluster_corners.resize(3 * t_count);
+  for (std::uint8_t& c : d.cluster_corners) c = r.get<std::uint8_t>();
   try {
     return MultiTriangulation::from_data(std::move(d));
   } catch (const InvalidInput& e) {

@@ -2,8 +2,8 @@
 
 /// meshlod's multi-triangulation file format (.mt), documented in docs/FORMATS.md: a 64-byte header, then the
 /// arrays of MultiTriangulationData in little-endian order, positions and errors as float64 (exact: the full cut
-/// of a file gives back the input's coordinates bit for bit), indices as uint32. The DAG itself (triangles, arcs,
-/// spheres) is derived again when a file is read, in O(T).
+/// of a file gives back the input's coordinates bit for bit), indices as uint32, cluster corners as uint8. The
+/// per-group input lists are derived again when a file is read, in O(clusters).
 
 #include <cstddef>
 #include <filesystem>
