@@ -108,6 +108,8 @@ class PairContraction {
   void remove_duplicate_faces();
   void build_pairs();
   void push(Index a, Index b);
+  /// The contraction point: a locked vertex's position, else the minimiser of q (on the segment a–b if singular).
+  [[nodiscard]] Vec3 place(Index a, Index b, const Quadric& q) const;
   [[nodiscard]] bool is_locked(Index v) const { return (mesh_.kind(v) & MutableTriangles::kLocked) != 0; }
   [[nodiscard]] bool plan_faces(Plan& plan, RejectReason& why);
   [[nodiscard]] bool check_link(const Plan& plan, std::size_t edge_faces);
@@ -124,7 +126,9 @@ class PairContraction {
   std::vector<std::vector<Index>> partners_;  // each vertex's pairs, unordered, no repeats
   std::vector<std::uint32_t> version_;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue_;
-  std::vector<Index> local_, neighbours_, opposite_, third_;
+  std::vector<Index> local_, neighbours_, opposite_, third_, fresh_;
+  std::vector<std::uint32_t> mark_;  // mark_[v] == stamp_: v is in fresh_
+  std::uint32_t stamp_ = 0;
   Ring ring_;
 };
 
@@ -169,13 +173,14 @@ void PairContraction::push(Index a, Index b) {
     return;
   }
   const Quadric q = quadric_[a] + quadric_[b];
+  queue_.push({q.mean_squared_distance(place(a, b, q)), a, b, version_[a], version_[b]});
+}
+
+Vec3 PairContraction::place(Index a, Index b, const Quadric& q) const {
+  if (is_locked(a) || is_locked(b)) return mesh_.position(is_locked(a) ? a : b);
   Vec3 p;
-  if (is_locked(a) || is_locked(b)) {
-    p = mesh_.position(is_locked(a) ? a : b);
-  } else if (!q.minimizer(p)) {
-    p = q.segment_minimizer(mesh_.position(a), mesh_.position(b));  // singular: flat, or two parallel sheets
-  }
-  queue_.push({q.mean_squared_distance(p), a, b, version_[a], version_[b]});
+  if (!q.minimizer(p)) p = q.segment_minimizer(mesh_.position(a), mesh_.position(b));  // flat, or parallel sheets
+  return p;
 }
 
 // Fills plan.dead and plan.moved and checks every face that changes. The invariant that no two live faces share
@@ -295,7 +300,9 @@ bool PairContraction::check_link(const Plan& plan, std::size_t edge_faces) {
   // On the boundary the open side counts as a vertex joined to every boundary edge: a triangle whose three edges
   // are all boundary (an isolated face) would vanish.
   const Index z = third_.front();
-  const auto on_boundary = [&](Index u) { return mesh_.is_boundary_halfedge(u, z) && mesh_.is_boundary_halfedge(z, u); };
+  const auto on_boundary = [&](Index u) {
+    return mesh_.is_boundary_halfedge(u, z) && mesh_.is_boundary_halfedge(z, u);
+  };
   return edge_faces == 2 || !(on_boundary(k) && on_boundary(r));
 }
 
@@ -324,27 +331,38 @@ void PairContraction::apply(const Plan& plan) {
   quadric_[k] += quadric_[r];
   ++version_[k];
   ++version_[r];
-  // r's pairs become k's (QSlim keeps non-edge pairs through contractions too).
-  auto& mine = partners_[k];
-  mine.erase(std::remove(mine.begin(), mine.end(), r), mine.end());
-  for (const Index x : partners_[r]) {
-    if (x == k) continue;
-    auto& theirs = partners_[x];
-    theirs.erase(std::remove(theirs.begin(), theirs.end(), r), theirs.end());
-    if (std::find(mine.begin(), mine.end(), x) == mine.end()) {
-      mine.push_back(x);
-      theirs.push_back(k);
+  // k's pairs are now its neighbours plus those of k's and r's pairs still closer than t. A farther non-edge pair
+  // could never pass (it would need the link condition, i.e. an edge), and without this pruning a vertex standing
+  // for a large region keeps every pair its region ever had (bunny00 at 10 %, t = 1 %: 3.2× the time of t = 0
+  // without it, 0.7–2.1× with it).
+  ++stamp_;
+  fresh_.clear();
+  const auto add = [&](Index x) {
+    if (x != k && x != r && mark_[x] != stamp_) mark_[x] = stamp_, fresh_.push_back(x);
+  };
+  for (const Index f : mesh_.faces_of(k)) {
+    for (int j = 0; j < 3; ++j) add(mesh_.corners(f)[j]);
+  }
+  const double t2 = free_distance_ * free_distance_;
+  for (const Index v : {k, r}) {
+    for (const Index x : partners_[v]) {
+      auto& theirs = partners_[x];
+      theirs.erase(std::remove_if(theirs.begin(), theirs.end(), [&](Index y) { return y == k || y == r; }),
+                   theirs.end());
+      if ((mesh_.position(x) - plan.position).squaredNorm() < t2) add(x);
     }
   }
-  partners_[r].clear();
-  partners_[r].shrink_to_fit();
-  for (const Index x : mine) push(k, x);
+  for (const Index x : fresh_) partners_[x].push_back(k);
+  partners_[k] = fresh_;
+  partners_[r] = {};
+  for (const Index x : partners_[k]) push(k, x);
 }
 
 void PairContraction::run() {
   remove_duplicate_faces();
   quadric_ = vertex_quadrics(mesh_, settings_.boundary_weight);
   version_.assign(mesh_.vertex_count(), 0);
+  mark_.assign(mesh_.vertex_count(), 0);
   build_pairs();
 
   const std::size_t target = stop_.target_faces;
@@ -366,13 +384,11 @@ void PairContraction::run() {
       reason = StopReason::max_error;  // the queue is in cost order: every other pair costs at least as much
       break;
     }
-    const Quadric q = quadric_[top.a] + quadric_[top.b];
     plan.cost = top.cost;
+    plan.position = place(top.a, top.b, quadric_[top.a] + quadric_[top.b]);
     if (is_locked(top.a) || is_locked(top.b)) {
       plan.kept = is_locked(top.a) ? top.a : top.b;
-      plan.position = mesh_.position(plan.kept);
     } else {
-      if (!q.minimizer(plan.position)) plan.position = q.segment_minimizer(mesh_.position(top.a), mesh_.position(top.b));
       const double da = (mesh_.position(top.a) - plan.position).squaredNorm();
       const double db = (mesh_.position(top.b) - plan.position).squaredNorm();
       plan.kept = db < da ? top.b : top.a;

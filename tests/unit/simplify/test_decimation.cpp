@@ -200,13 +200,7 @@ TEST_P(Decimation, LockedVerticesStayInPlace) {
   std::vector<bool> locked(input.vertex_count(), false);
   for (std::size_t v = 0; v < locked.size(); v += 7) locked[v] = true;
   const SimplifyResult r = simplify(mesh, {.method = GetParam(), .target_ratio = 0.05, .locked_vertices = locked});
-  std::size_t kept = 0;
-  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
-    if (!locked[r.vertex_origin[v]]) continue;
-    ++kept;
-    EXPECT_EQ(mesh.positions[v], input.positions[r.vertex_origin[v]]);
-  }
-  EXPECT_EQ(kept, static_cast<std::size_t>(std::count(locked.begin(), locked.end(), true)));
+  test::expect_locked_in_place(input, mesh, r.vertex_origin, locked);
   EXPECT_GT(r.rejected_by(RejectReason::locked), 0u);
 }
 

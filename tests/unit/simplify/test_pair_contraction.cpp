@@ -171,13 +171,7 @@ TEST(PairContraction, LockedVerticesStayInPlace) {
   SimplifySettings s = pair_settings(0.1, 0.3);
   s.locked_vertices = locked;
   const SimplifyResult r = simplify(mesh, s);
-  std::size_t kept = 0;
-  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
-    if (!locked[r.vertex_origin[v]]) continue;
-    ++kept;
-    EXPECT_EQ(mesh.positions[v], input.positions[r.vertex_origin[v]]);
-  }
-  EXPECT_EQ(kept, static_cast<std::size_t>(std::count(locked.begin(), locked.end(), true)));
+  test::expect_locked_in_place(input, mesh, r.vertex_origin, locked);
   EXPECT_GT(r.rejected_by(RejectReason::locked), 0u);
   expect_clean(mesh);
 }
