@@ -332,9 +332,9 @@ void PairContraction::apply(const Plan& plan) {
   ++version_[k];
   ++version_[r];
   // k's pairs are now its neighbours plus those of k's and r's pairs still closer than t. A farther non-edge pair
-  // could never pass (it would need the link condition, i.e. an edge), and without this pruning a vertex standing
-  // for a large region keeps every pair its region ever had (bunny00 at 10 %, t = 1 %: 3.2× the time of t = 0
-  // without it, 0.7–2.1× with it).
+  // cannot pass unless a later contraction brings it back within t (it would need the link condition, i.e. an
+  // edge), and without this pruning a vertex standing for a large region keeps every pair its region ever had
+  // (bunny00 at 10 %, t = 1 %: 3.2× the time of t = 0 without it, 0.7–2.1× with it).
   ++stamp_;
   fresh_.clear();
   const auto add = [&](Index x) {
