@@ -75,3 +75,10 @@ if(OPENVDB_LIBRARY AND OPENVDB_INCLUDE_DIR)
   target_include_directories(meshlod_bench_solid SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
   target_link_libraries(meshlod_bench_solid PRIVATE meshlod::meshlod ${OPENVDB_LIBRARY} TBB::tbb meshlod_warnings)
 endif()
+
+# pm peers (issue 4): meshlod's .pm beside OpenMesh's .pm (OpenMesh-mkbalancedpm, refined with vertex_split like
+# ProgViewer) and Draco at 14 bits, in one process, when libdraco-dev is installed (without it, no target).
+find_package(draco CONFIG QUIET)
+if(TARGET draco::draco)
+  meshlod_add_bench(meshlod_bench_pm_peers SOURCES pm_peers_bench.cpp LIBS OpenMeshCore draco::draco)
+endif()

@@ -14,8 +14,9 @@ test_pkgs=(libgtest-dev libgmock-dev clang libclang-rt-14-dev libcgal-demo assim
 # libopen3d-dev: the ICP peer of bench/icp_bench.cpp (optional at configure time; ~90 s, 49 packages)
 # libembree-dev: the closest-point peer of bench/metrics_bench.cpp (optional at configure time)
 # libopenvdb-dev: the level-set meshing peer of bench/solid_bench.cpp (optional at configure time)
+# libdraco-dev: the single-rate codec peer of bench/pm_peers_bench.cpp (optional at configure time)
 bench_pkgs=(libbenchmark-dev libassimp-dev libmeshoptimizer-dev libcgal-dev libopenmesh-dev libopenmesh-apps meshlab xvfb xauth time
-            nodejs npm libnanoflann-dev libopen3d-dev libembree-dev libopenvdb-dev)
+            nodejs npm libnanoflann-dev libopen3d-dev libembree-dev libopenvdb-dev libdraco-dev)
 
 pkgs=("${build_pkgs[@]}")
 [[ $level == test || $level == bench ]] && pkgs+=("${test_pkgs[@]}")
