@@ -1,6 +1,7 @@
 #include <chrono>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -84,9 +85,10 @@ Action add_maps_command(CLI::App& app) {
   command->add_option("--feature-angle", options->settings.feature_angle_degrees,
                       "Edges whose face normals differ by more than this many degrees are features (0: none)")
       ->check(CLI::Range(0.0, 180.0));
-  command->add_option("--max-normal-cone", options->settings.max_normal_cone_degrees,
+  CLI::Option* cone_option = command->add_option("--max-normal-cone", options->settings.max_normal_cone_degrees,
                       "Keep a vertex whose 1-ring bends by more than this many degrees from its mean normal "
-                      "(default 90: no stopping rule; 75 for curved featureless models)")
+                      "(default 75, then 60 and 45 while an adaptive remesh misses the bound; 90 or more: "
+                      "no stopping rule)")
       ->check(CLI::Range(1.0, 180.0));
   command->add_option("--features", options->features,
                       "File of user features: lines 'e A B' (edge) and 'v A' (vertex), 0-based vertex indices");
@@ -95,7 +97,7 @@ Action add_maps_command(CLI::App& app) {
                       "Also write the parameterization: one line per original vertex, base_face b0 b1 b2");
   add_write_flags(*command, options->write);
   add_common_flags(*command, options->common);
-  return [options] {
+  return [options, cone_option] {
     const bool is_uniform = options->uniform_levels >= 0;
     if (!is_uniform && !(options->tolerance > 0)) {
       std::fputs("meshlod maps: give --tolerance EPS (adaptive) or --uniform-levels M\n", stderr);
@@ -104,10 +106,28 @@ Action add_maps_command(CLI::App& app) {
     const auto start = std::chrono::steady_clock::now();
     const IndexedMesh mesh = read_input(options->input, options->common);
     if (!options->features.empty()) read_features(options->features, options->settings);
-    const maps::Hierarchy h = maps::build_hierarchy(mesh, options->settings);
-    const maps::RemeshResult r =
-        is_uniform ? maps::uniform_remesh(mesh, h, options->uniform_levels)
-                   : maps::adaptive_remesh(mesh, h, {.tolerance = options->tolerance, .max_level = options->max_level});
+    // Without --max-normal-cone, an adaptive remesh that misses the bound is retried with narrower cones (a larger
+    // base where the surface bends); the first to meet it is kept, else the one nearest to it.
+    const std::vector<double> cones = is_uniform || cone_option->count() > 0
+                                          ? std::vector<double>{options->settings.max_normal_cone_degrees}
+                                          : std::vector<double>{75, 60, 45};
+    maps::Hierarchy h;
+    maps::RemeshResult r;
+    double cone = cones.front();
+    for (const double attempt : cones) {
+      maps::HierarchySettings settings = options->settings;
+      settings.max_normal_cone_degrees = attempt;
+      maps::Hierarchy hierarchy = maps::build_hierarchy(mesh, settings);
+      maps::RemeshResult remesh =
+          is_uniform ? maps::uniform_remesh(mesh, hierarchy, options->uniform_levels)
+                     : maps::adaptive_remesh(mesh, hierarchy, {.tolerance = options->tolerance, .max_level = options->max_level});
+      if (attempt == cones.front() || remesh.estimated_error < r.estimated_error) {
+        h = std::move(hierarchy);
+        r = std::move(remesh);
+        cone = attempt;
+      }
+      if (r.is_bound_met) break;
+    }
     const double time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     write_mesh(r.mesh, options->output, options->write);
     if (!options->base_output.empty()) write_mesh(h.base, options->base_output, options->write);
@@ -127,6 +147,7 @@ Action add_maps_command(CLI::App& app) {
       j["mode"] = is_uniform ? "uniform" : "adaptive";
       j["input_vertices"] = mesh.vertex_count();
       j["input_faces"] = mesh.face_count();
+      j["max_normal_cone"] = cone;
       j["levels"] = h.levels;
       j["base_vertices"] = h.base.vertex_count();
       j["base_faces"] = h.base.face_count();

@@ -565,6 +565,8 @@ TEST_F(Cli, MapsAdaptiveJsonBaseAndParameterization) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["tolerance"].get<double>(), 0.01);
+  EXPECT_TRUE(j["bound_met"].get<bool>());
+  EXPECT_EQ(j["max_normal_cone"].get<double>(), 75);  // the default cone met the bound: no retry
   EXPECT_GT(j["levels"].get<int>(), 2);
   EXPECT_EQ(read_mesh(path("remesh.obj")).face_count(), j["output_faces"].get<std::size_t>());
   EXPECT_EQ(read_mesh(path("base.obj")).face_count(), j["base_faces"].get<std::size_t>());
@@ -579,9 +581,11 @@ TEST_F(Cli, MapsAdaptiveJsonBaseAndParameterization) {
 
 TEST_F(Cli, MapsUniformLevelsMultiplyTheBaseByFourPerLevel) {
   write_mesh(generate::icosphere(3), path("sphere.ply"));
-  const CliRun run = run_cli("maps " + path("sphere.ply") + " " + path("remesh.ply") + " --uniform-levels 2 --json");
+  const CliRun run = run_cli("maps " + path("sphere.ply") + " " + path("remesh.ply") +
+                             " --uniform-levels 2 --max-normal-cone 50 --json");
   ASSERT_EQ(run.status, 0) << run.err;
   const auto j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["max_normal_cone"].get<double>(), 50);
   EXPECT_EQ(j["output_faces"].get<std::size_t>(), 16 * j["base_faces"].get<std::size_t>());
   EXPECT_TRUE(j["tolerance"].is_null());
 }

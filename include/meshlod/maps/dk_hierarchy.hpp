@@ -45,9 +45,9 @@ struct HierarchySettings {
   /// Stopping rule where the surface bends: a vertex is not removed when a face of its 1-ring (of the side being
   /// flattened, on a feature path) or a triangle that would replace them has a normal more than this many degrees
   /// from the side's area-weighted normal. This keeps the base domain larger on curved featureless surfaces, where
-  /// a tiny base folds Π and misses the remesh's bound (75 meets it on cow, cactus and elephant; docs/MAPS.md). In
-  /// (0, 180]; 90 or more (the default, for now) is only the no-fold test on the new triangles.
-  double max_normal_cone_degrees = 90;
+  /// a tiny base folds Π and misses the remesh's bound (docs/MAPS.md). In (0, 180]; 90 or more leaves only the
+  /// no-fold test on the new triangles (the base of a featureless genus-0 mesh is then a tetrahedron).
+  double max_normal_cone_degrees = 75;
 };
 
 /// A point of the base domain: a base triangle and barycentric coordinates of its three corners (each in [0, 1],

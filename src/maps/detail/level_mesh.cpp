@@ -33,7 +33,8 @@ LevelMesh::LevelMesh(const IndexedMesh& mesh, std::unordered_set<std::uint64_t> 
                      double max_normal_cone_degrees)
     : positions_(mesh.positions),
       constrained_(std::move(constrained_edges)),
-      min_normal_cosine_(std::max(0.0, std::cos(max_normal_cone_degrees * std::numbers::pi / 180))) {
+      // cos(90°) rounds to 6e-17, not 0: test the degrees so that 90 and more leave only the no-fold test.
+      min_normal_cosine_(max_normal_cone_degrees >= 90 ? 0.0 : std::cos(max_normal_cone_degrees * std::numbers::pi / 180)) {
   const std::size_t face_count = mesh.face_count();
   faces_.reserve(2 * face_count);
   face_alive_.assign(face_count, 1);

@@ -29,7 +29,7 @@ class LevelMesh {
   /// repeated-vertex faces, and `constrained_edges` holds its boundary edges and its feature edges.
   /// `max_normal_cone_degrees`: see HierarchySettings.
   LevelMesh(const IndexedMesh& mesh, std::unordered_set<std::uint64_t> constrained_edges,
-            double max_normal_cone_degrees = 90);
+            double max_normal_cone_degrees = 75);
 
   [[nodiscard]] bool is_alive(Index v) const { return !vertex_faces_[v].empty(); }
   [[nodiscard]] std::size_t valence(Index v) const;
