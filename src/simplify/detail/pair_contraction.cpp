@@ -415,10 +415,7 @@ void PairContraction::run() {
       break;
     }
   }
-  if (mesh_.face_count() <= target && reason != StopReason::cancelled) reason = stop_.target_reason;
-  result_.stop_reason = reason;
-  result_.error_absolute = std::sqrt(max_applied);
-  result_.error = result_.error_absolute / stop_.diagonal;
+  report_stop(stop_, mesh_.face_count(), reason, std::sqrt(max_applied), result_);
 }
 
 }  // namespace

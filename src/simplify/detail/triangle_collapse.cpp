@@ -382,10 +382,7 @@ void TriangleCollapse::run() {
     }
   }
   if (queue_.empty() && over_bound) reason = StopReason::max_error;
-  if (mesh_.face_count() <= target && reason != StopReason::cancelled) reason = stop_.target_reason;
-  result_.stop_reason = reason;
-  result_.error_absolute = std::sqrt(max_applied);
-  result_.error = result_.error_absolute / stop_.diagonal;
+  report_stop(stop_, mesh_.face_count(), reason, std::sqrt(max_applied), result_);
 }
 
 }  // namespace

@@ -267,10 +267,7 @@ void VertexRemoval::run() {
       break;
     }
   }
-  if (mesh_.face_count() <= target && reason != StopReason::cancelled) reason = stop_.target_reason;
-  result_.stop_reason = reason;
-  result_.error_absolute = max_applied;
-  result_.error = max_applied / stop_.diagonal;
+  report_stop(stop_, mesh_.face_count(), reason, max_applied, result_);
 }
 
 }  // namespace
