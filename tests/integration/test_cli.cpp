@@ -174,6 +174,36 @@ TEST_F(Cli, SimplifyByVertexRemovalAndTriangleCollapse) {
   EXPECT_EQ(run_cli("simplify --method vertex-removal --feature-angle 200 a.ply b.ply").status, 2);
 }
 
+TEST_F(Cli, SimplifyByPairContractionFusesNearbySpheres) {
+  MESHLOD_SKIP_UNDER_SANITIZERS();
+  // Two unit spheres whose nearest vertices are 0.01 apart (the second is the first moved by 2.01 p: its vertex −p
+  // lands opposite p).
+  IndexedMesh two = generate::icosphere(3);
+  const std::size_t n = two.positions.size(), corners = two.indices.size();
+  const Vec3 p = two.positions[0];
+  for (std::size_t v = 0; v < n; ++v) two.positions.push_back(two.positions[v] + 2.01 * p);
+  for (std::size_t c = 0; c < corners; ++c) two.indices.push_back(two.indices[c] + static_cast<Index>(n));
+  write_mesh(two, path("two.ply"));
+  long long euler[2] = {0, 0};
+  for (const bool fuse : {false, true}) {
+    const std::string out = path(fuse ? "fused.ply" : "apart.ply");
+    const CliRun run = run_cli(std::string("simplify --json --measure --ratio 0.2 --method pair --absolute-error") +
+                               (fuse ? " --pair-distance 0.2 " : " ") + path("two.ply") + " " + out);
+    ASSERT_EQ(run.status, 0) << run.err;
+    const nlohmann::json j = nlohmann::json::parse(run.out);
+    EXPECT_EQ(j["method"], "pair");
+    EXPECT_EQ(j["stop_reason"], "target_ratio");
+    EXPECT_EQ(j["measured"]["manifold"], true);
+    EXPECT_EQ(j["measured"]["degenerate_faces"], 0);
+    EXPECT_EQ(read_mesh(out).face_count(), j["output_faces"].get<std::size_t>());
+    // A closed triangle mesh has E = 3F/2: χ = V − F/2.
+    euler[fuse] = j["output_vertices"].get<long long>() - j["output_faces"].get<long long>() / 2;
+  }
+  EXPECT_EQ(euler[0], 4);  // two spheres
+  EXPECT_EQ(euler[1], 2);  // one
+  EXPECT_EQ(run_cli("simplify --method pair --pair-distance -1 a.ply b.ply").status, 2);
+}
+
 // Rossignac-Borrel's graded representative keeps input positions; Lindstrom's quadric point moves them.
 TEST_F(Cli, ClusterRepresentativeSelectsGradedInputVerticesOrQuadricPoints) {
   const IndexedMesh sphere = generate::icosphere(4);
