@@ -12,6 +12,7 @@ namespace meshlod {
 namespace {
 
 constexpr double kDegenerateDistance = 1e-300;  // keeps the view tolerance positive for an eye on a sphere
+constexpr Index kPrefetchAhead = 8;             // vertices of a cluster's list prefetched ahead of the lookup
 
 }  // namespace
 
@@ -55,8 +56,7 @@ void MultiTriangulation::derive() {
   group_stamp_.assign(g_count, 0);
   group_reached_.assign(g_count, 0);
   refined_stamp_.assign(g_count, 0);
-  vertex_stamp_.assign(d.positions.size(), 0);
-  vertex_map_.assign(d.positions.size(), kInvalidIndex);
+  vertex_slot_.assign(d.positions.size(), 0);
   epoch_ = 0;
 }
 
@@ -114,7 +114,7 @@ void MultiTriangulation::extract_where(const Needs& needs, MtCut& cut) const {
   if (++epoch_ == 0) {  // wrapped: old stamps could alias the new epoch
     std::fill(group_stamp_.begin(), group_stamp_.end(), 0);
     std::fill(refined_stamp_.begin(), refined_stamp_.end(), 0);
-    std::fill(vertex_stamp_.begin(), vertex_stamp_.end(), 0);
+    std::fill(vertex_slot_.begin(), vertex_slot_.end(), 0);
     epoch_ = 1;
   }
   const std::uint32_t epoch = epoch_;
@@ -178,15 +178,20 @@ void MultiTriangulation::extract_where(const Needs& needs, MtCut& cut) const {
   for (const Index c : reached) {
     const Index vb = d.cluster_vertex_offset[c], ve = d.cluster_vertex_offset[c + 1];
     for (Index i = vb; i < ve; ++i) {
+      if (i + kPrefetchAhead < ve) {  // the lookups miss the cache for mid-level clusters: start them early
+        const Index ahead = d.cluster_vertices[i + kPrefetchAhead];
+        __builtin_prefetch(&vertex_slot_[ahead]);
+        __builtin_prefetch(&d.positions[ahead]);
+      }
       const Index v = d.cluster_vertices[i];
-      if (vertex_stamp_[v] != epoch) {
-        vertex_stamp_[v] = epoch;
-        vertex_map_[v] = vertices;
+      std::uint64_t& slot = vertex_slot_[v];
+      if (slot >> 32 != epoch) {
+        slot = std::uint64_t{epoch} << 32 | vertices;
         positions[vertices] = d.positions[v];
         ids[vertices] = v;
         ++vertices;
       }
-      local[i - vb] = vertex_map_[v];
+      local[i - vb] = static_cast<Index>(slot);
     }
     const std::uint8_t* corner = d.cluster_corners.data() + 3 * std::size_t{d.cluster_triangle_offset[c]};
     const std::uint8_t* end = d.cluster_corners.data() + 3 * std::size_t{d.cluster_triangle_offset[c + 1]};

@@ -159,8 +159,9 @@ class MultiTriangulation {
   mutable std::vector<std::uint32_t> group_stamp_;   // per group: the extraction that last reached it
   mutable std::vector<Index> group_reached_;         // per group: made clusters reached in that extraction
   mutable std::vector<std::uint32_t> refined_stamp_;  // per group: the extraction that refined it
-  mutable std::vector<std::uint32_t> vertex_stamp_;  // per vertex: the extraction that used it
-  mutable std::vector<Index> vertex_map_;            // per vertex: its index in that extraction's mesh
+  // Per vertex: the extraction that last used it (high 32 bits) and its index in that extraction's mesh (low 32
+  // bits), in one word so that a lookup costs one cache miss, not two.
+  mutable std::vector<std::uint64_t> vertex_slot_;
   mutable std::vector<Index> reached_, stack_;       // extraction scratch: clusters reached, groups to expand
   mutable std::uint32_t epoch_ = 0;
 };
