@@ -147,8 +147,9 @@ TEST(OutOfCore, PolygonsAreFannedAndExtraPropertiesSkipped) {
   EXPECT_EQ(r.input_faces, 3u);
   ASSERT_EQ(out.face_count(), 3u);
   // Each vertex is alone in its cell: the representative of a cell with one vertex clamps to that cell.
-  IndexedMesh expected{.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {2, 0, 1}},
-                       .indices = {0, 1, 2, 0, 2, 3, 1, 4, 2}};
+  IndexedMesh expected;
+  expected.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {2, 0, 1}};
+  expected.indices = {0, 1, 2, 0, 2, 3, 1, 4, 2};
   const auto got = triangles_by_position(out);
   const auto want = triangles_by_position(expected);
   ASSERT_EQ(got.size(), want.size());
