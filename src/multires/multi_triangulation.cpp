@@ -2,11 +2,15 @@
 #include "meshlod/multires/multi_triangulation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <numeric>
 #include <utility>
 
 #include "meshlod/core/error.hpp"
+#include "meshlod/metrics/point_triangle_distance.hpp"
 #include "meshlod/metrics/triangle_bvh.hpp"
 #include "meshlod/simplify/simplify.hpp"
 #include "multires/detail/region_growing.hpp"
@@ -168,37 +172,114 @@ RegionGraph cluster_graph(const std::vector<Index>& pending, const MultiTriangul
   return g;
 }
 
-// The largest distance from sample points of `from` to the surface indexed by `to`: the corners flagged in
-// `sample_vertex`, and per triangle the 7 other points of the barycentric grid of step 1/3 and the edge midpoints
-// (where a coarse edge spans a removed vertex, the distance often peaks).
-double sampled_distance(const IndexedMesh& from, const std::vector<char>& sample_vertex, const TriangleBvh& to) {
-  double worst = 0.0;
-  Index hint = kInvalidIndex;
-  const auto probe = [&](const Vec3& p) {
-    const ClosestPoint cp = to.closest_point(p, std::numeric_limits<double>::infinity(), hint);
-    hint = cp.face;
-    worst = std::max(worst, cp.distance);
+// A certified upper bound on the largest distance from a point of `from`'s triangles to the surface `to`, by branch
+// and bound on 4-way splits. For a (sub-)triangle with corners p_j, each of which has its closest triangle T_j of
+// `to` at distance d_j, every point q of it satisfies
+//     d(q) <= min_i max_j dist(p_j, T_i)     (the distance to one convex triangle is convex: it peaks at a corner)
+//     d(q) <= max_j d_j + L / sqrt(3)       (d is 1-Lipschitz and q lies within L / sqrt(3) of a corner, L the
+//                                            longest edge)
+// The first is tight where the triangle lies over one triangle of `to`, as most do: a group simplified to half has
+// triangles about twice the size of its children's, so a split or two finds the covering ones. A triangle is split
+// while its bound exceeds the largest distance seen by more than kSlack, down to kMaxDepth; the bound is the
+// largest over the leaves, certified whatever depth stopped them.
+class DistanceBound {
+ public:
+  DistanceBound(const IndexedMesh& to, const TriangleBvh& bvh) : to_(to), bvh_(bvh) {}
+
+  double operator()(const IndexedMesh& from) {
+    std::vector<Sub> triangles(from.face_count());
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+      Sub& s = triangles[t];
+      for (int k = 0; k < 3; ++k) {
+        s.p[k] = from.positions[from.indices[3 * t + k]];
+        query(s, k);
+        seen_ = std::max(seen_, s.d[k]);
+      }
+      s.depth = 0;
+    }
+    // Every corner's distance is known before any triangle is split: splitting stops at the largest of them.
+    for (const Sub& s : triangles) {
+      stack_.push_back(s);
+      while (!stack_.empty()) {
+        const Sub sub = stack_.back();
+        stack_.pop_back();
+        seen_ = std::max({seen_, sub.d[0], sub.d[1], sub.d[2]});
+        const double enough = seen_ * (1.0 + kSlack);
+        const double upper = upper_bound(sub, enough);
+        if (sub.depth == kMaxDepth || upper <= enough) {
+          bound_ = std::max(bound_, upper);
+          continue;
+        }
+        split(sub);
+      }
+    }
+    return std::max(bound_, seen_);
+  }
+
+ private:
+  static constexpr double kSlack = 0.05;
+  static constexpr int kMaxDepth = 7;
+  struct Sub {
+    std::array<Vec3, 3> p;
+    std::array<Index, 3> face;  // closest triangle of `to` to each corner
+    std::array<double, 3> d;
+    int depth;
   };
-  for (std::size_t v = 0; v < from.positions.size(); ++v) {
-    if (sample_vertex[v]) probe(from.positions[v]);
+
+  void query(Sub& s, int k) {
+    const ClosestPoint cp = bvh_.closest_point(s.p[k], std::numeric_limits<double>::infinity(), hint_);
+    hint_ = cp.face;
+    s.face[k] = cp.face;
+    s.d[k] = cp.distance;
   }
-  constexpr double kThird = 1.0 / 3.0, kTwoThirds = 2.0 / 3.0;
-  for (std::size_t t = 0; t < from.face_count(); ++t) {
-    const Vec3& a = from.positions[from.indices[3 * t]];
-    const Vec3& b = from.positions[from.indices[3 * t + 1]];
-    const Vec3& c = from.positions[from.indices[3 * t + 2]];
-    probe((a + b + c) * kThird);
-    probe(kTwoThirds * a + kThird * b);
-    probe(kThird * a + kTwoThirds * b);
-    probe(kTwoThirds * b + kThird * c);
-    probe(kThird * b + kTwoThirds * c);
-    probe(kTwoThirds * c + kThird * a);
-    probe(kThird * c + kTwoThirds * a);
-    probe(0.5 * (a + b));
-    probe(0.5 * (b + c));
-    probe(0.5 * (c + a));
+
+  // The smaller of the two bounds, computed only until it is below `enough` (the cheaper first).
+  [[nodiscard]] double upper_bound(const Sub& s, double enough) const {
+    double longest = 0.0;
+    for (int k = 0; k < 3; ++k) longest = std::max(longest, (s.p[k] - s.p[(k + 1) % 3]).norm());
+    double bound = std::max({s.d[0], s.d[1], s.d[2]}) + longest / std::numbers::sqrt3;
+    for (int i = 0; i < 3 && bound > enough; ++i) {
+      const Index f = s.face[i];
+      if (f == kInvalidIndex || (i > 0 && f == s.face[0]) || (i > 1 && f == s.face[1])) continue;
+      const Vec3& a = to_.positions[to_.indices[3 * f]];
+      const Vec3& b = to_.positions[to_.indices[3 * f + 1]];
+      const Vec3& c = to_.positions[to_.indices[3 * f + 2]];
+      double over_triangle = s.d[i];
+      for (int j = 0; j < 3 && over_triangle < bound; ++j) {
+        if (j != i) over_triangle = std::max(over_triangle, point_triangle_distance(s.p[j], a, b, c));
+      }
+      bound = std::min(bound, over_triangle);
+    }
+    // The closest-point search and the distance above may round differently by a few ulps.
+    return bound * (1.0 + 1e-12);
   }
-  return worst;
+
+  void split(const Sub& s) {
+    Sub mid{{0.5 * (s.p[0] + s.p[1]), 0.5 * (s.p[1] + s.p[2]), 0.5 * (s.p[2] + s.p[0])}, {}, {}, s.depth + 1};
+    for (int k = 0; k < 3; ++k) query(mid, k);
+    const auto child = [&](int corner, int m_before, int m_after) {
+      return Sub{{s.p[corner], mid.p[m_before], mid.p[m_after]},
+                 {s.face[corner], mid.face[m_before], mid.face[m_after]},
+                 {s.d[corner], mid.d[m_before], mid.d[m_after]},
+                 s.depth + 1};
+    };
+    stack_.push_back(child(0, 0, 2));
+    stack_.push_back(child(1, 1, 0));
+    stack_.push_back(child(2, 2, 1));
+    stack_.push_back(mid);
+  }
+
+  const IndexedMesh& to_;
+  const TriangleBvh& bvh_;
+  Index hint_ = kInvalidIndex;
+  double seen_ = 0.0, bound_ = 0.0;
+  std::vector<Sub> stack_;
+};
+
+// A certified upper bound on the Hausdorff distance between two triangle meshes.
+double hausdorff_bound(const IndexedMesh& a, const IndexedMesh& b) {
+  const TriangleBvh bvh_a(a), bvh_b(b);
+  return std::max(DistanceBound(b, bvh_b)(a), DistanceBound(a, bvh_a)(b));
 }
 
 // Grows (center, radius) to enclose the sphere (other_center, other_radius).
@@ -343,12 +424,7 @@ MultiTriangulation MultiTriangulation::build(const IndexedMesh& input, const Mul
       }
       progress = true;
       const auto g = static_cast<Index>(d.group_error.size());
-      // Own error: sampled both ways; corners that survive lie on both surfaces and need no sample.
-      std::vector<char> removed(before.positions.size(), 1), none(after.positions.size(), 0);
-      for (const Index o : result.vertex_origin) removed[o] = 0;
-      for (std::size_t l = inner_vertices; l < removed.size(); ++l) removed[l] = 0;  // context: not in `before`
-      const double own = std::max(sampled_distance(before, removed, TriangleBvh(after)),
-                                  sampled_distance(after, none, TriangleBvh(before)));
+      const double own = hausdorff_bound(before, after);
       double children = 0.0;
       BoundingBox box;
       for (std::size_t l = 0; l < inner_vertices; ++l) box.add(sub.positions[l]);

@@ -572,9 +572,8 @@ TEST_F(Cli, MtBuildExtractInfoGiveConformingCutsWithinTheirBound) {
     EXPECT_EQ(cut_info["faces"], cut["faces"]) << choice;
     const auto measured =
         nlohmann::json::parse(run_cli("compare --json --samples 50000 " + path("torus.ply") + " " + path("cut.ply")).out);
-    // The bound sums sampled Hausdorff distances of group simplifications (docs/PROGRESSIVE.md): up to 1.25x.
     EXPECT_LE(measured["hausdorff"].get<double>(),
-              cut["error_bound_absolute"].get<double>() * 1.25 + 1e-12 * measured["diagonal"].get<double>())
+              cut["error_bound_absolute"].get<double>() * (1 + 1e-9) + 1e-12 * measured["diagonal"].get<double>())
         << choice;
   }
   EXPECT_EQ(run_cli("mt extract " + path("t.mt") + " " + path("x.ply")).status, 2);

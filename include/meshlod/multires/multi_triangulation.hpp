@@ -11,7 +11,8 @@
 ///                   for each group G:  sub-mesh of its clusters; lock every vertex another pending cluster uses
 ///                       simplify(sub-mesh, halfedge, half the triangles, locked vertices)  (positions stay)
 ///                       if it removed less than 15 %: its clusters stay pending for the next level
-///                       own(G)   = sampled two-sided Hausdorff distance between the result and the clusters
+///                       own(G)   = certified bound on the two-sided Hausdorff distance between the result
+///                                  and the clusters (branch and bound over the result's and the clusters' triangles)
 ///                       error(G) = own(G) + max error of the groups that made its clusters  (monotone)
 ///                       sphere(G) ⊇ its vertices and the spheres of the groups that made its clusters
 ///                       split the result into clusters (made by G); G consumes the old ones

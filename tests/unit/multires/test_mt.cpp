@@ -64,14 +64,11 @@ Topology topology_of(const test::KnownMesh& known) {
           static_cast<std::size_t>(known.components)};
 }
 
-// A group's own error is a sampled Hausdorff distance (10 points per triangle both ways), not a certified
-// bound: on armadillo's first-level groups compare() at 200k samples finds up to 1.17x more. The cut's bound adds
-// the levels below, so the whole cut usually has slack; a cut with one level of groups has none.
-constexpr double kSampledBoundSlack = 1.25;
-
+// The cut's bound is certified (a branch and bound per group, docs/PROGRESSIVE.md): compare()'s maximum, which
+// climbs to the local peaks of the distance, can exceed it only by rounding.
 void expect_within_bound(const MtCut& cut, const IndexedMesh& input, const std::string& what) {
   const CompareResult measured = compare(input, cut.mesh, {.samples = 40000});
-  EXPECT_LE(measured.hausdorff, cut.error_bound_absolute * kSampledBoundSlack + 1e-12 * measured.diagonal) << what;
+  EXPECT_LE(measured.hausdorff, cut.error_bound_absolute * (1.0 + 1e-9) + 1e-12 * measured.diagonal) << what;
 }
 
 MtView random_view(const IndexedMesh& mesh, std::mt19937& rng) {
