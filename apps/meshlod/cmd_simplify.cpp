@@ -102,7 +102,7 @@ Action add_simplify_command(CLI::App& app) {
   (void)error;
   command->add_flag("--absolute-error", options->settings.error_is_absolute,
                     "--max-error and --pair-distance are in mesh units");
-  command->add_option("--method", options->method, "Simplification method")
+  CLI::Option* method = command->add_option("--method", options->method, "Simplification method")
       ->check(CLI::IsMember({"qem", "halfedge", "vertex-removal", "triangle-collapse", "cluster", "pair"}));
   command->add_option("--cluster-representative", options->representative,
                       "Output vertex of a cluster cell: quadric (Lindstrom's optimal point) or graded (Rossignac-"
@@ -127,12 +127,13 @@ Action add_simplify_command(CLI::App& app) {
   command->add_flag("--out-of-core", options->out_of_core,
                     "Stream a binary PLY too large for memory: quadric clustering, then pair contraction");
   command->add_option("--cluster-faces", options->cluster_faces,
-                      "--out-of-core: faces of the clustered mesh (default 2 x the target, at most 4M)");
+                      "--out-of-core: faces of the clustered mesh (default 2 x the target, within "
+                      "[min(target, 4M), max(target, 4M)])");
   add_write_flags(*command, options->write);
   add_common_flags(*command, options->common);
-  return [options] {
+  return [options, method] {
     if (options->out_of_core) {
-      if (options->method != "qem" || options->measure) {
+      if (method->count() > 0 || options->measure) {
         std::fputs("meshlod simplify: --out-of-core runs clustering then pair: no --method, no --measure\n", stderr);
         return static_cast<int>(kUsageError);
       }

@@ -403,7 +403,7 @@ void for_each_piece(std::size_t n, const F& f) {
       errors[k] = std::current_exception();
     }
   };
-  std::vector<std::thread> threads;
+  std::vector<std::jthread> threads;  // joined however this function is left
   threads.reserve(n);
   for (std::size_t k = 1; k < n; ++k) {
     try {
@@ -413,7 +413,7 @@ void for_each_piece(std::size_t n, const F& f) {
     }
   }
   run(0);
-  for (std::thread& t : threads) t.join();
+  for (std::jthread& t : threads) t.join();
   for (const std::exception_ptr& e : errors) {
     if (e) std::rethrow_exception(e);
   }
@@ -456,8 +456,9 @@ IndexedMesh read_pieces(const std::vector<std::span<const char>>& texts, const s
 }  // namespace
 
 IndexedMesh io_detail::read_obj_in_parts(std::span<const std::byte> data, const std::string& name,
-                                         const ReadOptions& options, std::size_t parts) {
+                                         const ReadOptions& options, std::size_t parts, bool* parsed_serially) {
   const std::span<const char> text(reinterpret_cast<const char*>(data.data()), data.size());
+  if (parsed_serially != nullptr) *parsed_serially = false;
   if (parts > 1) {
     const auto texts = split_obj_lines(text, parts);
     if (texts.size() > 1) {
@@ -469,6 +470,7 @@ IndexedMesh io_detail::read_obj_in_parts(std::span<const std::byte> data, const 
       }
     }
   }
+  if (parsed_serially != nullptr) *parsed_serially = true;
   return read_pieces(std::vector<std::span<const char>>{text}, name, options);
 }
 

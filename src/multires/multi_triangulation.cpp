@@ -197,14 +197,17 @@ class DistanceBound {
       }
       s.depth = 0;
     }
-    // Every corner's distance is known before any triangle is split: splitting stops at the largest of them.
+    // Every corner's distance is known before any triangle is split: splitting stops at the largest of them, or
+    // at a thousandth of the patch's size where it is flat (there every distance is about 0, and rounding alone
+    // would split each triangle down to kMaxDepth).
+    const double floor = kFlatFraction * from.bounding_box().diagonal();
     for (const Sub& s : triangles) {
       stack_.push_back(s);
       while (!stack_.empty()) {
         const Sub sub = stack_.back();
         stack_.pop_back();
         seen_ = std::max({seen_, sub.d[0], sub.d[1], sub.d[2]});
-        const double enough = seen_ * (1.0 + kSlack);
+        const double enough = std::max(seen_ * (1.0 + kSlack), floor);
         const double upper = upper_bound(sub, enough);
         if (sub.depth == kMaxDepth || upper <= enough) {
           bound_ = std::max(bound_, upper);
@@ -219,6 +222,7 @@ class DistanceBound {
  private:
   static constexpr double kSlack = 0.05;
   static constexpr int kMaxDepth = 7;
+  static constexpr double kFlatFraction = 1e-3;
   struct Sub {
     std::array<Vec3, 3> p;
     std::array<Index, 3> face;  // closest triangle of `to` to each corner

@@ -186,9 +186,11 @@ std::size_t peak_rss_bytes() {
   return static_cast<std::size_t>(usage.ru_maxrss) * 1024;  // kilobytes on Linux
 }
 
-// The final face target of settings.simplify, for the input's declared face count.
+// The final face target of settings.simplify, for the input's declared face count; 0 when only max_error stops it
+// (as simplify() reads the settings: half the faces only when nothing at all is asked).
 std::size_t final_target(const SimplifySettings& s, std::uint64_t faces) {
   if (s.target_faces > 0) return s.target_faces;
+  if (s.target_ratio <= 0 && std::isfinite(s.max_error)) return 0;
   const double ratio = s.target_ratio > 0 ? s.target_ratio : 0.5;
   return static_cast<std::size_t>(std::llround(ratio * static_cast<double>(faces)));
 }
@@ -245,7 +247,8 @@ OutOfCoreResult cluster_out_of_core(const std::filesystem::path& input, IndexedM
   std::size_t cluster_faces = settings.cluster_faces;
   if (cluster_faces == 0) {
     const std::size_t target = final_target(settings.simplify, in.face_count());
-    cluster_faces = std::min(2 * target, std::max(kDefaultClusterCap, target));
+    cluster_faces = target == 0 ? std::min<std::size_t>(kDefaultClusterCap, in.face_count())
+                                : std::min(2 * target, std::max(kDefaultClusterCap, target));
   }
   const std::size_t expected_cells = std::max<std::size_t>(cluster_faces / 2, 1);
   double h = settings.cell_size;
@@ -343,7 +346,8 @@ OutOfCoreResult simplify_out_of_core(const std::filesystem::path& input, Indexed
   s.target_faces = final_target(settings.simplify, result.input_faces);
   s.target_ratio = 0;
   const double unit = s.error_is_absolute ? 1.0 : result.diagonal;
-  if (std::isfinite(s.max_error)) s.max_error *= unit;
+  // The clustering spent part of an error budget: the in-core stage gets what is left.
+  if (std::isfinite(s.max_error)) s.max_error = std::max(0.0, s.max_error * unit - result.error_absolute);
   s.pair_distance = s.pair_distance > 0 ? s.pair_distance * unit : result.cell_size;
   s.error_is_absolute = true;
   const Clock::time_point start = Clock::now();

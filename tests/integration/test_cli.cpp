@@ -242,6 +242,7 @@ TEST_F(Cli, SimplifyOutOfCoreStreamsABinaryPlyAndReportsThroughputAndMemory) {
 
   // Usage errors, and bad files named with their place.
   EXPECT_EQ(run_cli("simplify --faces 5 --out-of-core --method cluster a.ply b.ply").status, 2);
+  EXPECT_EQ(run_cli("simplify --faces 5 --out-of-core --method qem a.ply b.ply").status, 2);  // even the default, named
   write_mesh(generate::trefoil(), path("ascii.ply"), {.binary = false});
   const CliRun ascii = run_cli("simplify --faces 5 --out-of-core " + path("ascii.ply") + " " + path("b.ply"));
   EXPECT_EQ(ascii.status, 3);

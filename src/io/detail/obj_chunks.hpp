@@ -33,8 +33,9 @@ struct ObjLineCounts {
 /// read_obj() with the text split into at most `parts` pieces parsed in parallel and joined in order. The result
 /// equals the one-piece parse; when a piece cannot be parsed on its own (a relative index reaching into an
 /// earlier piece) or the file has an error, the whole text is parsed as one piece, so errors name the first
-/// offending line exactly as a serial reader would.
+/// offending line exactly as a serial reader would. `parsed_serially`, when given, tells which happened.
 [[nodiscard]] IndexedMesh read_obj_in_parts(std::span<const std::byte> data, const std::string& name,
-                                            const ReadOptions& options, std::size_t parts);
+                                            const ReadOptions& options, std::size_t parts,
+                                            bool* parsed_serially = nullptr);
 
 }  // namespace meshlod::io_detail

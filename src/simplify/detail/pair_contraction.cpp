@@ -301,7 +301,7 @@ bool PairContraction::check_link(const Plan& plan, std::size_t edge_faces) {
   // are all boundary (an isolated face) would vanish.
   const Index z = third_.front();
   const auto on_boundary = [&](Index u) {
-    return mesh_.is_boundary_halfedge(u, z) && mesh_.is_boundary_halfedge(z, u);
+    return mesh_.is_boundary_halfedge(u, z) || mesh_.is_boundary_halfedge(z, u);  // u–z has one face
   };
   return edge_faces == 2 || !(on_boundary(k) && on_boundary(r));
 }

@@ -137,15 +137,17 @@ struct Parsed {
   IndexedMesh mesh;
   std::vector<std::string> warnings;
   std::string error;
+  bool serial = false;  ///< the pieces were given up for one serial pass
 };
 
 Parsed parse_in_parts(const std::string& text, std::size_t parts, bool keep_polygons) {
   Parsed out;
+  out.serial = parts <= 1;
   ReadOptions options;
   options.keep_polygons = keep_polygons;
   options.warn = [&](const std::string& w) { out.warnings.push_back(w); };
   try {
-    out.mesh = io_detail::read_obj_in_parts(bytes_of(text), "mem.obj", options, parts);
+    out.mesh = io_detail::read_obj_in_parts(bytes_of(text), "mem.obj", options, parts, &out.serial);
   } catch (const IoError& e) {
     out.error = e.what();
   }
@@ -180,7 +182,9 @@ TEST(ObjPieces, ParallelPiecesEqualOneSerialPass) {
     with_colors += !serial.mesh.colors.empty();
     for (std::size_t parts : {2, 3, 5, 8}) {
       SCOPED_TRACE(::testing::Message() << "round " << round << ", " << parts << " parts");
-      expect_same(parse_in_parts(text, parts, keep), serial);
+      const Parsed pieces = parse_in_parts(text, parts, keep);
+      EXPECT_FALSE(pieces.serial);  // the join itself made the result, not the fallback
+      expect_same(pieces, serial);
     }
   }
   // The generator exercised what the join has to carry across pieces.
@@ -191,12 +195,16 @@ TEST(ObjPieces, ParallelPiecesEqualOneSerialPass) {
 
 TEST(ObjPieces, RelativeIndicesInALaterPieceFallBackToOneSerialPass) {
   std::mt19937 rng(5);
+  int fell_back = 0;
   for (int round = 0; round < 20; ++round) {
     const std::string text = random_obj(rng, 200, true);
     const Parsed serial = parse_in_parts(text, 1, false);
     ASSERT_TRUE(serial.error.empty()) << serial.error;
-    expect_same(parse_in_parts(text, 4, false), serial);
+    const Parsed pieces = parse_in_parts(text, 4, false);
+    fell_back += pieces.serial;
+    expect_same(pieces, serial);
   }
+  EXPECT_GT(fell_back, 10);  // relative indices in later pieces are what the rounds test
 }
 
 TEST(ObjPieces, ErrorsNameTheFirstBadLineWhicheverPieceFails) {

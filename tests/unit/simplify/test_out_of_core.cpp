@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "meshlod/core/error.hpp"
 #include "meshlod/core/generators.hpp"
@@ -27,8 +28,7 @@ namespace fs = std::filesystem;
 struct TempFile {
   fs::path path;
   explicit TempFile(const std::string& name)
-      : path(fs::temp_directory_path() / (name + "_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-                                          ".ply")) {}
+      : path(fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()) + ".ply")) {}  // runs may overlap
   ~TempFile() { fs::remove(path); }
   void write(const std::string& bytes) const { std::ofstream(path, std::ios::binary) << bytes; }
 };
@@ -121,6 +121,19 @@ TEST(OutOfCore, SimplifiesToTheTargetWithPairContraction) {
   EXPECT_NEAR(r.error * r.diagonal, std::sqrt(3.0) * r.cell_size + r.in_core.error_absolute, 1e-12);
   EXPECT_GT(r.triangles_per_second, 0.0);
   EXPECT_GT(r.peak_rss_bytes, 0u);
+}
+
+TEST(OutOfCore, AMaximumErrorAloneGovernsTheStop) {
+  const IndexedMesh input = float_mesh();
+  const TempFile file("ooc_error");
+  file.write(ply_bytes(input, false));
+  IndexedMesh out;
+  const double max_error = 0.02;
+  const OutOfCoreResult r = simplify_out_of_core(file.path, out, {.simplify = {.max_error = max_error}});
+  // No face target: not stopped at half the faces (the default when nothing is asked), and within the budget.
+  EXPECT_LT(out.face_count(), input.face_count() / 4);
+  EXPECT_LE(r.error, max_error * (1 + 1e-9));
+  EXPECT_NE(r.stop_reason, StopReason::target_ratio);
 }
 
 // A header and body written by hand: double positions, int list counts, a quad and a triangle.

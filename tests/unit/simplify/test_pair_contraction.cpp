@@ -111,6 +111,17 @@ TEST(PairContraction, SpheresFartherThanTheThresholdStayApart) {
   EXPECT_EQ(topology(mesh).euler(), 4);
 }
 
+TEST(PairContraction, AnIsolatedTriangleIsNotContractedAway) {
+  IndexedMesh mesh = generate::icosphere(2);
+  const auto base = static_cast<Index>(mesh.positions.size());
+  for (const Vec3& p : {Vec3(3, 0, 0), Vec3(4, 0, 0), Vec3(3, 1, 0)}) mesh.positions.push_back(p);
+  mesh.add_triangle(base, base + 1, base + 2);
+  simplify(mesh, pair_settings(0.001, 0.0));  // a target below what any legal contraction reaches
+  EXPECT_EQ(vertex_components(mesh), 2);
+  EXPECT_EQ(topology(mesh).euler(), 3);  // the sphere's 2 and the lone triangle's 1
+  expect_clean(mesh);
+}
+
 TEST(PairContraction, ThresholdClosesASmallHoleOnly) {
   // The hole's rims are 1 × 1 squares (diagonal 1.41), 3 apart: a threshold of 1.5 closes the hole without
   // joining the top and bottom.
