@@ -86,17 +86,17 @@ Action add_mt_build(CLI::App& mt_app) {
     const auto t0 = std::chrono::steady_clock::now();
     const MultiTriangulation mt = MultiTriangulation::build(mesh, settings);
     const double build_ms = mt_ms_since(t0);
-    const auto bytes = encode_multi_triangulation(mt);
     write_multi_triangulation(mt, o->output);
+    const std::uintmax_t bytes = std::filesystem::file_size(o->output);
     print_line(o->common, fmt::format("{} -> {}: {} clusters in {} groups over {} levels, {} triangles; base {} faces "
                                       "-> {} faces; {} bytes; build {:.1f} ms",
                                       o->input, o->output, mt.node_count(), mt.group_count(), mt.level_count(),
-                                      mt.triangle_count(), mt.base_faces(), mt.full_faces(), bytes.size(), build_ms));
+                                      mt.triangle_count(), mt.base_faces(), mt.full_faces(), bytes, build_ms));
     if (o->common.json) {
       Json j = mt_json(mt);
       j["input"] = o->input;
       j["output"] = o->output;
-      j["bytes"] = bytes.size();
+      j["bytes"] = bytes;
       j["build_ms"] = build_ms;
       print_json(j);
     }

@@ -1,10 +1,9 @@
 #include "meshlod/multires/mt_format.hpp"
 
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <string_view>
 
+#include "io/detail/file_buffer.hpp"
 #include "meshlod/core/error.hpp"
 #include "meshlod/io/atomic_file.hpp"
 
@@ -143,10 +142,9 @@ MultiTriangulation decode_multi_triangulation(std::span<const std::byte> in, con
 }
 
 MultiTriangulation read_multi_triangulation(const std::filesystem::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw IoError(path.string(), {}, "cannot open");
-  const std::vector<char> raw((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  return decode_multi_triangulation(std::as_bytes(std::span(raw)), path.string());
+  // The mesh readers' file primitive: one mapping or read, and "is a directory" rather than a truncated header.
+  const io_detail::FileBuffer file = io_detail::FileBuffer::read(path);
+  return decode_multi_triangulation(file.bytes(), path.string());
 }
 
 }  // namespace meshlod

@@ -201,7 +201,9 @@ TEST_F(Cli, SimplifyByPairContractionFusesNearbySpheres) {
   }
   EXPECT_EQ(euler[0], 4);  // two spheres
   EXPECT_EQ(euler[1], 2);  // one
-  EXPECT_EQ(run_cli("simplify --method pair --pair-distance -1 a.ply b.ply").status, 2);
+  const CliRun negative = run_cli("simplify --method pair --pair-distance=-1 " + path("two.ply") + " " + path("n.ply"));
+  EXPECT_EQ(negative.status, 2);
+  EXPECT_NE(negative.err.find("pair-distance"), std::string::npos) << negative.err;
 }
 
 // Rossignac-Borrel's graded representative keeps input positions; Lindstrom's quadric point moves them.
