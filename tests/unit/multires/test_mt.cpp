@@ -16,6 +16,7 @@
 #include "meshlod/metrics/mesh_info.hpp"
 #include "meshlod/multires/mt_format.hpp"
 #include "meshlod/simplify/simplify.hpp"
+#include "skip_under_sanitizers.hpp"
 #include "multires/corrupt_bytes.hpp"
 #include "multires/face_sets.hpp"
 #include "test_meshes.hpp"
@@ -182,6 +183,7 @@ TEST(MultiTriangulation, DefaultClustersOnALargerTorus) {
 }
 
 TEST(MultiTriangulation, RealMeshCutsAreConforming) {
+  MESHLOD_SKIP_UNDER_SANITIZERS();  // 19 s there; the suite's meshes take the same paths
   const char* cache = std::getenv("MESHLOD_DATA_CACHE");
   if (cache == nullptr) GTEST_SKIP() << "MESHLOD_DATA_CACHE is not set";
   const std::filesystem::path path = std::filesystem::path(cache) / "cgal" / "armadillo.off";
