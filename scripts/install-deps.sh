@@ -16,7 +16,11 @@ test_pkgs=(libgtest-dev libgmock-dev clang libclang-rt-14-dev libcgal-demo assim
 # libopenvdb-dev: the level-set meshing peer of bench/solid_bench.cpp (optional at configure time)
 # libdraco-dev: the single-rate codec peer of bench/pm_peers_bench.cpp (optional at configure time)
 bench_pkgs=(libbenchmark-dev libassimp-dev libmeshoptimizer-dev libcgal-dev libopenmesh-dev libopenmesh-apps meshlab xvfb xauth time
-            nodejs npm libnanoflann-dev libopen3d-dev libembree-dev libopenvdb-dev libdraco-dev)
+            libnanoflann-dev libopen3d-dev libembree-dev libopenvdb-dev libdraco-dev)
+
+# delatin and martini (bench/terrain_peers.sh) come from the npm registry; a machine whose Node.js is not Debian's
+# (NodeSource's nodejs conflicts with Debian's npm) already has npm, so Debian's is installed only where none is.
+command -v npm >/dev/null || bench_pkgs+=(nodejs npm)
 
 pkgs=("${build_pkgs[@]}")
 [[ $level == test || $level == bench ]] && pkgs+=("${test_pkgs[@]}")
