@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <optional>
 
+#include <sys/resource.h>
+
 #include <fmt/format.h>
 
 #include "cli_support.hpp"
@@ -18,6 +20,7 @@
 #include "meshlod/terrain/quantized_mesh.hpp"
 #include "meshlod/terrain/rtin.hpp"
 #include "meshlod/terrain/terrain_error.hpp"
+#include "meshlod/terrain/tiled_terrain.hpp"
 
 namespace meshlod::cli {
 namespace {
@@ -37,8 +40,17 @@ struct TerrainOptions {
   std::string format;  // empty: by OUT's extension (.terrain -> quantized-mesh)
   bool normals = false;
   bool lon_lat = false;
+  std::optional<std::size_t> tile_size;
+  std::size_t threads = 0;
   WriteOptions write;
 };
+
+// The process's peak resident memory so far, MiB.
+double peak_memory_mib() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // KiB on Linux
+}
 
 bool is_quantized_mesh_path(const std::string& path) {
   return std::filesystem::path(path).extension() == ".terrain";
@@ -127,12 +139,27 @@ struct TerrainBuild {
   IndexedMesh mesh;
   double tolerance = 0.0, bound = 0.0, time_ms = 0.0;
   std::string stop_reason;
+  std::size_t tiles_x = 1, tiles_y = 1, rounds = 1;
 };
 
 TerrainBuild build_terrain(const HeightField& field, const TerrainOptions& o, double tolerance) {
   TerrainBuild b;
   b.tolerance = tolerance;
-  if (o.method == "delaunay") {
+  if (o.tile_size) {
+    TiledTerrainSettings settings;
+    settings.method = o.method == "delaunay" ? TerrainMethod::delaunay : TerrainMethod::quadtree;
+    settings.max_error = tolerance;
+    settings.tile_size = *o.tile_size;
+    settings.threads = o.threads;
+    TiledTerrainResult result = tiled_triangulate(field, settings);
+    b.mesh = std::move(result.mesh);
+    b.time_ms = result.time_ms;
+    b.bound = result.bound;
+    b.stop_reason = "max_error";
+    b.tiles_x = result.tiles_x;
+    b.tiles_y = result.tiles_y;
+    b.rounds = result.rounds;
+  } else if (o.method == "delaunay") {
     GreedySettings settings;
     settings.max_error = o.max_error ? tolerance : 0.0;
     settings.max_faces = o.faces.value_or(0);
@@ -157,6 +184,10 @@ TerrainBuild build_terrain(const HeightField& field, const TerrainOptions& o, do
 int run_build(const TerrainOptions& o) {
   if (o.max_error.has_value() == o.faces.has_value()) {
     std::fputs("meshlod terrain: give exactly one of --max-error and --faces\n", stderr);
+    return static_cast<int>(kUsageError);
+  }
+  if (o.tile_size && (o.faces || !o.sequence.empty())) {
+    std::fputs("meshlod terrain: --tile-size works with --max-error, without --faces and --sequence\n", stderr);
     return static_cast<int>(kUsageError);
   }
   const bool quantized = o.format == "quantized-mesh" || (o.format.empty() && is_quantized_mesh_path(o.second));
@@ -226,6 +257,14 @@ int run_build(const TerrainOptions& o) {
   j["time_ms"] = time_ms;
   j["cpu_ms"] = cpu_ms;
   if (!o.sequence.empty()) j["sequence"] = o.sequence;
+  if (o.tile_size) {
+    j["tile_size"] = *o.tile_size;
+    j["tiles"] = b.tiles_x * b.tiles_y;
+    j["tiles_x"] = b.tiles_x;
+    j["tiles_y"] = b.tiles_y;
+    if (o.method == "quadtree") j["border_rounds"] = b.rounds;
+  }
+  j["peak_memory_mib"] = peak_memory_mib();
   print_line(o.common, fmt::format("{} ({} x {}) -> {}: {} faces, {} vertices in {:.1f} ms ({}; stopped: {})", o.first,
                                    field.width(), field.height(), o.second, mesh.face_count(), mesh.vertex_count(),
                                    time_ms, o.method, stop_reason));
@@ -272,6 +311,12 @@ Action add_terrain_command(CLI::App& app) {
                                               "terrain tile; the default for a .terrain OUT)")
       ->check(CLI::IsMember({"mesh", "quantized-mesh"}));
   command->add_flag("--normals", o->normals, "quantized-mesh: add the oct-encoded vertex normals extension");
+  command->add_option("--tile-size", o->tile_size,
+                      "Triangulate in square tiles of N cells with seamless borders, welded into one mesh (large "
+                      "rasters; quadtree: a power of two dividing the grid's cells)")
+      ->check(CLI::Range(std::size_t{2}, std::size_t{1} << 20));
+  command->add_option("--threads", o->threads, "Worker threads for --tile-size (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
   command->add_flag("--lon-lat", o->lon_lat,
                     "The raster's x, y are WGS84 longitude/latitude degrees (quantized-mesh header on the globe)");
   add_common_flags(*command, o->common);

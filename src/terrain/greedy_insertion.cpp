@@ -11,6 +11,7 @@
 
 #include "meshlod/core/error.hpp"
 #include "meshlod/geometry/delaunay_2d.hpp"
+#include "terrain/detail/greedy_fixed_frame.hpp"
 #include "terrain/detail/triangle_heap.hpp"
 #include "terrain/detail/triangle_raster.hpp"
 #include "terrain/detail/vertex_removal.hpp"
@@ -30,8 +31,14 @@ namespace {
 
 class GreedyBuilder {
  public:
-  GreedyBuilder(const HeightField& field, const GreedySettings& settings)
-      : field_(field), settings_(settings) {}
+  // `frame` null: the plain method. Otherwise the frame's samples are settled beforehand: its vertices are
+  // inserted first and its samples are never scanned (see greedy_fixed_frame.hpp).
+  GreedyBuilder(const HeightField& field, const GreedySettings& settings,
+                const std::vector<std::array<std::uint32_t, 2>>* frame)
+      : field_(field), settings_(settings), frame_vertices_(frame) {
+    scan_frame_.xmax = static_cast<std::int64_t>(field.width()) - 1;
+    scan_frame_.ymax = static_cast<std::int64_t>(field.height()) - 1;
+  }
 
   GreedyResult run() {
     const auto start = std::chrono::steady_clock::now();
@@ -41,15 +48,18 @@ class GreedyBuilder {
     seq.width = w;
     seq.height = h;
     seq.geo = field_.geo;
-    seq.base = 4;
     dt_.reserve(1024);
     const std::uint32_t xmax = static_cast<std::uint32_t>(w - 1), ymax = static_cast<std::uint32_t>(h - 1);
     for (const auto& [x, y] : {std::pair{0u, 0u}, {xmax, 0u}, {xmax, ymax}, {0u, ymax}}) add_vertex(x, y);
-    for (Index t = 0; t < dt_.triangle_count(); ++t) refresh(t, 4);
-    seq.level_error.assign(4, 0.0);
-    seq.level_faces.assign(4, 0);
+    if (frame_vertices_ != nullptr) {
+      for (const auto& [x, y] : *frame_vertices_) add_vertex(x, y);
+    }
+    std::size_t level = result_.sequence.vertices.size();
+    seq.base = level;
+    for (Index t = 0; t < dt_.triangle_count(); ++t) refresh(t, static_cast<std::uint32_t>(level));
+    seq.level_error.assign(level, 0.0);
+    seq.level_faces.assign(level, 0);
 
-    std::size_t level = 4;
     TerrainStopReason reason = TerrainStopReason::max_error;
     while (true) {
       // The heap holds exactly the triangles above the tolerance; once it is empty, the level's error is the
@@ -93,7 +103,7 @@ class GreedyBuilder {
       grid.reserve(seq.vertices.size());
       for (const auto& v : seq.vertices) grid.push_back({v.column, v.row, v.height});
       std::vector<Index> order;
-      for (auto v = static_cast<Index>(seq.vertices.size()); v-- > 4;) order.push_back(v);
+      for (auto v = static_cast<Index>(seq.vertices.size()); v-- > seq.base;) order.push_back(v);
       result_.removed_vertices =
           terrain_detail::remove_redundant_vertices(field_, grid, triangles, errors, settings_.max_error, order);
       result_.max_error = errors.empty() ? 0.0 : *std::max_element(errors.begin(), errors.end());
@@ -142,10 +152,16 @@ class GreedyBuilder {
     const auto& a = vs[tri[0]];
     const auto& b = vs[tri[1]];
     const auto& c = vs[tri[2]];
-    const terrain_detail::TriangleScan scan = terrain_detail::scan_triangle(
+    terrain_detail::TriangleScan scan = terrain_detail::scan_triangle(
         field_.heights().data(), field_.is_complete() ? nullptr : field_.valid_mask().data(),
         static_cast<std::int64_t>(field_.width()), a.column, a.row, a.height, b.column, b.row, b.height, c.column,
-        c.row, c.height);
+        c.row, c.height, std::numeric_limits<double>::infinity(), frame_vertices_ ? &scan_frame_ : nullptr);
+    // The frame is not scanned, so a no-data frame vertex (all of them are vertices) is checked here.
+    if (frame_vertices_ != nullptr && !field_.is_complete()) {
+      for (const auto* p : {&a, &b, &c}) {
+        if (!field_.is_valid(p->column, p->row)) scan.has_invalid = true;
+      }
+    }
     const auto sample_index = [&](std::int64_t x, std::int64_t y) {
       return x < 0 ? kInvalidIndex : static_cast<Index>(y * static_cast<std::int64_t>(field_.width()) + x);
     };
@@ -183,6 +199,8 @@ class GreedyBuilder {
 
   const HeightField& field_;
   GreedySettings settings_;
+  const std::vector<std::array<std::uint32_t, 2>>* frame_vertices_;
+  terrain_detail::ScanFrame scan_frame_;
   Delaunay2D dt_;
   std::vector<double> errors_;
   std::vector<Index> candidate_;
@@ -194,12 +212,31 @@ class GreedyBuilder {
 
 }  // namespace
 
-GreedyResult greedy_insertion(const HeightField& field, const GreedySettings& settings) {
+namespace {
+
+void check_greedy_input(const HeightField& field, const GreedySettings& settings) {
   if (field.width() < 2 || field.height() < 2) throw InvalidInput("greedy_insertion: the grid needs at least 2 x 2 samples");
   if (!(settings.max_error >= 0.0)) throw InvalidInput("greedy_insertion: max_error must be >= 0");
   if (field.size() >= kInvalidIndex) throw InvalidInput("greedy_insertion: more than 2^32 samples (tile the grid)");
-  GreedyBuilder builder(field, settings);
+}
+
+}  // namespace
+
+GreedyResult greedy_insertion(const HeightField& field, const GreedySettings& settings) {
+  check_greedy_input(field, settings);
+  GreedyBuilder builder(field, settings, nullptr);
   return builder.run();
 }
+
+namespace terrain_detail {
+
+GreedyResult greedy_insertion_with_fixed_frame(const HeightField& tile, const GreedySettings& settings,
+                                               const std::vector<std::array<std::uint32_t, 2>>& frame_vertices) {
+  check_greedy_input(tile, settings);
+  GreedyBuilder builder(tile, settings, &frame_vertices);
+  return builder.run();
+}
+
+}  // namespace terrain_detail
 
 }  // namespace meshlod

@@ -21,7 +21,10 @@ bool is_power_of_two(std::size_t n) { return n != 0 && (n & (n - 1)) == 0; }
 
 }  // namespace
 
-RtinModel::RtinModel(const HeightField& field) : field_(&field), size_(field.width()) {
+RtinModel::RtinModel(const HeightField& field) : RtinModel(field, RtinBorderErrors{}) {}
+
+RtinModel::RtinModel(const HeightField& field, const RtinBorderErrors& floors)
+    : field_(&field), size_(field.width()) {
   if (field.width() != field.height() || field.width() < 3 || !is_power_of_two(field.width() - 1)) {
     throw InvalidInput(fmt::format("RTIN needs a square (2^k + 1)^2 grid, this one is {} x {} (use the delaunay "
                                    "method, or back-fill the grid)",
@@ -30,6 +33,16 @@ RtinModel::RtinModel(const HeightField& field) : field_(&field), size_(field.wid
   const std::int64_t n = static_cast<std::int64_t>(size_);
   const std::int64_t tile = n - 1;
   errors_.assign(size_ * size_, 0.0);
+  // The floors go in first: the build takes the max with what is there, and propagates it towards the root.
+  for (int side = 0; side < 4; ++side) {
+    const std::vector<double>& line = floors.lines[static_cast<std::size_t>(side)];
+    if (line.empty()) continue;
+    if (line.size() != size_) throw InvalidInput("RtinModel: a border line must hold one value per sample");
+    for (std::size_t i = 0; i < size_; ++i) {
+      double& e = errors_[border_offset(side, i)];
+      e = std::max(e, line[i]);
+    }
+  }
   const double* h = field.heights().data();
   const std::uint8_t* valid = field.is_complete() ? nullptr : field.valid_mask().data();
   auto height = [&](std::int64_t x, std::int64_t y) { return static_cast<double>(h[y * n + x]); };
@@ -94,6 +107,25 @@ RtinModel::RtinModel(const HeightField& field) : field_(&field), size_(field.wid
     }
     errors_[my * n + mx] = e;
   }
+}
+
+std::size_t RtinModel::border_offset(int side, std::size_t i) const {
+  switch (side) {
+    case RtinBorderErrors::north: return i;
+    case RtinBorderErrors::south: return (size_ - 1) * size_ + i;
+    case RtinBorderErrors::west: return i * size_;
+    default: return i * size_ + size_ - 1;
+  }
+}
+
+RtinBorderErrors RtinModel::border_errors() const {
+  RtinBorderErrors result;
+  for (int side = 0; side < 4; ++side) {
+    auto& line = result.lines[static_cast<std::size_t>(side)];
+    line.resize(size_);
+    for (std::size_t i = 0; i < size_; ++i) line[i] = errors_[border_offset(side, i)];
+  }
+  return result;
 }
 
 namespace {

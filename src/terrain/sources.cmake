@@ -6,6 +6,8 @@ list(APPEND MESHLOD_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/greedy_insertion.cpp
   ${CMAKE_CURRENT_LIST_DIR}/vertex_removal.cpp
   ${CMAKE_CURRENT_LIST_DIR}/rtin.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/border_polyline.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/tiled_terrain.cpp
   ${CMAKE_CURRENT_LIST_DIR}/row_error.cpp
   ${CMAKE_CURRENT_LIST_DIR}/quantized_mesh.cpp
 )

@@ -3,6 +3,7 @@ meshlod_add_test(test_terrain
   ${CMAKE_CURRENT_LIST_DIR}/terrain/test_height_field.cpp
   ${CMAKE_CURRENT_LIST_DIR}/terrain/test_greedy_insertion.cpp
   ${CMAKE_CURRENT_LIST_DIR}/terrain/test_rtin.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/terrain/test_tiled_terrain.cpp
   ${CMAKE_CURRENT_LIST_DIR}/terrain/test_terrain_error.cpp
   ${CMAKE_CURRENT_LIST_DIR}/terrain/test_quantized_mesh.cpp
   ${CMAKE_CURRENT_LIST_DIR}/terrain/test_triangle_raster.cpp)

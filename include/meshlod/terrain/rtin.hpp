@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -22,6 +23,15 @@
 /// root, so a split child implies a split parent (adjacent leaves differ by at most one level).
 namespace meshlod {
 
+/// err[] along the four outer lines of an RTIN grid of n samples per side, n values per line: north = row 0,
+/// south = row n - 1 (both by column), west = column 0, east = column n - 1 (both by row). A tiled triangulation
+/// exchanges them between neighbouring tiles: a border midpoint's diamond has one triangle in each tile.
+struct RtinBorderErrors {
+  enum Side { north, south, west, east };
+  std::array<std::vector<double>, 4> lines;
+  friend bool operator==(const RtinBorderErrors&, const RtinBorderErrors&) = default;
+};
+
 class RtinModel {
  public:
   /// Precomputes the per-midpoint errors. Precondition: a square grid of (2^k + 1)^2 samples, k >= 1, else
@@ -29,6 +39,14 @@ class RtinModel {
   /// are excluded from the errors; a triangle holding one is split to the finest level, where those with a
   /// no-data corner are left out (holes exactly at the no-data samples). O(samples * log(samples)) time, one double per sample.
   explicit RtinModel(const HeightField& field);
+
+  /// Like RtinModel(field), with err[] on the outer lines raised to at least `floors` before it propagates (empty
+  /// lines raise nothing): the errors of the diamond halves outside this grid. Throws InvalidInput if a non-empty
+  /// line does not hold size() values.
+  RtinModel(const HeightField& field, const RtinBorderErrors& floors);
+
+  /// err[] on the four outer lines (which include the floors given).
+  [[nodiscard]] RtinBorderErrors border_errors() const;
 
   /// The mesh whose every triangle has an exact max vertical error <= max_error (height units), crack-free.
   /// O(output). `bound` (if not null) receives the largest err[] of the emitted triangles: the guaranteed bound.
@@ -42,6 +60,8 @@ class RtinModel {
   [[nodiscard]] double error_at(std::size_t x, std::size_t y) const { return errors_[y * size_ + x]; }
 
  private:
+  [[nodiscard]] std::size_t border_offset(int side, std::size_t i) const;
+
   const HeightField* field_;
   std::size_t size_ = 0;  // samples per side, 2^k + 1
   std::vector<double> errors_;

@@ -35,15 +35,23 @@ struct TriangleScan {
   std::int64_t split_x = -1, split_y = -1;
 };
 
+/// The outer frame of a grid (columns 0 and xmax, rows 0 and ymax), for scans that must leave it out: a tile of a
+/// tiled triangulation fixes its frame's vertices beforehand, so its samples are neither errors nor candidates.
+struct ScanFrame {
+  std::int64_t xmax = 0, ymax = 0;
+};
+
 /// Scans triangle (x0,y0,z0), (x1,y1,z1), (x2,y2,z2) in either orientation. `valid` is null (all valid) or one
 /// byte per sample. Degenerate (zero-area) triangles scan nothing. With `give_up_above`, the scan stops after the
 /// first row whose error exceeds it (for callers that only ask "within a tolerance?"): error is then above it but
-/// not necessarily the maximum, and the sample is not located.
+/// not necessarily the maximum, and the sample is not located. With `skip_frame`, samples on that frame are not
+/// scanned (neither error, candidate nor no-data).
 template <typename Height>
 TriangleScan scan_triangle(const Height* heights, const std::uint8_t* valid, std::int64_t stride, std::int64_t x0,
                            std::int64_t y0, double z0, std::int64_t x1, std::int64_t y1, double z1, std::int64_t x2,
                            std::int64_t y2, double z2,
-                           double give_up_above = std::numeric_limits<double>::infinity()) {
+                           double give_up_above = std::numeric_limits<double>::infinity(),
+                           const ScanFrame* skip_frame = nullptr) {
   TriangleScan best;
   std::int64_t area = (x1 - x0) * (y2 - y0) - (y1 - y0) * (x2 - x0);
   if (area == 0) return best;
@@ -120,6 +128,11 @@ TriangleScan scan_triangle(const Height* heights, const std::uint8_t* valid, std
         ++e.f;
         e.r -= e.d;
       }
+    }
+    if (skip_frame != nullptr) {
+      if (y == 0 || y == skip_frame->ymax) continue;
+      lo = std::max<std::int64_t>(lo, 1);
+      hi = std::min(hi, skip_frame->xmax - 1);
     }
     if (lo > hi) continue;
     const Height* row = heights + y * stride;
