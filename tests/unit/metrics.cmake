@@ -5,4 +5,5 @@ meshlod_add_test(test_metrics
   ${CMAKE_CURRENT_LIST_DIR}/metrics/test_surface_sampling.cpp
   ${CMAKE_CURRENT_LIST_DIR}/metrics/test_compare.cpp
   ${CMAKE_CURRENT_LIST_DIR}/metrics/test_mesh_info.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/metrics/test_attribute_error.cpp
 )
