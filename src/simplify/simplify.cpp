@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -33,6 +34,10 @@ void validate(const IndexedMesh& mesh, const SimplifySettings& s) {
   }
   if (!(s.pair_distance >= 0.0) || !std::isfinite(s.pair_distance)) {
     throw InvalidInput(fmt::format("pair_distance must be finite and >= 0, got {}", s.pair_distance));
+  }
+  for (const auto& [name, w] : {std::pair{"normal_weight", s.normal_weight}, std::pair{"color_weight", s.color_weight},
+                                std::pair{"uv_weight", s.uv_weight}}) {
+    if (!(w >= 0.0) || !std::isfinite(w)) throw InvalidInput(fmt::format("{} must be finite and >= 0, got {}", name, w));
   }
   if (!s.locked_vertices.empty() && s.locked_vertices.size() != mesh.vertex_count()) {
     throw InvalidInput(fmt::format("locked_vertices has {} entries, expected 0 or one per vertex ({})",

@@ -2,6 +2,7 @@ list(APPEND MESHLOD_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/simplify.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/edge_collapse.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/wedges.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/attribute_quadrics.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/vertex_clustering.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/cell_grid.cpp
   ${CMAKE_CURRENT_LIST_DIR}/out_of_core.cpp

@@ -136,6 +136,19 @@ struct SimplifySettings {
   /// degenerate one) falls below this and below its quality before the collapse. Range [0, 1).
   double min_triangle_quality = 0.05;
 
+  /// qem and halfedge: weights of the per-vertex attributes (IndexedMesh::normals, colors, uvs) in the error
+  /// metric (Hoppe 1999's attribute quadrics). An attribute difference of 1 (between unit normals, colour channels
+  /// in [0, 1], UV coordinates) costs as much as a distance of weight × the bounding-box diagonal, so the
+  /// collapse order, the placement and `error` (and max_error) then measure geometry and attributes together.
+  /// Where qem moves a vertex its attributes are set to the metric's optimum (normals renormalised, colours
+  /// clamped to [0, 1]); halfedge keeps input values. 0 (the default) leaves the attributes out of the metric and
+  /// carries the kept vertex's values, as without attributes. Ignored by the other methods and for attributes the
+  /// mesh does not have; corner attributes are not weighted (their seams are kept, see simplify()). Range [0, ∞).
+  /// Useful values: 0.01–1 (a mesh's colour border survives at 0.01; docs/BENCHMARKS.md).
+  double normal_weight = 0.0;
+  double color_weight = 0.0;
+  double uv_weight = 0.0;
+
   /// Called about every 1 % of the work with the fraction done in [0, 1]; returning false stops the simplifier
   /// (StopReason::cancelled) with a valid, partly simplified mesh. May be empty.
   std::function<bool(double)> progress{};

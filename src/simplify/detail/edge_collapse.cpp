@@ -14,6 +14,7 @@
 
 #include "meshlod/metrics/point_triangle_distance.hpp"
 #include "meshlod/simplify/quadric.hpp"
+#include "simplify/detail/attribute_quadrics.hpp"
 #include "simplify/detail/wedges.hpp"
 
 // Data layout. The engine does not use core's Connectivity: a collapse rewrites the faces around the removed
@@ -96,6 +97,7 @@ struct Choice {
   Index kept = kInvalidIndex;
   Vec3 position;
   double cost = 0;  // mean squared distance, length²
+  bool optimal = false;  // position is the quadric's optimum (the attributes go to theirs too)
 };
 
 Vec3 triangle_normal(const Vec3& a, const Vec3& b, const Vec3& c) { return (b - a).cross(c - a); }
@@ -191,6 +193,7 @@ class Engine {
   std::vector<Index> ring_;
 
   Wedges wedges_;
+  AttributeQuadrics attributes_;  // active only with a positive attribute weight
   // The wedge update planned for the collapse being checked (plan_wedges), applied by commit_wedges: per side of
   // the collapsed edge (1 or 2), the wedge that r's corners and, when it changes, k's corners of that side get.
   struct WedgePlan {
@@ -294,6 +297,7 @@ void Engine::reorder() {
 
 void Engine::write_back() {
   wedges_.write_back(mesh_, face_old_, tri_);
+  attributes_.write_back(mesh_, vertex_old_);
   for (std::size_t n = 0; n < vertex_count_; ++n) pos_[vertex_old_[n]] = vx_[n].p;
   const std::size_t nf = tri_.size() / 3;
   for (std::size_t n = 0; n < nf; ++n) {
@@ -308,6 +312,7 @@ void Engine::write_back() {
 void Engine::build_adjacency() {
   reorder();
   wedges_.build(mesh_, face_old_);
+  attributes_.build(mesh_, settings_, vertex_old_, stop_.diagonal);
   const std::size_t nf = tri_.size() / 3;
   slot_.assign(vertex_count_, Slot{});
   // Faces that repeat a vertex carry no surface: drop them up front.
@@ -457,6 +462,12 @@ void Engine::classify_and_build_quadrics() {
     }
     if (!complex && seams > 0) vx_[v].flags |= (seams == 2 && boundary_out == 0) ? kSeam : kSeamCorner;
     if (!settings_.locked_vertices.empty() && settings_.locked_vertices[vertex_old_[v]]) vx_[v].flags |= kLocked;
+    if (attributes_.is_active()) {
+      for (std::size_t i = 0; i < d; ++i) {
+        const Index* t = &tri_[3 * face[i]];
+        attributes_.add_face(v, t[0], t[1], t[2], vx_[t[0]].p, vx_[t[1]].p, vx_[t[2]].p, face_area[face[i]], q);
+      }
+    }
     vx_[v].q = q;
     const double len = ref.norm();
     reference_normal_[v] = len > 0 ? Vec3(ref / len) : Vec3::Zero();
@@ -492,12 +503,17 @@ bool Engine::choose(Index a, Index b, Choice& c, RejectReason& why) const {
     }
   }
   const Quadric q = vx_[a].q + vx_[b].q;
+  // The cost of keeping vertex k where it is, with its own attributes.
+  const auto cost_keeping = [&](Index k) {
+    return attributes_.is_active() ? attributes_.mean_squared_error(q, a, b, vx_[k].p, k)
+                                   : q.mean_squared_distance(vx_[k].p);
+  };
   if (a_into_b && b_into_a) {
     // Two seam vertices of one seam edge: one goes into the other, so seam vertices stay input seam vertices and
     // the seam keeps its polyline (a position on the edge would drift off it collapse after collapse).
     if (placement_ == Placement::endpoint || on_seam) {
-      const double cost_keep_b = q.mean_squared_distance(vx_[b].p);
-      const double cost_keep_a = q.mean_squared_distance(vx_[a].p);
+      const double cost_keep_b = cost_keeping(b);
+      const double cost_keep_a = cost_keeping(a);
       const bool keep_b = cost_keep_b < cost_keep_a || (cost_keep_b == cost_keep_a && b < a);
       c.removed = keep_b ? a : b;
       c.kept = keep_b ? b : a;
@@ -505,8 +521,15 @@ bool Engine::choose(Index a, Index b, Choice& c, RejectReason& why) const {
       c.cost = keep_b ? cost_keep_b : cost_keep_a;
       return true;
     }
-    c.position = optimal_position(q, vx_[a].p, vx_[b].p);
-    c.cost = q.mean_squared_distance(c.position);
+    if (attributes_.is_active()) {
+      const Quadric reduced = attributes_.reduced(q, a, b);  // the attributes at their optimum for any position
+      c.position = optimal_position(reduced, vx_[a].p, vx_[b].p);
+      c.cost = reduced.mean_squared_distance(c.position);
+    } else {
+      c.position = optimal_position(q, vx_[a].p, vx_[b].p);
+      c.cost = q.mean_squared_distance(c.position);
+    }
+    c.optimal = true;
     // Keep the boundary vertex (its kind survives), else the one nearer the new position (its birth index
     // describes the output vertex best).
     bool keep_b;
@@ -523,7 +546,7 @@ bool Engine::choose(Index a, Index b, Choice& c, RejectReason& why) const {
   c.removed = a_into_b ? a : b;
   c.kept = a_into_b ? b : a;
   c.position = vx_[c.kept].p;  // the kept vertex is fixed
-  c.cost = q.mean_squared_distance(c.position);
+  c.cost = cost_keeping(c.kept);
   return true;
 }
 
@@ -898,6 +921,10 @@ void Engine::apply(const Choice& c, const std::array<Index, 2>& removed_faces, i
   vx_[r].flags |= kDead;
   vx_[k].q += vx_[r].q;
   vx_[k].p = c.position;
+  if (attributes_.is_active()) {
+    attributes_.merge(k, r);
+    if (c.optimal) attributes_.set_optimal(k, c.position, vx_[k].q.weight);
+  }
   ++vx_[k].version;
   face_count_ -= static_cast<std::size_t>(removed_count);
 }
