@@ -788,5 +788,41 @@ TEST_F(Cli, TerrainQuantizedMeshTileStaysWithinTheToleranceOnSteepSlopes) {
   EXPECT_TRUE(std::filesystem::exists(path("tight.terrain")));
 }
 
+TEST_F(Cli, TerrainTileSizeWritesOneSeamlessMeshThatCheckVerifies) {
+  std::ofstream asc(path("tiles.asc"));
+  asc << "ncols 65\nnrows 65\nxllcenter 500\nyllcenter 4000\ncellsize 30\n";
+  for (int y = 0; y < 65; ++y) {
+    for (int x = 0; x < 65; ++x) asc << 100.0 + 40.0 * std::sin(x / 4.0) * std::cos(y / 6.0) << (x < 64 ? " " : "\n");
+  }
+  asc.close();
+  for (const std::string method : {"delaunay", "quadtree"}) {
+    const CliRun build = run_cli("terrain " + path("tiles.asc") + " " + path("tiles.ply") + " --max-error 0.5 " +
+                                 "--tile-size 16 --threads 2 --method " + method + " --json");
+    ASSERT_EQ(build.status, 0) << method << ": " << build.err;
+    const auto j = nlohmann::json::parse(build.out);
+    EXPECT_EQ(j["tiles"], 16);
+    EXPECT_EQ(j["tiles_x"], 4);
+    EXPECT_EQ(j["tile_size"], 16);
+    EXPECT_GT(j["peak_memory_mib"].get<double>(), 0.0);
+    EXPECT_EQ(j.contains("border_rounds"), method == "quadtree");
+    EXPECT_LE(j["max_error"].get<double>(), 0.5 + 1e-9);
+    const CliRun info = run_cli("info --json " + path("tiles.ply"));
+    ASSERT_EQ(info.status, 0) << info.err;
+    const auto i = nlohmann::json::parse(info.out);
+    EXPECT_EQ(i["boundary_loops"], 1) << method;
+    EXPECT_EQ(i["components"], 1) << method;
+    EXPECT_TRUE(i["manifold"].get<bool>()) << method;
+    EXPECT_TRUE(i["oriented"].get<bool>()) << method;
+    const CliRun check = run_cli("terrain --check " + path("tiles.ply") + " " + path("tiles.asc") + " --max-error 0.5");
+    EXPECT_EQ(check.status, 0) << method << ": " << check.err;
+  }
+  // Tiling needs a tolerance; the quadtree's tiles must be powers of two dividing the grid.
+  EXPECT_EQ(run_cli("terrain " + path("tiles.asc") + " " + path("x.ply") + " --faces 100 --tile-size 16").status, 2);
+  const CliRun odd = run_cli("terrain " + path("tiles.asc") + " " + path("x.ply") +
+                             " --max-error 1 --tile-size 24 --method quadtree");
+  EXPECT_EQ(odd.status, 4);
+  EXPECT_NE(odd.err.find("tile size"), std::string::npos) << odd.err;
+}
+
 }  // namespace
 }  // namespace meshlod
