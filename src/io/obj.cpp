@@ -19,6 +19,7 @@
 #include <unordered_map>
 
 #include "io/detail/common.hpp"
+#include "io/detail/decimal_parse.hpp"
 #include "io/detail/obj_chunks.hpp"
 #include "io/detail/text_cursor.hpp"
 
@@ -100,6 +101,68 @@ long long integer(TextCursor& in, const char* what) {
   return value;
 }
 
+// ---- fast paths for the common statement forms ---------------------------------------------------------------
+// A line in the form of almost every line of a large file is read here without the general parser's per-token
+// checks (continuations, comments, terminators, signs). A line in any other form makes these return false with
+// nothing consumed, and the general parser reads it: so the result, and every error, is the general parser's.
+
+bool is_digit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
+
+/// Up to `max` finite numbers, each after blanks, then the line's end; returns how many were read and leaves `p`
+/// at the '\n', or returns 0.
+int plain_numbers(const char*& p, const char* end, double* out, int max) {
+  const char* at = p;
+  for (int k = 0;; ++k) {
+    const char* q = at;
+    while (q != end && TextCursor::is_blank(*q)) ++q;
+    if (q != end && *q == '\n') {
+      p = q;
+      return k;
+    }
+    if (q == at || k == max) return 0;  // no blank before the number, or one number too many
+    const auto [stop, ec] = io_detail::parse_decimal(q, end, out[k]);
+    if (ec != std::errc{} || !std::isfinite(out[k])) return 0;
+    at = stop;
+  }
+}
+
+/// A positive index of at most 8 digits (never too large for an Index, never 0 in a valid file).
+bool plain_index(const char*& p, const char* end, long long& out) {
+  std::uint64_t value = 0;
+  const int n = io_detail::digit_run(p, end, value);
+  p += n;
+  out = static_cast<long long>(value);
+  return n != 0 && value != 0 && !(p != end && is_digit(*p));
+}
+
+/// One face corner as written: raw vertex, texture and normal indices (0 where absent).
+struct PlainCorner {
+  long long v = 0, vt = 0, vn = 0;
+};
+
+/// "v", "v/t", "v/t/n" or "v//n" three times, each after blanks, then the line's end; leaves `p` at the '\n'.
+bool plain_triangle(const char*& p, const char* end, PlainCorner (&corners)[3]) {
+  const char* at = p;
+  for (PlainCorner& c : corners) {
+    const char* q = at;
+    while (q != end && TextCursor::is_blank(*q)) ++q;
+    if (q == at || !plain_index(q, end, c.v)) return false;
+    if (q != end && *q == '/') {
+      ++q;
+      if (q != end && *q != '/' && !plain_index(q, end, c.vt)) return false;
+      if (q != end && *q == '/') {
+        ++q;
+        if (!plain_index(q, end, c.vn)) return false;
+      }
+    }
+    at = q;
+  }
+  while (at != end && TextCursor::is_blank(*at)) ++at;
+  if (at == end || *at != '\n') return false;
+  p = at;
+  return true;
+}
+
 /// Marks a face read before its piece's first usemtl in a piece that is not the file's first: its material is the
 /// one in effect at the end of the previous piece, known only when the pieces are joined.
 constexpr std::int32_t kMaterialFromPreviousPiece = -2;
@@ -168,6 +231,14 @@ void ObjPiece::parse(TextCursor& in, const ReadOptions& options) {
     if (c0 == 'v' && TextCursor::is_blank(c1)) {
       in.advance(1);
       check_limit(positions.size(), "vertices");
+      double xyz[3];
+      const char* eol = in.position();
+      if (!has_colors && plain_numbers(eol, in.end_of_text(), xyz, 3) == 3) {
+        positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+        in.advance(static_cast<std::size_t>(eol - in.position()));
+        in.next_line();
+        continue;
+      }
       Vec3 p;
       p.x() = in.coordinate("vertex x coordinate");
       p.y() = in.coordinate("vertex y coordinate");
@@ -190,6 +261,14 @@ void ObjPiece::parse(TextCursor& in, const ReadOptions& options) {
     } else if (c0 == 'v' && c1 == 't' && in.remaining() > 2 && TextCursor::is_blank(line_start[2])) {
       in.advance(2);
       check_limit(uv_values.size(), "texture coordinates");
+      double uvw[3];
+      const char* eol = in.position();
+      if (plain_numbers(eol, in.end_of_text(), uvw, 3) >= 2) {
+        uv_values.emplace_back(uvw[0], uvw[1]);
+        in.advance(static_cast<std::size_t>(eol - in.position()));
+        in.next_line();
+        continue;
+      }
       Vec2 uv;
       uv.x() = in.coordinate("texture coordinate u");
       double v = 0.0;
@@ -202,6 +281,14 @@ void ObjPiece::parse(TextCursor& in, const ReadOptions& options) {
     } else if (c0 == 'v' && c1 == 'n' && in.remaining() > 2 && TextCursor::is_blank(line_start[2])) {
       in.advance(2);
       check_limit(normal_values.size(), "normals");
+      double xyz[3];
+      const char* eol = in.position();
+      if (plain_numbers(eol, in.end_of_text(), xyz, 3) == 3) {
+        normal_values.emplace_back(xyz[0], xyz[1], xyz[2]);
+        in.advance(static_cast<std::size_t>(eol - in.position()));
+        in.next_line();
+        continue;
+      }
       Vec3 n;
       n.x() = in.coordinate("normal x");
       n.y() = in.coordinate("normal y");
@@ -212,9 +299,26 @@ void ObjPiece::parse(TextCursor& in, const ReadOptions& options) {
       in.advance(1);
       const std::size_t first_corner = indices.size();
       check_limit(first_corner, "face corners");
+      const auto push_corner = [&](Index v, Index vt, Index vn) {
+        indices.push_back(v);
+        const std::size_t corner = indices.size() - 1;
+        uv_corners.push(vt, corner);
+        normal_corners.push(vn, corner);
+      };
+      PlainCorner plain[3];
+      const char* eol = in.position();
+      if (plain_triangle(eol, in.end_of_text(), plain)) {
+        for (const PlainCorner& c : plain) {
+          const Index v = v_res.resolve(c.v, positions.size(), in, "vertex");
+          const Index vt = c.vt == 0 ? kInvalidIndex : vt_res.resolve(c.vt, uv_values.size(), in, "texture coordinate");
+          const Index vn = c.vn == 0 ? kInvalidIndex : vn_res.resolve(c.vn, normal_values.size(), in, "normal");
+          push_corner(v, vt, vn);
+        }
+        in.advance(static_cast<std::size_t>(eol - in.position()));
+      }
       while (!in.at_eol('#')) {
         const auto v = integer(in, "a vertex index");
-        indices.push_back(resolve(v_res, v, positions.size(), "vertex"));
+        const Index vertex = resolve(v_res, v, positions.size(), "vertex");
         Index vt = kInvalidIndex, vn = kInvalidIndex;
         if (in.peek() == '/') {
           in.advance();
@@ -228,9 +332,7 @@ void ObjPiece::parse(TextCursor& in, const ReadOptions& options) {
             vn = resolve(vn_res, raw, normal_values.size(), "normal");
           }
         }
-        const std::size_t corner = indices.size() - 1;
-        uv_corners.push(vt, corner);
-        normal_corners.push(vn, corner);
+        push_corner(vertex, vt, vn);
         if (!TextCursor::is_space(in.peek()) && in.peek() != '#' && !in.at_end() && !in.at_continuation()) {
           in.fail_expected("a face corner");
         }

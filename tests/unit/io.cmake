@@ -4,8 +4,10 @@ meshlod_add_test(test_io
   ${CMAKE_CURRENT_LIST_DIR}/io/test_formats.cpp
   ${CMAKE_CURRENT_LIST_DIR}/io/test_errors.cpp
   ${CMAKE_CURRENT_LIST_DIR}/io/test_atomic_file.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/io/test_obj_pieces.cpp)
-# test_obj_pieces checks the OBJ reader's private piece splitting (src/io/detail).
+  ${CMAKE_CURRENT_LIST_DIR}/io/test_obj_pieces.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/io/test_decimal_parse.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/io/test_obj_fast_paths.cpp)
+# test_obj_pieces, test_obj_fast_paths and test_decimal_parse check the readers' private helpers (src/io/detail).
 target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 # Real-world data (scripts/fetch-data.sh); skipped when the cache is absent. Slow: ctest label `integration`.

@@ -1,6 +1,7 @@
 #include "io/detail/obj_chunks.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
 
 #if defined(__SSE2__)
@@ -50,38 +51,18 @@ ObjLineCounts count_obj_lines(std::span<const char> text) {
   classify_line(p, end, c);
   std::size_t i = 0;
 #if defined(__SSE2__)
-  // Per 16 newline candidates: compare the byte, the next and the one after against the statement letters, and
-  // count matches in byte lanes (a comparison gives 0 or -1; subtracting it adds 1), summed before a lane can
-  // overflow at 255.
-  const __m128i newline = _mm_set1_epi8('\n'), letter_v = _mm_set1_epi8('v'), letter_f = _mm_set1_epi8('f');
-  const __m128i space = _mm_set1_epi8(' '), letter_t = _mm_set1_epi8('t'), letter_n = _mm_set1_epi8('n');
-  const auto lane_sum = [](__m128i lanes) {
-    const __m128i sums = _mm_sad_epu8(lanes, _mm_setzero_si128());
-    return static_cast<std::size_t>(_mm_cvtsi128_si32(sums)) +
-           static_cast<std::size_t>(_mm_cvtsi128_si32(_mm_srli_si128(sums, 8)));
-  };
-  while (i + 18 <= n) {
-    __m128i lines = _mm_setzero_si128(), vs = lines, vts = lines, vns = lines, fs = lines;
-    const std::size_t stop = std::min(n - 17, i + 255 * 16);
-    for (; i < stop; i += 16) {
-      const __m128i at = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + i));
-      const __m128i next = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + i + 1));
-      const __m128i after = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + i + 2));
-      const __m128i is_newline = _mm_cmpeq_epi8(at, newline);
-      const __m128i v_line = _mm_and_si128(is_newline, _mm_cmpeq_epi8(next, letter_v));
-      const __m128i f_line = _mm_and_si128(is_newline, _mm_cmpeq_epi8(next, letter_f));
-      const __m128i space_after = _mm_cmpeq_epi8(after, space);
-      lines = _mm_sub_epi8(lines, is_newline);
-      vs = _mm_sub_epi8(vs, _mm_and_si128(v_line, space_after));
-      vts = _mm_sub_epi8(vts, _mm_and_si128(v_line, _mm_cmpeq_epi8(after, letter_t)));
-      vns = _mm_sub_epi8(vns, _mm_and_si128(v_line, _mm_cmpeq_epi8(after, letter_n)));
-      fs = _mm_sub_epi8(fs, _mm_and_si128(f_line, space_after));
+  // A newline mask per 16 bytes; each newline found (one per ~25 bytes in a mesh file) classifies its line. Lines
+  // of the same statement come in long runs, so the branches of classify_line are predicted.
+  const __m128i newline = _mm_set1_epi8('\n');
+  for (; i + 16 <= n; i += 16) {
+    auto mask = static_cast<unsigned>(
+        _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + i)), newline)));
+    while (mask != 0) {
+      const auto j = static_cast<std::size_t>(std::countr_zero(mask));
+      mask &= mask - 1;
+      ++c.newlines;
+      classify_line(p + i + j + 1, end, c);
     }
-    c.newlines += lane_sum(lines);
-    c.v += lane_sum(vs);
-    c.vt += lane_sum(vts);
-    c.vn += lane_sum(vns);
-    c.f += lane_sum(fs);
   }
 #endif
   for (; i < n; ++i) {

@@ -8,14 +8,16 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <type_traits>
 
+#include "io/detail/decimal_parse.hpp"
 #include "meshlod/core/error.hpp"
 
 namespace meshlod::io_detail {
 
 /// A forward cursor over text that knows its line, shared by the OBJ, OFF, ASCII PLY and ASCII STL parsers.
-/// Numbers are parsed with std::from_chars (locale-free, no allocation, the fastest standard parser); a
-/// leading '+' is accepted. Lines end with "\n" or "\r\n"; '\r' counts as a blank.
+/// Numbers are parsed with std::from_chars (locale-free, no allocation, the fastest standard parser), doubles with
+/// parse_decimal (the same results, faster on short decimals); a leading '+' is accepted. Lines end with "\n" or "\r\n"; '\r' counts as a blank.
 class TextCursor {
  public:
   TextCursor(std::span<const std::byte> data, const std::string& name)
@@ -28,6 +30,7 @@ class TextCursor {
   [[nodiscard]] const char* position() const { return p_; }
   [[nodiscard]] std::size_t offset() const { return static_cast<std::size_t>(p_ - begin_); }
   [[nodiscard]] std::size_t remaining() const { return static_cast<std::size_t>(end_ - p_); }
+  [[nodiscard]] const char* end_of_text() const { return end_; }
   [[nodiscard]] char peek() const { return p_ < end_ ? *p_ : '\0'; }
   void advance(std::size_t n = 1) { p_ += n; }
 
@@ -95,7 +98,7 @@ class TextCursor {
     skip_blanks();
     const char* s = p_;
     if (s < end_ && *s == '+') ++s;
-    const auto [ptr, ec] = std::from_chars(s, end_, value);
+    const auto [ptr, ec] = parse(s, value);
     if (ec != std::errc{} || (ptr < end_ && !is_space(*ptr) && !is_terminator(*ptr))) return false;
     p_ = ptr;
     return true;
@@ -151,6 +154,14 @@ class TextCursor {
   void enable_line_continuations() { continuations_ = true; }
 
  private:
+  template <typename T>
+  std::from_chars_result parse(const char* s, T& value) const {
+    if constexpr (std::is_same_v<T, double>) {
+      return parse_decimal(s, end_, value);
+    } else {
+      return std::from_chars(s, end_, value);
+    }
+  }
   [[nodiscard]] bool is_terminator(char c) const {
     return terminators_.find(c) != std::string_view::npos || (continuations_ && c == '\\');
   }
