@@ -5,6 +5,8 @@
 #include <bit>
 #include <cmath>
 #include <tbb/parallel_for.h>
+#include <utility>
+#include <vector>
 
 #include "solid/detail/surface_field.hpp"
 
@@ -38,9 +40,11 @@ int cube_edge_lower_corner(int edge) {
 
 /// The loops of a cell whose corners are inside where bit c of `inside` is set: for each face, walking its corners
 /// counter-clockwise seen from outside the cell, each edge leaving an inside corner is joined to the edge entering
-/// the run of inside corners it closes (two diagonal inside corners are thus cut off one by one). Returns the
-/// successor of each crossing edge in its loop (-1 for edges without a crossing).
-std::array<int, 12> loop_successors(unsigned inside) {
+/// the run of inside corners it closes, so two diagonal inside corners are cut off one by one; on the faces of
+/// `joined` (bit axis·2 + side) they are joined instead: each edge leaving an inside corner goes to the edge
+/// entering the next one, which cuts off the two outside corners. Returns the successor of each crossing edge in its
+/// loop (-1 for edges without a crossing).
+std::array<int, 12> loop_successors(unsigned inside, unsigned joined) {
   std::array<int, 12> next;
   next.fill(-1);
   for (int axis = 0; axis < 3; ++axis) {
@@ -53,8 +57,13 @@ std::array<int, 12> loop_successors(unsigned inside) {
         ring[i] = (side << axis) | (uv[0] << u) | (uv[1] << v);
       }
       const auto in = [&](int i) { return ((inside >> ring[(i + 4) % 4]) & 1) != 0; };
+      const bool join = ((joined >> (axis * 2 + side)) & 1) != 0;
       for (int i = 0; i < 4; ++i) {
         if (!in(i) || in(i + 1)) continue;
+        if (join) {
+          next[cube_edge(ring[i], ring[(i + 1) % 4])] = cube_edge(ring[(i + 1) % 4], ring[(i + 2) % 4]);
+          continue;
+        }
         int j = i;
         while (in(j)) --j;
         next[cube_edge(ring[i], ring[(i + 1) % 4])] = cube_edge(ring[(j + 4) % 4], ring[(j + 5) % 4]);
@@ -62,6 +71,62 @@ std::array<int, 12> loop_successors(unsigned inside) {
     }
   }
   return next;
+}
+
+/// The faces (bit axis·2 + side) of a cell with two diagonal inside corners, bit c of `inside` set for inside
+/// corners.
+unsigned ambiguous_faces(unsigned inside) {
+  unsigned faces = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    for (int side = 0; side < 2; ++side) {
+      const auto in = [&](int bu, int bv) { return (inside >> ((side << axis) | (bu << u) | (bv << v))) & 1; };
+      if (in(0, 0) == in(1, 1) && in(0, 1) == in(1, 0) && in(0, 0) != in(0, 1)) faces |= 1u << (axis * 2 + side);
+    }
+  }
+  return faces;
+}
+
+/// Whether an ambiguous face (lower corner `lower`, normal `axis`, the corner at its origin inside when
+/// `corner_00_inside`) joins its inside corners: when they are connected through the input's inside on the face, as
+/// seen on a grid of samples over it (4-connected). Cutting off the corners of a part that crosses the face between
+/// them would drill a spurious handle through it. Both cells of the face sample the same points, so they agree and
+/// the loops still close up.
+bool joins_inside_corners(const SurfaceField& field, const SolidOctree& octree, const Coords& lower, int axis,
+                          double cell_side, bool corner_00_inside) {
+  constexpr int kSteps = 16, kSide = kSteps + 1;
+  const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+  const Vec3 origin(static_cast<double>(lower[0]), static_cast<double>(lower[1]), static_cast<double>(lower[2]));
+  std::array<std::uint8_t, kSide * kSide> inside{};  // at (i, j): u = i / kSteps, v = j / kSteps
+  for (int j = 0; j < kSide; ++j) {
+    for (int i = 0; i < kSide; ++i) {
+      const bool corner = (i == 0 || i == kSteps) && (j == 0 || j == kSteps);
+      if (corner) {  // the corners' own signs, which the octree may have forced
+        inside[j * kSide + i] = ((i == 0) == (j == 0)) == corner_00_inside;
+        continue;
+      }
+      Vec3 p = origin;
+      p[u] += static_cast<double>(i) / kSteps;
+      p[v] += static_cast<double>(j) / kSteps;
+      inside[j * kSide + i] = field.sample(octree.to_mesh_units(p * cell_side)).inside;
+    }
+  }
+  const int start = corner_00_inside ? 0 : kSteps, goal = corner_00_inside ? kSide * kSide - 1 : kSteps * kSide;
+  std::vector<int> stack{start};
+  inside[start] = 2;  // reached
+  while (!stack.empty()) {
+    const int at = stack.back();
+    stack.pop_back();
+    if (at == goal) return true;
+    const int i = at % kSide, j = at / kSide;
+    for (const auto& [di, dj] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+      const int ni = i + di, nj = j + dj;
+      if (ni < 0 || nj < 0 || ni >= kSide || nj >= kSide || inside[nj * kSide + ni] != 1) continue;
+      inside[nj * kSide + ni] = 2;
+      stack.push_back(nj * kSide + ni);
+    }
+  }
+  return false;
 }
 
 }  // namespace
@@ -110,7 +175,17 @@ LevelSurface build_level_surface(const SolidOctree& octree, int level, bool with
       inside |= static_cast<unsigned>(is_inside[corner_index[b]]) << b;
     }
     if (inside == 0 || inside == 255) continue;
-    const std::array<int, 12> next = loop_successors(inside);
+    unsigned joined = 0;
+    const unsigned ambiguous = ambiguous_faces(inside);
+    for (int face = 0; face < 6; ++face) {
+      if (((ambiguous >> face) & 1) == 0) continue;
+      const int axis = face / 2;
+      Coords lower = c;
+      lower[axis] += face % 2;
+      const bool corner_00_inside = ((inside >> ((face % 2) << axis)) & 1) != 0;
+      if (joins_inside_corners(field, octree, lower, axis, out.cell_side, corner_00_inside)) joined |= 1u << face;
+    }
+    const std::array<int, 12> next = loop_successors(inside, joined);
     std::array<bool, 12> used{};
     for (int start = 0; start < 12; ++start) {
       if (next[start] < 0 || used[start]) continue;

@@ -162,7 +162,11 @@ void make_feasible(const SolidOctree& octree, const LevelSurface& surface, const
 }
 
 /// The dual of the loops: around every crossing, the loops of its four cells in their cyclic order (each loop
-/// holding u → v is followed by the one holding v → u), one quad per crossing, split along its shorter diagonal.
+/// holding u → v is followed by the one holding v → u), one quad per crossing. Two loops of neighbouring cells that
+/// share two segments of their common cell face (a face with two diagonal inside corners, both cut off within one
+/// loop on each side) would be joined by two quads' edges at once, a non-manifold edge; each such dual edge is split
+/// at a vertex appended after the loops' ones, the midpoint of its segment, which lies on the common face and so in
+/// both cells. Quads are split along their shorter diagonal, split ones fanned from a split vertex.
 IndexedMesh dual_triangles(const LevelSurface& surface, std::vector<Vec3> positions) {
   std::vector<std::pair<std::uint64_t, Index>> directed;  // (u << 32 | v) -> loop
   std::vector<std::pair<Index, Index>> a_loop_of(surface.crossings.size(), {kInvalidIndex, 0});
@@ -181,17 +185,46 @@ IndexedMesh dual_triangles(const LevelSurface& surface, std::vector<Vec3> positi
     if (it == directed.end() || it->first != key) throw std::logic_error("solid: loops do not close up");
     return it->second;
   };
+  const auto pair_key = [](Index a, Index b) { return (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b); };
+  // Dual edges (loop pairs) held by more than one segment; a segment is the loop edge u -> v with u < v.
+  std::vector<std::uint64_t> loop_pairs, repeated;
+  for (const auto& [edge, loop] : directed) {
+    const auto u = static_cast<Index>(edge >> 32), v = static_cast<Index>(edge);
+    if (u < v) loop_pairs.push_back(pair_key(loop, loop_with_edge(v, u)));
+  }
+  std::sort(loop_pairs.begin(), loop_pairs.end());
+  for (std::size_t n = 1; n < loop_pairs.size(); ++n) {
+    if (loop_pairs[n] == loop_pairs[n - 1] && (repeated.empty() || repeated.back() != loop_pairs[n])) {
+      repeated.push_back(loop_pairs[n]);
+    }
+  }
+  std::vector<std::pair<std::uint64_t, Index>> split_segments;  // segment (min << 32 | max crossing) -> vertex
+  const auto split_vertex = [&](Index u, Index v) {
+    const std::uint64_t segment = pair_key(u, v);
+    const auto it = std::lower_bound(split_segments.begin(), split_segments.end(), std::make_pair(segment, Index{0}));
+    if (it != split_segments.end() && it->first == segment) return it->second;
+    if (!std::binary_search(repeated.begin(), repeated.end(), pair_key(loop_with_edge(u, v), loop_with_edge(v, u)))) {
+      return kInvalidIndex;
+    }
+    const auto vertex = static_cast<Index>(positions.size());
+    positions.push_back(0.5 * (surface.crossings[u] + surface.crossings[v]));
+    split_segments.insert(it, {segment, vertex});
+    return vertex;
+  };
+
   IndexedMesh mesh;
-  mesh.positions = std::move(positions);
-  std::vector<Index> ring;
+  std::vector<Index> ring, polygon;
+  std::vector<Index> ring_segment_ends;  // the crossing w of the segment v-w between ring[i] and ring[i + 1]
   for (Index v = 0; v < surface.crossings.size(); ++v) {
     ring.clear();
+    ring_segment_ends.clear();
     auto [loop, at] = a_loop_of[v];
     const Index first = loop;
     do {
       ring.push_back(loop);
       const Index begin = surface.loop_offsets[loop], n = surface.loop_offsets[loop + 1] - begin;
       const Index previous = surface.loop_vertices[begin + (at + n - 1) % n];
+      ring_segment_ends.push_back(previous);
       loop = loop_with_edge(v, previous);
       const Index nb = surface.loop_offsets[loop], nn = surface.loop_offsets[loop + 1] - nb;
       at = 0;
@@ -199,7 +232,23 @@ IndexedMesh dual_triangles(const LevelSurface& surface, std::vector<Vec3> positi
       if (ring.size() > 4 || at >= nn) throw std::logic_error("solid: a crossing is not surrounded by four loops");
     } while (loop != first);
     if (ring.size() != 4) throw std::logic_error("solid: a crossing is not surrounded by four loops");
-    const auto& p = mesh.positions;
+    polygon.clear();
+    std::size_t fan_start = 0;
+    for (std::size_t i = 0; i < 4; ++i) {
+      polygon.push_back(ring[i]);
+      const Index split = split_vertex(v, ring_segment_ends[i]);
+      if (split == kInvalidIndex) continue;
+      fan_start = polygon.size();
+      polygon.push_back(split);
+    }
+    if (polygon.size() > 4) {
+      const std::size_t n = polygon.size();
+      for (std::size_t i = 1; i + 1 < n; ++i) {
+        mesh.add_triangle(polygon[fan_start], polygon[(fan_start + i) % n], polygon[(fan_start + i + 1) % n]);
+      }
+      continue;
+    }
+    const auto& p = positions;
     if ((p[ring[0]] - p[ring[2]]).squaredNorm() <= (p[ring[1]] - p[ring[3]]).squaredNorm()) {
       mesh.add_triangle(ring[0], ring[1], ring[2]);
       mesh.add_triangle(ring[0], ring[2], ring[3]);
@@ -208,6 +257,7 @@ IndexedMesh dual_triangles(const LevelSurface& surface, std::vector<Vec3> positi
       mesh.add_triangle(ring[1], ring[3], ring[0]);
     }
   }
+  mesh.positions = std::move(positions);
   return mesh;
 }
 
@@ -419,8 +469,12 @@ std::vector<bool> drop_straight_vertices(const std::vector<Vec3>& positions, std
 }  // namespace
 
 IndexedMesh planar_mesh(const SolidOctree& octree, const LevelSurface& surface, bool simplify) {
-  const VertexChoices choices = vertex_choices(surface);
+  VertexChoices choices = vertex_choices(surface);
   IndexedMesh triangles = dual_triangles(surface, choices.preferred);
+  // The split vertices lie on their cell face already: their only place.
+  const auto loops = static_cast<std::ptrdiff_t>(choices.in_cell.size());
+  choices.in_cell.insert(choices.in_cell.end(), triangles.positions.begin() + loops, triangles.positions.end());
+  choices.corner.resize(triangles.vertex_count(), false);
   make_feasible(octree, surface, choices, triangles);
   if (signed_volume(triangles) < 0) {
     for (std::size_t t = 0; t < triangles.face_count(); ++t) std::swap(triangles.indices[3 * t + 1], triangles.indices[3 * t + 2]);

@@ -103,6 +103,26 @@ TEST_P(ReconstructSolid, IsAFeasibleClosedManifoldWithinTheBound) {
   }
 }
 
+// A plate thinner than a cell, on the diagonal plane x = y of the grid: on every cell face it crosses, the two grid
+// corners on its mid-plane are inside and the other two outside, and the plate joins them. Cutting those corners off
+// (as a fixed ambiguity rule does) would break it into one rod per grid line (3, 7, 15, 31 of them at levels 2-5);
+// joining them keeps it one piece.
+TEST_P(ReconstructSolid, ThinDiagonalPlateStaysOnePiece) {
+  IndexedMesh plate = box(Vec3(-1, -0.02, -0.5), Vec3(1, 0.02, 0.5));
+  const Eigen::Matrix3d quarter_turn = Eigen::AngleAxisd(0.25 * 3.141592653589793, Vec3::UnitZ()).toRotationMatrix();
+  for (Vec3& p : plate.positions) p = quarter_turn * p;  // symmetric about the origin, the root's centre
+  const SolidOctree octree(plate, {.depth = 5});
+  for (int level = 2; level <= 5; ++level) {
+    SCOPED_TRACE("level " + std::to_string(level));
+    const SolidLevel p = reconstruct_solid(octree, level, {.method = GetParam()});
+    const MeshInfo info = mesh_info(p.mesh);
+    EXPECT_TRUE(info.closed && info.manifold && info.oriented);
+    EXPECT_EQ(info.components, 1u);
+    EXPECT_EQ(info.genus, 0);
+    EXPECT_LE(compare(plate, p.mesh, {.samples = 20000}).hausdorff, p.error_bound);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Methods, ReconstructSolid,
                          ::testing::Values(SolidMethod::marching_cubes, SolidMethod::planar),
                          [](const auto& method) {
