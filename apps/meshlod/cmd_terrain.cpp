@@ -172,7 +172,8 @@ TerrainBuild build_terrain(const HeightField& field, const TerrainOptions& o, do
     b.stop_reason = stop_reason_name(result.stop_reason);
   } else {
     const auto start = std::chrono::steady_clock::now();
-    const RtinModel model(field);
+    // --faces searches over tolerances, which needs the exact model; one tolerance builds faster.
+    const RtinModel model = o.faces ? RtinModel(field) : RtinModel(field, RtinBorderErrors{}, tolerance);
     if (o.faces) b.tolerance = rtin_tolerance_for_faces(model, *o.faces);
     b.mesh = model.extract(b.tolerance, &b.bound);
     b.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

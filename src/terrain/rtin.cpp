@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -24,7 +25,14 @@ bool is_power_of_two(std::size_t n) { return n != 0 && (n & (n - 1)) == 0; }
 RtinModel::RtinModel(const HeightField& field) : RtinModel(field, RtinBorderErrors{}) {}
 
 RtinModel::RtinModel(const HeightField& field, const RtinBorderErrors& floors)
-    : field_(&field), size_(field.width()) {
+    : RtinModel(field, floors, std::optional<double>()) {}
+
+RtinModel::RtinModel(const HeightField& field, const RtinBorderErrors& floors, double tolerance)
+    : RtinModel(field, floors, std::optional<double>(tolerance)) {}
+
+RtinModel::RtinModel(const HeightField& field, const RtinBorderErrors& floors, std::optional<double> tolerance)
+    : field_(&field), size_(field.width()), tolerance_(tolerance) {
+  if (tolerance && !(*tolerance >= 0.0)) throw InvalidInput("RtinModel: the tolerance must be >= 0");
   if (field.width() != field.height() || field.width() < 3 || !is_power_of_two(field.width() - 1)) {
     throw InvalidInput(fmt::format("RTIN needs a square (2^k + 1)^2 grid, this one is {} x {} (use the delaunay "
                                    "method, or back-fill the grid)",
@@ -33,6 +41,9 @@ RtinModel::RtinModel(const HeightField& field, const RtinBorderErrors& floors)
   const std::int64_t n = static_cast<std::int64_t>(size_);
   const std::int64_t tile = n - 1;
   errors_.assign(size_ * size_, 0.0);
+  // For one tolerance, upper bounds of the triangles' errors per midpoint (both triangles of its diamond).
+  std::vector<double> upper;
+  if (tolerance) upper.assign(size_ * size_, 0.0);
   // The floors go in first: the build takes the max with what is there, and propagates it towards the root.
   for (int side = 0; side < 4; ++side) {
     const std::vector<double>& line = floors.lines[static_cast<std::size_t>(side)];
@@ -87,26 +98,51 @@ RtinModel::RtinModel(const HeightField& field, const RtinBorderErrors& floors)
     }
     const std::int64_t mx = (ax + bx) >> 1, my = (ay + by) >> 1;
     const std::int64_t leg = std::abs(ax - cx) + std::abs(ay - cy);  // 1-norm of a leg
-    double exact;
+    const std::size_t m = static_cast<std::size_t>(my * n + mx);
+    // Children (c, a, m) and (b, c, m) have their hypotenuse midpoints at (a + c) / 2 and (b + c) / 2, grid points
+    // unless the children are the finest (unsplittable) level.
+    const bool has_children = ((ax + cx) & 1) == 0 && ((ay + cy) & 1) == 0;
+    const std::size_t c1 = static_cast<std::size_t>(((ay + cy) >> 1) * n + ((ax + cx) >> 1));
+    const std::size_t c2 = static_cast<std::size_t>(((by + cy) >> 1) * n + ((bx + cx) >> 1));
+    const double children = has_children ? std::max(errors_[c1], errors_[c2]) : 0.0;
+    double exact;  // E(T), or for one tolerance an upper bound of it where that decides the same
     if (leg == 2 && ax != cx && ay != cy) {
       // Legs are unit diagonals, hypotenuse of length 2: samples a, b, c, m; only m is not a vertex.
       exact = is_valid(cx, cy) ? mid_error(ax, ay, bx, by) : kNoData;
     } else if (leg == 2) {
       // Legs of length 2 along the axes: samples are the vertices and the three edge midpoints.
       exact = std::max({mid_error(ax, ay, bx, by), mid_error(ax, ay, cx, cy), mid_error(bx, by, cx, cy)});
+    } else if (!tolerance) {
+      exact = scan_error(ax, ay, bx, by, cx, cy);
     } else {
-      const terrain_detail::TriangleScan scan = terrain_detail::scan_triangle(
-          h, valid, n, ax, ay, height(ax, ay), bx, by, height(bx, by), cx, cy, height(cx, cy));
-      exact = scan.has_invalid ? kNoData : scan.error;
+      // Within child C, |h - plane(T)| <= |h - plane(C)| + |plane(C) - plane(T)|, and plane(C) - plane(T) is linear
+      // on C and 0 at its corners but m, where it is m's own error d: so E(T) <= max(E(children)) + d, and
+      // E(T) >= d since m lies in T. The exact scan is needed only when neither bound nor a split already forced
+      // by the partner or the children settles whether E(T) exceeds the tolerance.
+      const double d = mid_error(ax, ay, bx, by);
+      const double bound = std::max(upper[c1], upper[c2]) + d;
+      if (std::max(errors_[m], children) > *tolerance || d > *tolerance) {
+        exact = d;  // the split is decided; d is what is known of E(T)
+        upper[m] = std::max(upper[m], bound);
+      } else {
+        exact = bound <= *tolerance ? bound : scan_error(ax, ay, bx, by, cx, cy);
+        upper[m] = std::max(upper[m], exact);
+      }
     }
-    double e = std::max(errors_[my * n + mx], exact);
-    // Children (c, a, m) and (b, c, m) have their hypotenuse midpoints at (a + c) / 2 and (b + c) / 2, grid points
-    // unless the children are the finest (unsplittable) level.
-    if (((ax + cx) & 1) == 0 && ((ay + cy) & 1) == 0) {
-      e = std::max({e, errors_[((ay + cy) >> 1) * n + ((ax + cx) >> 1)], errors_[((by + cy) >> 1) * n + ((bx + cx) >> 1)]});
-    }
-    errors_[my * n + mx] = e;
+    if (tolerance && leg == 2) upper[m] = std::max(upper[m], exact);
+    errors_[m] = std::max({errors_[m], exact, children});
   }
+}
+
+double RtinModel::scan_error(std::int64_t ax, std::int64_t ay, std::int64_t bx, std::int64_t by, std::int64_t cx,
+                             std::int64_t cy) const {
+  const HeightField& field = *field_;
+  const auto n = static_cast<std::int64_t>(size_);
+  const double* h = field.heights().data();
+  const terrain_detail::TriangleScan scan = terrain_detail::scan_triangle(
+      h, field.is_complete() ? nullptr : field.valid_mask().data(), n, ax, ay, h[ay * n + ax], bx, by, h[by * n + bx],
+      cx, cy, h[cy * n + cx]);
+  return scan.has_invalid ? std::numeric_limits<double>::infinity() : scan.error;
 }
 
 std::size_t RtinModel::border_offset(int side, std::size_t i) const {
@@ -144,7 +180,14 @@ void traverse(const std::vector<double>& errors, std::int64_t n, double max_erro
 
 }  // namespace
 
+void RtinModel::check_tolerance(double max_error) const {
+  if (tolerance_ && max_error != *tolerance_) {
+    throw InvalidInput(fmt::format("RtinModel: built for the tolerance {}, asked for {}", *tolerance_, max_error));
+  }
+}
+
 std::size_t RtinModel::count_faces(double max_error) const {
+  check_tolerance(max_error);
   std::size_t faces = 0;
   auto emit = [&](std::int64_t, std::int64_t, std::int64_t, std::int64_t, std::int64_t, std::int64_t) { ++faces; };
   const auto n = static_cast<std::int64_t>(size_), t = n - 1;
@@ -154,6 +197,7 @@ std::size_t RtinModel::count_faces(double max_error) const {
 }
 
 IndexedMesh RtinModel::extract(double max_error, double* bound) const {
+  check_tolerance(max_error);
   IndexedMesh mesh;
   const auto n = static_cast<std::int64_t>(size_), t = n - 1;
   const HeightField& field = *field_;
@@ -197,7 +241,7 @@ RtinResult rtin_triangulate(const HeightField& field, const RtinSettings& settin
   if (!(settings.max_error >= 0.0)) throw InvalidInput("rtin_triangulate: max_error must be >= 0");
   const auto start = std::chrono::steady_clock::now();
   RtinResult result;
-  const RtinModel model(field);
+  const RtinModel model(field, RtinBorderErrors{}, settings.max_error);
   result.mesh = model.extract(settings.max_error, &result.error_bound);
   result.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -121,7 +121,7 @@ TileMesh greedy_tile(const HeightField& field, const TileBox& b, double toleranc
 TileMesh rtin_tile(const HeightField& field, const TileBox& b, double tolerance, const RtinBorderErrors& floors,
                    RtinBorderErrors& border) {
   const HeightField tile = cut_tile(field, b);
-  const RtinModel model(tile, floors);
+  const RtinModel model(tile, floors, tolerance);
   border = model.border_errors();
   double bound = 0.0;
   IndexedMesh mesh = model.extract(tolerance, &bound);
@@ -186,16 +186,21 @@ RtinBorderErrors facing_floors(const Tiling& tiling, const std::vector<RtinBorde
   return floors;
 }
 
-// Both sides of every shared border hold the same errors, so they split the same midpoints.
-bool borders_agree(const Tiling& tiling, const std::vector<RtinBorderErrors>& borders) {
+// Both sides of every shared border split the same midpoints.
+bool borders_agree(const Tiling& tiling, const std::vector<RtinBorderErrors>& borders, double tolerance) {
+  const auto same_splits = [&](const std::vector<double>& a, const std::vector<double>& b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                      [&](double x, double y) { return (x > tolerance) == (y > tolerance); });
+  };
   for (std::size_t tile = 0; tile < tiling.count(); ++tile) {
     const std::size_t tx = tile % tiling.count_x, ty = tile / tiling.count_x;
     const auto& lines = borders[tile].lines;
-    if (tx + 1 < tiling.count_x && lines[RtinBorderErrors::east] != borders[tile + 1].lines[RtinBorderErrors::west]) {
+    if (tx + 1 < tiling.count_x &&
+        !same_splits(lines[RtinBorderErrors::east], borders[tile + 1].lines[RtinBorderErrors::west])) {
       return false;
     }
     if (ty + 1 < tiling.count_y &&
-        lines[RtinBorderErrors::south] != borders[tile + tiling.count_x].lines[RtinBorderErrors::north]) {
+        !same_splits(lines[RtinBorderErrors::south], borders[tile + tiling.count_x].lines[RtinBorderErrors::north])) {
       return false;
     }
   }
@@ -238,15 +243,16 @@ TiledTerrainResult tiled_triangulate(const HeightField& field, const TiledTerrai
       for (std::size_t tile = first; tile < end; ++tile) welder.add(meshes[tile - first], tiling.box(tile));
     }
   } else {
-    // Rebuild every tile with its neighbours' border errors as floors until both sides of every border hold the
-    // same errors, and so split the same midpoints. Errors only rise, each round by at least one bintree level's
-    // crossing, towards the fixpoint where they agree, so this ends (in practice after two or three rounds).
+    // Rebuild every tile with its neighbours' border errors as floors until both sides of every border split the
+    // same midpoints. Whether a midpoint splits only ever turns from no to yes between rounds (a floor above the
+    // tolerance forces the split, and forced splits only force more), towards the fixpoint where both sides agree,
+    // so this ends (in practice after two or three rounds).
     std::vector<RtinBorderErrors> last, next(tiling.count());
     for (result.rounds = 1;; ++result.rounds) {
       run_tiles(0, tiling.count(), [&](std::size_t tile) {
         return rtin_tile(field, tiling.box(tile), settings.max_error, facing_floors(tiling, last, tile), next[tile]);
       });
-      if (borders_agree(tiling, next)) break;
+      if (borders_agree(tiling, next, settings.max_error)) break;
       last = next;
     }
     for (std::size_t tile = 0; tile < tiling.count(); ++tile) welder.add(meshes[tile], tiling.box(tile));

@@ -2,6 +2,8 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "meshlod/core/indexed_mesh.hpp"
@@ -45,11 +47,20 @@ class RtinModel {
   /// line does not hold size() values.
   RtinModel(const HeightField& field, const RtinBorderErrors& floors);
 
+  /// A model for one tolerance (extract() and count_faces() accept only that one): a triangle's exact error is
+  /// scanned only when cheap bounds cannot decide its split — the split is already forced by its diamond partner or
+  /// its children, its hypotenuse midpoint's own error (a lower bound) is above the tolerance, or its children's
+  /// bounds plus that error (an upper bound) are within it. err[] then holds, per midpoint, a value above the
+  /// tolerance exactly when the exact model's is, and >= the exact error where it is not. Same mesh as the exact
+  /// model at that tolerance, in a fraction of the time.
+  RtinModel(const HeightField& field, const RtinBorderErrors& floors, double tolerance);
+
   /// err[] on the four outer lines (which include the floors given).
   [[nodiscard]] RtinBorderErrors border_errors() const;
 
   /// The mesh whose every triangle has an exact max vertical error <= max_error (height units), crack-free.
   /// O(output). `bound` (if not null) receives the largest err[] of the emitted triangles: the guaranteed bound.
+  /// Throws InvalidInput if the model was built for another tolerance.
   [[nodiscard]] IndexedMesh extract(double max_error, double* bound = nullptr) const;
 
   /// Face count extract(max_error) would produce, without building it. O(output).
@@ -60,10 +71,16 @@ class RtinModel {
   [[nodiscard]] double error_at(std::size_t x, std::size_t y) const { return errors_[y * size_ + x]; }
 
  private:
+  RtinModel(const HeightField& field, const RtinBorderErrors& floors, std::optional<double> tolerance);
   [[nodiscard]] std::size_t border_offset(int side, std::size_t i) const;
+  // The exact error of triangle a, b, c (grid points), infinite if it holds no-data.
+  [[nodiscard]] double scan_error(std::int64_t ax, std::int64_t ay, std::int64_t bx, std::int64_t by,
+                                  std::int64_t cx, std::int64_t cy) const;
+  void check_tolerance(double max_error) const;
 
   const HeightField* field_;
   std::size_t size_ = 0;  // samples per side, 2^k + 1
+  std::optional<double> tolerance_;  // set: a model for this tolerance only
   std::vector<double> errors_;
 };
 

@@ -80,6 +80,32 @@ TEST(Rtin, NoDataHoleAndBorderAreHolesInTheMesh) {
   }
 }
 
+// The one-tolerance model skips scans only where bounds decide the split the same way, so its mesh is the exact
+// model's, triangle for triangle, and its bound is still a bound.
+TEST(Rtin, OneToleranceModelGivesTheExactModelsMesh) {
+  unsigned seed = 200;
+  std::vector<HeightField> fields;
+  for (std::size_t n : {3u, 5u, 17u, 65u, 129u}) fields.push_back(terrain_test::random_field(n, n, seed++, 4.0));
+  fields.push_back(terrain_test::holed_field(31));
+  HeightField smooth = terrain_test::random_field(129, 129, seed++, 0.0);  // where the upper bound decides most
+  fields.push_back(smooth);
+  for (const HeightField& f : fields) {
+    const RtinModel exact(f);
+    for (double tol : {0.0, 0.3, 1.0, 3.0, 10.0, 50.0}) {
+      SCOPED_TRACE(testing::Message() << f.width() << " tol " << tol);
+      const RtinModel fast(f, RtinBorderErrors{}, tol);
+      double bound = -1.0;
+      const IndexedMesh mesh = fast.extract(tol, &bound);
+      const IndexedMesh expected = exact.extract(tol);
+      EXPECT_EQ(mesh.indices, expected.indices);
+      EXPECT_EQ(mesh.positions, expected.positions);
+      EXPECT_LE(bound, tol);
+      EXPECT_LE(measure_terrain_error(mesh, f).max_error, bound + 1e-9);
+      EXPECT_THROW((void)fast.extract(tol + 1.0), InvalidInput);
+    }
+  }
+}
+
 TEST(Rtin, RejectsOtherGridSizes) {
   EXPECT_THROW(RtinModel(HeightField(10, 10)), InvalidInput);
   EXPECT_THROW(RtinModel(HeightField(17, 33)), InvalidInput);
