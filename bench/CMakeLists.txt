@@ -24,12 +24,19 @@ endif()
 add_executable(meshlod_compare_tool compare_tool.cpp)
 target_link_libraries(meshlod_compare_tool PRIVATE meshlod::meshlod meshlod_warnings)
 
-# simplify: meshlod qem/halfedge against meshopt_simplify and CGAL edge_collapse (GH, LT), time beside error.
+# simplify: meshlod qem/halfedge against meshopt_simplify, CGAL edge_collapse (GH, LT), OpenMesh's decimater and
+# Open3D's quadric decimation (when libopen3d-dev is installed), time and heap high-water mark beside error.
 find_package(meshoptimizer REQUIRED)
 find_package(CGAL REQUIRED)
-add_executable(meshlod_bench_simplify simplify_bench.cpp)
+find_package(OpenMesh CONFIG REQUIRED)
+find_package(Open3D CONFIG QUIET)
+add_executable(meshlod_bench_simplify simplify_bench.cpp heap_high_water.cpp)
 target_link_libraries(meshlod_bench_simplify PRIVATE meshlod::meshlod meshoptimizer::meshoptimizer CGAL::CGAL
-                                                     meshlod_warnings)
+                                                     OpenMeshCore OpenMeshTools meshlod_warnings)
+if(TARGET Open3D::Open3D)
+  target_link_libraries(meshlod_bench_simplify PRIVATE Open3D::Open3D)
+  target_compile_definitions(meshlod_bench_simplify PRIVATE MESHLOD_HAVE_OPEN3D=1)
+endif()
 
 # terrain: greedy Delaunay insertion and RTIN on the shared tile (peers: bench/terrain_peers.sh).
 meshlod_add_bench(meshlod_bench_terrain SOURCES terrain_bench.cpp)
