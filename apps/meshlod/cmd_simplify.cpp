@@ -1,7 +1,10 @@
+#include <utility>
+
 #include <fmt/format.h>
 
 #include "cli_support.hpp"
 #include "commands.hpp"
+#include "meshlod/metrics/attribute_error.hpp"
 #include "meshlod/metrics/compare.hpp"
 #include "meshlod/metrics/mesh_info.hpp"
 #include "meshlod/simplify/out_of_core.hpp"
@@ -120,6 +123,15 @@ Action add_simplify_command(CLI::App& app) {
   command->add_option("--boundary-weight", options->settings.boundary_weight,
                       "Weight of the boundary-preserving quadrics (0: borders erode freely)")
       ->check(CLI::NonNegativeNumber);
+  command->add_option("--normal-weight", options->settings.normal_weight,
+                      "qem, halfedge: weight of the per-vertex normals in the error metric (0: geometry only)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--color-weight", options->settings.color_weight,
+                      "qem, halfedge: weight of the per-vertex colours in the error metric (0: geometry only)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--uv-weight", options->settings.uv_weight,
+                      "qem, halfedge: weight of the per-vertex UVs in the error metric (0: geometry only)")
+      ->check(CLI::NonNegativeNumber);
   command->add_option("--threads", options->settings.threads, "Worker threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);
   command->add_flag("--measure", options->measure,
@@ -204,6 +216,16 @@ Action add_simplify_command(CLI::App& app) {
                              info.manifold ? "manifold" : "NOT manifold",
                              info.genus ? std::to_string(*info.genus) : "n/a", info.degenerate_faces,
                              *info.flipped_faces));
+      const AttributeErrorResult attributes = attribute_error(original, mesh);
+      Json attribute_json = Json::object();
+      for (const auto& [name, e] : {std::pair{"normal", attributes.normal}, std::pair{"color", attributes.color},
+                                    std::pair{"uv", attributes.uv}}) {
+        if (e.samples == 0) continue;
+        attribute_json[name] = {{"max", e.max}, {"mean", e.mean}};
+        print_line(options->common, fmt::format("  {} deviation from the input: max {:.3g}, mean {:.3g}{}", name,
+                                                e.max, e.mean, name == std::string("normal") ? " degrees" : ""));
+      }
+      if (!attribute_json.empty()) j["measured"]["attributes"] = attribute_json;
     }
     if (options->common.json) print_json(j);
     return static_cast<int>(kSuccess);

@@ -156,6 +156,28 @@ TEST_F(Cli, SimplifyKeepsCornerUvsAndTheirSeam) {
   }
 }
 
+TEST_F(Cli, SimplifyColorWeightKeepsAColourBorderAndReportsIt) {
+  // A flat grid, red left of x = 0.51 and blue right of it: only the colours tell the halves apart.
+  IndexedMesh mesh = generate::grid(40, 40);
+  for (const Vec3& p : mesh.positions) mesh.colors.push_back(p.x() < 0.51 ? Color(1, 0, 0, 1) : Color(0, 0, 1, 1));
+  write_mesh(mesh, path("two.ply"));
+  const auto colour_mean = [&](const std::string& options) {
+    const CliRun run = run_cli("simplify --json --measure --ratio 0.1 " + options + " " + path("two.ply") + " " +
+                               path("out.ply"));
+    EXPECT_EQ(run.status, 0) << run.err;
+    const nlohmann::json j = nlohmann::json::parse(run.out);
+    EXPECT_EQ(read_mesh(path("out.ply")).colors.size(), j["output_vertices"].get<std::size_t>());
+    return j["measured"]["attributes"]["color"]["mean"].get<double>();
+  };
+  const double plain = colour_mean("");
+  const double weighted = colour_mean("--color-weight 0.05");
+  EXPECT_LT(weighted, 0.5 * plain) << weighted << " vs " << plain;
+  EXPECT_EQ(run_cli("simplify --ratio 0.1 --color-weight=-1 " + path("two.ply") + " " + path("n.ply")).status, 2);
+  const CliRun nan = run_cli("simplify --ratio 0.1 --normal-weight nan " + path("two.ply") + " " + path("n.ply"));
+  EXPECT_EQ(nan.status, 4);  // through the parser's range check, refused by simplify() as invalid input
+  EXPECT_NE(nan.err.find("normal_weight"), std::string::npos) << nan.err;
+}
+
 TEST_F(Cli, SimplifyByVertexRemovalAndTriangleCollapse) {
   MESHLOD_SKIP_UNDER_SANITIZERS();
   write_mesh(generate::icosphere(4), path("ball.ply"));
