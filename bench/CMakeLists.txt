@@ -43,6 +43,9 @@ meshlod_add_bench(meshlod_bench_terrain SOURCES terrain_bench.cpp)
 target_compile_definitions(meshlod_bench_terrain PRIVATE
   MESHLOD_TERRAIN_TILE="${PROJECT_SOURCE_DIR}/../shared/data/terrain/bayhills-14-2625-6369.png")
 
+# attributes: qem and halfedge with attribute quadrics (normal, colour weights) against their weight-0 runs.
+meshlod_add_bench(meshlod_bench_attributes SOURCES attribute_bench.cpp)
+
 # cluster: meshlod's vertex clustering against meshopt_simplifySloppy, time beside target accuracy and error.
 meshlod_add_bench(meshlod_bench_cluster SOURCES cluster_bench.cpp LIBS meshoptimizer::meshoptimizer)
 

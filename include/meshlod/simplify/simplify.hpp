@@ -144,7 +144,8 @@ struct SimplifySettings {
   /// clamped to [0, 1]); halfedge keeps input values. 0 (the default) leaves the attributes out of the metric and
   /// carries the kept vertex's values, as without attributes. Ignored by the other methods and for attributes the
   /// mesh does not have; corner attributes are not weighted (their seams are kept, see simplify()). Range [0, ∞).
-  /// Useful values: 0.01–1 (a mesh's colour border survives at 0.01; docs/BENCHMARKS.md).
+  /// Useful values: 0.001–0.01 (on scanned meshes at 10 % of the faces, 0.003–0.01 keeps colour borders sharp for
+  /// 10–75 % more mean geometric error; docs/BENCHMARKS.md).
   double normal_weight = 0.0;
   double color_weight = 0.0;
   double uv_weight = 0.0;
