@@ -21,6 +21,7 @@
 #include "io/detail/common.hpp"
 #include "io/detail/decimal_parse.hpp"
 #include "io/detail/obj_chunks.hpp"
+#include "io/detail/piece_slot.hpp"
 #include "io/detail/text_cursor.hpp"
 
 namespace meshlod {
@@ -37,18 +38,23 @@ struct Resolver {
     if (raw > 0) {
       const auto index = static_cast<std::uint64_t>(raw);
       if (index > kInvalidIndex - 1) in.fail(fmt::format("{} index {} is too large", what, raw));
-      // A forward reference is legal only if the element appears later: remember the worst one for the end.
-      if (index > count && index > pending_max) {
-        pending_max = index;
-        pending_line = in.line();
-      }
-      return static_cast<Index>(index - 1);
+      return positive(index, count, in);
     }
     if (raw == 0) in.fail(fmt::format("{} index 0 (OBJ indices start at 1)", what));
     if (static_cast<unsigned long long>(-(raw + 1)) >= count) {
       in.fail(fmt::format("relative {} index {} reaches before the first of the {} defined so far", what, raw, count));
     }
     return static_cast<Index>(static_cast<long long>(count) + raw);
+  }
+
+  /// A 1-based index known to fit an Index.
+  Index positive(std::uint64_t index, std::size_t count, const TextCursor& in) {
+    // A forward reference is legal only if the element appears later: remember the worst one for the end.
+    if (index > count && index > pending_max) {
+      pending_max = index;
+      pending_line = in.line();
+    }
+    return static_cast<Index>(index - 1);
   }
 
   void check(std::size_t count, const std::string& name, const char* what) const {
@@ -127,17 +133,15 @@ int plain_numbers(const char*& p, const char* end, double* out, int max) {
 }
 
 /// A positive index of at most 8 digits (never too large for an Index, never 0 in a valid file).
-bool plain_index(const char*& p, const char* end, long long& out) {
-  std::uint64_t value = 0;
-  const int n = io_detail::digit_run(p, end, value);
+bool plain_index(const char*& p, const char* end, std::uint64_t& out) {
+  const int n = io_detail::digit_run(p, end, out);
   p += n;
-  out = static_cast<long long>(value);
-  return n != 0 && value != 0 && !(p != end && is_digit(*p));
+  return n != 0 && out != 0 && !(p != end && is_digit(*p));
 }
 
-/// One face corner as written: raw vertex, texture and normal indices (0 where absent).
+/// One face corner as written: 1-based vertex, texture and normal indices (0 where absent).
 struct PlainCorner {
-  long long v = 0, vt = 0, vn = 0;
+  std::uint64_t v = 0, vt = 0, vn = 0;
 };
 
 /// "v", "v/t", "v/t/n" or "v//n" three times, each after blanks, then the line's end; leaves `p` at the '\n'.
@@ -170,15 +174,28 @@ constexpr std::int32_t kMaterialFromPreviousPiece = -2;
 /// Thrown by a piece that cannot be parsed on its own (a relative index reaching into an earlier piece).
 struct PieceNeedsItsPredecessors {};
 
-/// What one piece of whole lines of the file parses to; the pieces are joined in order by append().
-struct ObjPiece {
-  bool first = true;  ///< the file's first piece: no statement precedes it
+/// The file's four large arrays, which the pieces write in place (io/detail/piece_slot.hpp).
+struct ObjArrays {
   std::vector<Vec3> positions;
-  std::vector<Color> colors;  // lazily sized like the corner arrays
-  bool has_colors = false;
   std::vector<Vec2> uv_values;
   std::vector<Vec3> normal_values;
   std::vector<Index> indices;
+};
+
+/// How many vertices and face corners pieces hold.
+struct PieceSizes {
+  std::size_t vertices = 0, corners = 0;
+};
+
+/// What one piece of whole lines of the file parses to; the pieces are joined in order by append().
+struct ObjPiece {
+  bool first = true;  ///< the file's first piece: no statement precedes it
+  io_detail::PieceSlot<Vec3> positions;
+  std::vector<Color> colors;  // lazily sized like the corner arrays
+  bool has_colors = false;
+  io_detail::PieceSlot<Vec2> uv_values;
+  io_detail::PieceSlot<Vec3> normal_values;
+  io_detail::PieceSlot<Index> indices;
   LazyCornerIndices uv_corners, normal_corners;
   std::vector<Index> face_offsets;  ///< relative to this piece's corners; filled once a polygon appears
   bool has_polygons = false;
@@ -192,21 +209,39 @@ struct ObjPiece {
   std::uint64_t mtllib_line = 0;  ///< line of the first mtllib (0: none), reported once the file is read
   std::string mtllib;
 
-  [[nodiscard]] std::size_t face_count() const {
-    return has_polygons ? face_offsets.size() - 1 : indices.size() / 3;
+  [[nodiscard]] std::size_t face_count(std::size_t corners) const {
+    return has_polygons ? face_offsets.size() - 1 : corners / 3;
   }
+  /// The whole file in one piece: its own vectors, reserved to the counts.
   void reserve(const io_detail::ObjLineCounts& counts);
+  /// One of several pieces: parts of the file's arrays, sized to the counts of the pieces before and of this one.
+  void use_parts(ObjArrays& file, const io_detail::ObjLineCounts& before, const io_detail::ObjLineCounts& counts);
   void parse(TextCursor& in, const ReadOptions& options);
-  void append(ObjPiece&& next);
+  /// Joins the piece after this one, whose array values are joined already (join_arrays): `joined` counts those of
+  /// this piece and the pieces it joined, `added` those of `next`.
+  void append(ObjPiece&& next, const PieceSizes& joined, const PieceSizes& added);
 };
 
+template <typename T>
+void reserve_own(io_detail::PieceSlot<T>& slot, std::size_t count) {
+  slot.extra().reserve(count);
+  io_detail::advise_huge_pages(slot.extra());
+}
+
 void ObjPiece::reserve(const io_detail::ObjLineCounts& counts) {
-  positions.reserve(counts.v);
-  uv_values.reserve(counts.vt);
-  normal_values.reserve(counts.vn);
-  indices.reserve(3 * counts.f);
-  io_detail::advise_huge_pages(positions);
-  io_detail::advise_huge_pages(indices);
+  reserve_own(positions, counts.v);
+  reserve_own(uv_values, counts.vt);
+  reserve_own(normal_values, counts.vn);
+  reserve_own(indices, 3 * counts.f);
+  uv_corners.expected = normal_corners.expected = 3 * counts.f;
+}
+
+void ObjPiece::use_parts(ObjArrays& file, const io_detail::ObjLineCounts& before,
+                         const io_detail::ObjLineCounts& counts) {
+  positions = {file.positions.data() + before.v, counts.v};
+  uv_values = {file.uv_values.data() + before.vt, counts.vt};
+  normal_values = {file.normal_values.data() + before.vn, counts.vn};
+  indices = {file.indices.data() + 3 * before.f, 3 * counts.f};
   uv_corners.expected = normal_corners.expected = 3 * counts.f;
 }
 
@@ -309,10 +344,12 @@ void ObjPiece::parse(TextCursor& in, const ReadOptions& options) {
       const char* eol = in.position();
       if (plain_triangle(eol, in.end_of_text(), plain)) {
         for (const PlainCorner& c : plain) {
-          const Index v = v_res.resolve(c.v, positions.size(), in, "vertex");
-          const Index vt = c.vt == 0 ? kInvalidIndex : vt_res.resolve(c.vt, uv_values.size(), in, "texture coordinate");
-          const Index vn = c.vn == 0 ? kInvalidIndex : vn_res.resolve(c.vn, normal_values.size(), in, "normal");
-          push_corner(v, vt, vn);
+          indices.push_back(v_res.positive(c.v, positions.size(), in));
+          if (uv_corners.active || normal_corners.active || c.vt != 0 || c.vn != 0) {
+            const std::size_t corner = indices.size() - 1;
+            uv_corners.push(c.vt == 0 ? kInvalidIndex : vt_res.positive(c.vt, uv_values.size(), in), corner);
+            normal_corners.push(c.vn == 0 ? kInvalidIndex : vn_res.positive(c.vn, normal_values.size(), in), corner);
+          }
         }
         in.advance(static_cast<std::size_t>(eol - in.position()));
       }
@@ -340,7 +377,7 @@ void ObjPiece::parse(TextCursor& in, const ReadOptions& options) {
       const std::size_t n = indices.size() - first_corner;
       if (n < 3) {
         ++short_faces;
-        indices.resize(first_corner);
+        indices.truncate(first_corner);
         if (uv_corners.active) uv_corners.indices.resize(first_corner);
         if (normal_corners.active) normal_corners.indices.resize(first_corner);
       } else {
@@ -358,7 +395,7 @@ void ObjPiece::parse(TextCursor& in, const ReadOptions& options) {
         const std::string material(in.rest_of_line());
         if (!has_materials) {
           has_materials = true;
-          face_materials.assign(face_count(), current_material);
+          face_materials.assign(face_count(indices.size()), current_material);
         }
         auto [it, inserted] = material_ids.try_emplace(material, static_cast<std::int32_t>(material_names.size()));
         if (inserted) material_names.push_back(material);
@@ -400,16 +437,13 @@ void merge_pending(Resolver& to, const Resolver& from) {
   if (from.pending_max > to.pending_max) to = from;
 }
 
-void ObjPiece::append(ObjPiece&& next) {
-  const std::size_t vertices = positions.size(), corners = indices.size(), faces = face_count();
-  const std::size_t next_faces = next.face_count();
-  append_optional(colors, has_colors, vertices, next.colors, next.has_colors, next.positions.size(), Color(Color::Ones()));
-  positions.insert(positions.end(), next.positions.begin(), next.positions.end());
-  uv_values.insert(uv_values.end(), next.uv_values.begin(), next.uv_values.end());
-  normal_values.insert(normal_values.end(), next.normal_values.begin(), next.normal_values.end());
-  indices.insert(indices.end(), next.indices.begin(), next.indices.end());
-  append_corners(uv_corners, corners, next.uv_corners, next.indices.size());
-  append_corners(normal_corners, corners, next.normal_corners, next.indices.size());
+void ObjPiece::append(ObjPiece&& next, const PieceSizes& joined, const PieceSizes& added) {
+  const std::size_t corners = joined.corners, faces = face_count(corners);
+  const std::size_t next_faces = next.face_count(added.corners);
+  append_optional(colors, has_colors, joined.vertices, next.colors, next.has_colors, added.vertices,
+                  Color(Color::Ones()));
+  append_corners(uv_corners, corners, next.uv_corners, added.corners);
+  append_corners(normal_corners, corners, next.normal_corners, added.corners);
 
   if (has_polygons || next.has_polygons) {
     if (!has_polygons) {
@@ -420,7 +454,7 @@ void ObjPiece::append(ObjPiece&& next) {
     if (next.has_polygons) {
       for (std::size_t f = 1; f < next.face_offsets.size(); ++f) face_offsets.push_back(base + next.face_offsets[f]);
     } else {
-      for (std::size_t k = 3; k <= next.indices.size(); k += 3) face_offsets.push_back(base + static_cast<Index>(k));
+      for (std::size_t k = 3; k <= added.corners; k += 3) face_offsets.push_back(base + static_cast<Index>(k));
     }
   }
 
@@ -452,12 +486,12 @@ void ObjPiece::append(ObjPiece&& next) {
   next = ObjPiece{};  // its memory is not needed any more
 }
 
-/// The mesh of the whole file from its joined pieces: forward references checked, warnings sent, corner
+/// The mesh of the whole file from its joined pieces and arrays: forward references checked, warnings sent, corner
 /// attributes and materials completed.
-IndexedMesh finish(ObjPiece& file, const std::string& name, const ReadOptions& options) {
-  file.v_res.check(file.positions.size(), name, "vertex");
-  file.vt_res.check(file.uv_values.size(), name, "texture coordinate");
-  file.vn_res.check(file.normal_values.size(), name, "normal");
+IndexedMesh finish(ObjPiece& file, ObjArrays& arrays, const std::string& name, const ReadOptions& options) {
+  file.v_res.check(arrays.positions.size(), name, "vertex");
+  file.vt_res.check(arrays.uv_values.size(), name, "texture coordinate");
+  file.vn_res.check(arrays.normal_values.size(), name, "normal");
   if (file.mtllib_line != 0) {
     io_detail::warn(options, name,
                     fmt::format("line {}: mtllib '{}' ignored (materials are kept by name only)", file.mtllib_line,
@@ -467,13 +501,13 @@ IndexedMesh finish(ObjPiece& file, const std::string& name, const ReadOptions& o
     io_detail::warn(options, name, fmt::format("skipped {} faces with fewer than 3 corners", file.short_faces));
   }
   IndexedMesh mesh;
-  mesh.positions = std::move(file.positions);
-  mesh.indices = std::move(file.indices);
+  mesh.positions = std::move(arrays.positions);
+  mesh.indices = std::move(arrays.indices);
   if (file.has_polygons) mesh.face_offsets = std::move(file.face_offsets);
   if (file.has_colors) mesh.colors = std::move(file.colors);
   const std::size_t corners = mesh.indices.size();
-  finish_corner_attribute(mesh.corner_uvs, file.uv_values, file.uv_corners, corners, Vec2(0, 0));
-  finish_corner_attribute(mesh.corner_normals, file.normal_values, file.normal_corners, corners, Vec3(0, 0, 0));
+  finish_corner_attribute(mesh.corner_uvs, arrays.uv_values, file.uv_corners, corners, Vec2(0, 0));
+  finish_corner_attribute(mesh.corner_normals, arrays.normal_values, file.normal_corners, corners, Vec3(0, 0, 0));
   if (file.has_materials) {
     mesh.face_materials = std::move(file.face_materials);
     mesh.material_names = std::move(file.material_names);
@@ -521,6 +555,22 @@ void for_each_piece(std::size_t n, const F& f) {
   }
 }
 
+/// The pieces' values of one array, in piece order, in `array`.
+template <typename T>
+void join_slots_of(std::vector<T>& array, std::vector<ObjPiece>& pieces, io_detail::PieceSlot<T> ObjPiece::*member) {
+  std::vector<io_detail::PieceSlot<T>> slots;
+  slots.reserve(pieces.size());
+  for (ObjPiece& piece : pieces) slots.push_back(std::move(piece.*member));
+  io_detail::join_slots(array, std::span<io_detail::PieceSlot<T>>(slots));
+}
+
+void join_arrays(ObjArrays& arrays, std::vector<ObjPiece>& pieces) {
+  join_slots_of(arrays.positions, pieces, &ObjPiece::positions);
+  join_slots_of(arrays.uv_values, pieces, &ObjPiece::uv_values);
+  join_slots_of(arrays.normal_values, pieces, &ObjPiece::normal_values);
+  join_slots_of(arrays.indices, pieces, &ObjPiece::indices);
+}
+
 /// Parses the pieces side by side and joins them; throws PieceNeedsItsPredecessors or the first piece's error
 /// when the pieces cannot stand for the file.
 IndexedMesh read_pieces(const std::vector<std::span<const char>>& texts, const std::string& name,
@@ -530,12 +580,34 @@ IndexedMesh read_pieces(const std::vector<std::span<const char>>& texts, const s
   io_detail::ObjLineCounts total;
   for (const auto& c : counts) total += c;
 
+  // One piece keeps growable vectors of its own; several write into the file's arrays, sized to the counts once
+  // (positions are not filled: Eigen leaves them uninitialised).
+  const bool several = texts.size() > 1;
+  ObjArrays arrays;
+  if (several) {
+    arrays.positions.reserve(total.v);
+    io_detail::advise_huge_pages(arrays.positions);
+    arrays.positions.resize(total.v);
+    arrays.uv_values.resize(total.vt);
+    arrays.normal_values.resize(total.vn);
+    arrays.indices.reserve(3 * total.f);
+    io_detail::advise_huge_pages(arrays.indices);
+    arrays.indices.resize(3 * total.f);
+  }
   std::vector<ObjPiece> pieces(texts.size());
+  io_detail::ObjLineCounts before;
+  for (std::size_t k = 0; k < texts.size(); ++k) {
+    if (several) {
+      pieces[k].use_parts(arrays, before, counts[k]);
+    } else {
+      pieces[k].reserve(counts[k]);
+    }
+    before += counts[k];
+  }
   for_each_piece(texts.size(), [&](std::size_t k) {
     ObjPiece& piece = pieces[k];
     piece.first = k == 0;
     if (!piece.first) piece.current_material = kMaterialFromPreviousPiece;
-    piece.reserve(piece.first ? total : counts[k]);  // the first piece receives the others
     std::uint64_t first_line = 1;
     for (std::size_t j = 0; j < k; ++j) first_line += counts[j].newlines;
     TextCursor in(std::as_bytes(texts[k]), name);
@@ -544,15 +616,23 @@ IndexedMesh read_pieces(const std::vector<std::span<const char>>& texts, const s
     in.set_line(first_line);
     piece.parse(in, options);
   });
+  std::vector<PieceSizes> sizes;
+  for (const ObjPiece& piece : pieces) sizes.push_back({piece.positions.size(), piece.indices.size()});
+  join_arrays(arrays, pieces);
   ObjPiece& file = pieces[0];
-  for (std::size_t k = 1; k < pieces.size(); ++k) file.append(std::move(pieces[k]));
+  PieceSizes joined = sizes[0];
+  for (std::size_t k = 1; k < pieces.size(); ++k) {
+    file.append(std::move(pieces[k]), joined, sizes[k]);
+    joined.vertices += sizes[k].vertices;
+    joined.corners += sizes[k].corners;
+  }
   // Each piece checked its own counts against the limit; the file's totals are checked by the serial parse.
   const auto over = [&](std::size_t count) { return count >= options.max_elements; };
-  if (texts.size() > 1 && (over(file.positions.size()) || over(file.uv_values.size()) ||
-                           over(file.normal_values.size()) || over(file.indices.size()))) {
+  if (several && (over(arrays.positions.size()) || over(arrays.uv_values.size()) ||
+                  over(arrays.normal_values.size()) || over(arrays.indices.size()))) {
     throw PieceNeedsItsPredecessors{};
   }
-  return finish(file, name, options);
+  return finish(file, arrays, name, options);
 }
 
 }  // namespace

@@ -6,8 +6,9 @@ meshlod_add_test(test_io
   ${CMAKE_CURRENT_LIST_DIR}/io/test_atomic_file.cpp
   ${CMAKE_CURRENT_LIST_DIR}/io/test_obj_pieces.cpp
   ${CMAKE_CURRENT_LIST_DIR}/io/test_decimal_parse.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/io/test_obj_fast_paths.cpp)
-# test_obj_pieces, test_obj_fast_paths and test_decimal_parse check the readers' private helpers (src/io/detail).
+  ${CMAKE_CURRENT_LIST_DIR}/io/test_obj_fast_paths.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/io/test_piece_slot.cpp)
+# test_obj_pieces, test_obj_fast_paths, test_piece_slot and test_decimal_parse check the readers' private helpers (src/io/detail).
 target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 # Real-world data (scripts/fetch-data.sh); skipped when the cache is absent. Slow: ctest label `integration`.

@@ -86,7 +86,9 @@ TEST(ObjLines, PiecesAreWholeLinesNotAfterAContinuation) {
 
 /// An OBJ file with every statement the reader keeps, in random order: vertices with and without colours,
 /// texture coordinates and normals appearing part-way, triangles, polygons and short faces in every corner form,
-/// forward references, materials, mtllib, comments, continuations, blank lines and CRLF.
+/// forward references, materials, mtllib, comments, continuations, blank lines and CRLF; and lines the statement
+/// count gets wrong (a blank before "v", statements the reader ignores), so pieces leave gaps or overflow their
+/// parts of the arrays.
 std::string random_obj(std::mt19937& rng, int lines, bool relative_indices) {
   std::string text;
   int v = 0, vt = 0, vn = 0;
@@ -96,7 +98,7 @@ std::string random_obj(std::mt19937& rng, int lines, bool relative_indices) {
     return relative_indices && uniform(4) == 0 && count > 0 ? std::to_string(-(1 + uniform(count))) : std::to_string(i);
   };
   for (int line = 0; line < lines; ++line) {
-    const int kind = uniform(20);
+    const int kind = uniform(22);
     if (kind < 7) {
       text += "v " + std::to_string(uniform(100)) + ' ' + std::to_string(uniform(100) * 0.5) + ' ' +
               std::to_string(-uniform(100));
@@ -125,6 +127,11 @@ std::string random_obj(std::mt19937& rng, int lines, bool relative_indices) {
     } else if (kind == 18) {
       text += "v 1 \\\n 2 3";
       ++v;
+    } else if (kind == 19) {
+      text += "  v 1 2 3";  // read, not counted
+      ++v;
+    } else if (kind == 20) {
+      text += uniform(2) == 0 ? "vtx 1" : "vnx 1";  // counted, not read
     }
     text += uniform(8) == 0 ? "\r\n" : "\n";
   }
@@ -191,6 +198,22 @@ TEST(ObjPieces, ParallelPiecesEqualOneSerialPass) {
   EXPECT_GT(with_materials, 10);
   EXPECT_GT(with_polygons, 10);
   EXPECT_GT(with_colors, 10);
+}
+
+TEST(ObjPieces, ExactlyCountedTrianglesEqualOneSerialPass) {
+  std::mt19937 rng(13);
+  std::string text = "vt 0 0\nvn 0 0 1\n";
+  for (int i = 0; i < 3000; ++i) {
+    text += "v " + std::to_string(i) + " " + std::to_string(rng() % 1000) + " 0.5\n";
+    if (i >= 2) text += "f " + std::to_string(i - 1) + "/1/1 " + std::to_string(i) + "/1/1 " + std::to_string(i + 1) + "/1/1\n";
+  }
+  const Parsed serial = parse_in_parts(text, 1, false);
+  ASSERT_TRUE(serial.error.empty()) << serial.error;
+  for (std::size_t parts : {2, 3, 8}) {
+    const Parsed pieces = parse_in_parts(text, parts, false);
+    EXPECT_FALSE(pieces.serial);
+    expect_same(pieces, serial);
+  }
 }
 
 TEST(ObjPieces, RelativeIndicesInALaterPieceFallBackToOneSerialPass) {
