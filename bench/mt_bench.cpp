@@ -1,9 +1,11 @@
 // Multi-triangulation (cluster DAG): build time beside a plain half-edge simplification of the same mesh to the
 // DAG's coarsest face count, .mt bytes beside binary PLY, and extraction time (best of N, thread CPU time) of a
 // uniform cut of about `faces` triangles (into a reused MtCut and into a fresh one) and of a view-dependent cut.
-// Writes the cuts as PLY for `meshlod info` and `meshlod compare`.
+// The build runs with `threads` workers (MultiTriangulationSettings::threads): its process CPU time is compared
+// with the simplification's, and its wall time is printed beside. Writes the cuts as PLY for `meshlod info` and
+// `meshlod compare`.
 //
-//   meshlod_bench_mt MESH [faces=1000000] [out_prefix=/tmp/mt_bench]
+//   meshlod_bench_mt MESH [faces=1000000] [out_prefix=/tmp/mt_bench] [threads=1]
 #include <time.h>
 
 #include <cstdio>
@@ -20,11 +22,12 @@
 
 namespace {
 
-double thread_cpu_ms() {
+double clock_ms(clockid_t clock) {
   timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  clock_gettime(clock, &t);
   return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
 }
+double thread_cpu_ms() { return clock_ms(CLOCK_THREAD_CPUTIME_ID); }
 
 template <typename F>
 double best_of(int n, F f) {
@@ -48,11 +51,14 @@ int main(int argc, char** argv) {
   const std::string path = argv[1];
   const std::size_t want = argc > 2 ? std::stoul(argv[2]) : 1000000;
   const std::string prefix = argc > 3 ? argv[3] : "/tmp/mt_bench";
+  const int threads = argc > 4 ? std::stoi(argv[4]) : 1;
   const IndexedMesh mesh = read_mesh(path);
   fmt::print("{}: {} vertices, {} faces\n", path, mesh.vertex_count(), mesh.face_count());
 
   MultiTriangulation mt;
-  const double build_ms = best_of(1, [&] { mt = MultiTriangulation::build(mesh); });
+  const double wall0 = clock_ms(CLOCK_MONOTONIC), cpu0 = clock_ms(CLOCK_PROCESS_CPUTIME_ID);
+  mt = MultiTriangulation::build(mesh, {.threads = threads});
+  const double build_ms = clock_ms(CLOCK_PROCESS_CPUTIME_ID) - cpu0, build_wall_ms = clock_ms(CLOCK_MONOTONIC) - wall0;
   double simplify_ms = 0.0;
   {
     IndexedMesh copy = mesh;
@@ -60,8 +66,10 @@ int main(int argc, char** argv) {
     (void)simplify(copy, {.method = SimplifyMethod::halfedge, .target_faces = mt.base_faces()});
     simplify_ms = thread_cpu_ms() - t0;
   }
-  fmt::print("build: {:.0f} ms CPU; plain halfedge simplify to {} faces: {:.0f} ms CPU; ratio {:.2f}x\n", build_ms,
-             mt.base_faces(), simplify_ms, build_ms / simplify_ms);
+  fmt::print("build ({} threads): {:.0f} ms process CPU, {:.0f} ms wall; plain halfedge simplify to {} faces: {:.0f} ms "
+             "CPU; ratio {:.2f}x CPU, {:.2f}x wall\n",
+             threads, build_ms, build_wall_ms, mt.base_faces(), simplify_ms, build_ms / simplify_ms,
+             build_wall_ms / simplify_ms);
   fmt::print("dag: {} clusters, {} groups, {} levels, {} triangles, {} roots, base {} faces\n", mt.node_count(),
              mt.group_count(), mt.level_count(), mt.triangle_count(), mt.root_count(), mt.base_faces());
 

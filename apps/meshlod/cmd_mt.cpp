@@ -69,6 +69,7 @@ Action add_mt_build(CLI::App& mt_app) {
     CommonOptions common;
     std::string input, output;
     std::size_t base_faces = 1, cluster_triangles = 128, group_clusters = 8;
+    int threads = 0;
   };
   auto o = std::make_shared<Options>();
   CLI::App* c = mt_app.add_subcommand("build", "Build the cluster DAG of a mesh as a multi-triangulation (.mt)");
@@ -77,12 +78,14 @@ Action add_mt_build(CLI::App& mt_app) {
   c->add_option("--base-faces", o->base_faces, "Stop adding levels at this many faces (as far as the topology allows)");
   c->add_option("--cluster-triangles", o->cluster_triangles, "Largest cluster, in triangles")->check(CLI::Range(4, 256));
   c->add_option("--group-clusters", o->group_clusters, "Clusters simplified together")->check(CLI::Range(1, 64));
+  c->add_option("--threads", o->threads, "Worker threads for the error bounds (0: all cores)")->check(CLI::NonNegativeNumber);
   add_common_flags(*c, o->common);
   return [o] {
     const IndexedMesh mesh = read_input(o->input, o->common);
     const MultiTriangulationSettings settings{.cluster_triangles = o->cluster_triangles,
                                               .group_clusters = o->group_clusters,
-                                              .base_faces = std::max<std::size_t>(1, o->base_faces)};
+                                              .base_faces = std::max<std::size_t>(1, o->base_faces),
+                                              .threads = o->threads};
     const auto t0 = std::chrono::steady_clock::now();
     const MultiTriangulation mt = MultiTriangulation::build(mesh, settings);
     const double build_ms = mt_ms_since(t0);
@@ -98,6 +101,7 @@ Action add_mt_build(CLI::App& mt_app) {
       j["output"] = o->output;
       j["bytes"] = bytes;
       j["build_ms"] = build_ms;
+      j["threads"] = o->threads;
       print_json(j);
     }
     return static_cast<int>(kSuccess);

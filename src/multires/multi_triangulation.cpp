@@ -2,17 +2,17 @@
 #include "meshlod/multires/multi_triangulation.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <limits>
-#include <numbers>
 #include <numeric>
 #include <utility>
 
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
+
 #include "meshlod/core/error.hpp"
-#include "meshlod/metrics/point_triangle_distance.hpp"
-#include "meshlod/metrics/triangle_bvh.hpp"
 #include "meshlod/simplify/simplify.hpp"
+#include "multires/detail/hausdorff_bound.hpp"
 #include "multires/detail/region_growing.hpp"
 
 namespace meshlod {
@@ -172,118 +172,65 @@ RegionGraph cluster_graph(const std::vector<Index>& pending, const MultiTriangul
   return g;
 }
 
-// A certified upper bound on the largest distance from a point of `from`'s triangles to the surface `to`, by branch
-// and bound on 4-way splits. For a (sub-)triangle with corners p_j, each of which has its closest triangle T_j of
-// `to` at distance d_j, every point q of it satisfies
-//     d(q) <= min_i max_j dist(p_j, T_i)     (the distance to one convex triangle is convex: it peaks at a corner)
-//     d(q) <= max_j d_j + L / sqrt(3)       (d is 1-Lipschitz and q lies within L / sqrt(3) of a corner, L the
-//                                            longest edge)
-// The first is tight where the triangle lies over one triangle of `to`, as most do: a group simplified to half has
-// triangles about twice the size of its children's, so a split or two finds the covering ones. A triangle is split
-// while its bound exceeds the largest distance seen by more than kSlack, down to kMaxDepth; the bound is the
-// largest over the leaves, certified whatever depth stopped them.
-class DistanceBound {
- public:
-  DistanceBound(const IndexedMesh& to, const TriangleBvh& bvh) : to_(to), bvh_(bvh) {}
-
-  double operator()(const IndexedMesh& from) {
-    std::vector<Sub> triangles(from.face_count());
-    for (std::size_t t = 0; t < triangles.size(); ++t) {
-      Sub& s = triangles[t];
-      for (int k = 0; k < 3; ++k) {
-        s.p[k] = from.positions[from.indices[3 * t + k]];
-        query(s, k);
-        seen_ = std::max(seen_, s.d[k]);
-      }
-      s.depth = 0;
+// The triangles of clusters [first, last) of `list` (cluster ids) as a mesh over the vertices they use.
+IndexedMesh clusters_mesh(const MultiTriangulationData& d, const Index* first, const Index* last, std::vector<Index>& ids) {
+  ids.clear();
+  for (const Index* c = first; c != last; ++c) {
+    ids.insert(ids.end(), d.cluster_vertices.begin() + d.cluster_vertex_offset[*c],
+               d.cluster_vertices.begin() + d.cluster_vertex_offset[*c + 1]);
+  }
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  IndexedMesh mesh;
+  mesh.positions.reserve(ids.size());
+  for (const Index v : ids) mesh.positions.push_back(d.positions[v]);
+  for (const Index* c = first; c != last; ++c) {
+    const Index vb = d.cluster_vertex_offset[*c];
+    for (std::size_t k = 3 * std::size_t{d.cluster_triangle_offset[*c]}; k < 3 * std::size_t{d.cluster_triangle_offset[*c + 1]}; ++k) {
+      const Index v = d.cluster_vertices[vb + d.cluster_corners[k]];
+      mesh.indices.push_back(static_cast<Index>(std::lower_bound(ids.begin(), ids.end(), v) - ids.begin()));
     }
-    // Every corner's distance is known before any triangle is split: splitting stops at the largest of them, or
-    // at a thousandth of the patch's size where it is flat (there every distance is about 0, and rounding alone
-    // would split each triangle down to kMaxDepth).
-    const double floor = kFlatFraction * from.bounding_box().diagonal();
-    for (const Sub& s : triangles) {
-      stack_.push_back(s);
-      while (!stack_.empty()) {
-        const Sub sub = stack_.back();
-        stack_.pop_back();
-        seen_ = std::max({seen_, sub.d[0], sub.d[1], sub.d[2]});
-        const double enough = std::max(seen_ * (1.0 + kSlack), floor);
-        const double upper = upper_bound(sub, enough);
-        if (sub.depth == kMaxDepth || upper <= enough) {
-          bound_ = std::max(bound_, upper);
-          continue;
-        }
-        split(sub);
+  }
+  return mesh;
+}
+
+// error(G) = own(G) + the largest error of the groups that made G's clusters, own(G) the certified Hausdorff bound
+// between the clusters G consumed and those it made. The bounds are independent (each reads only its group's
+// clusters), so they run in parallel; the sums follow in build order, where a maker comes before its consumer.
+void assign_group_errors(MultiTriangulationData& d, int threads) {
+  const std::size_t g_count = d.group_error.size(), c_count = d.cluster_maker.size();
+  // Per group, CSR: the clusters it consumed, then those it made.
+  std::vector<Index> offset(2 * g_count + 1, 0), list(2 * c_count);
+  for (std::size_t c = 0; c < c_count; ++c) {
+    if (d.cluster_consumer[c] != kInvalidIndex) ++offset[2 * std::size_t{d.cluster_consumer[c]} + 1];
+    if (d.cluster_maker[c] != kInvalidIndex) ++offset[2 * std::size_t{d.cluster_maker[c]} + 2];
+  }
+  for (std::size_t k = 0; k < 2 * g_count; ++k) offset[k + 1] += offset[k];
+  std::vector<Index> fill(offset.begin(), offset.end() - 1);
+  for (std::size_t c = 0; c < c_count; ++c) {
+    if (d.cluster_consumer[c] != kInvalidIndex) list[fill[2 * std::size_t{d.cluster_consumer[c]}]++] = static_cast<Index>(c);
+    if (d.cluster_maker[c] != kInvalidIndex) list[fill[2 * std::size_t{d.cluster_maker[c]} + 1]++] = static_cast<Index>(c);
+  }
+  std::vector<double> own(g_count, 0.0);
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g_count, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      std::vector<Index> ids;
+      for (std::size_t g = r.begin(); g != r.end(); ++g) {
+        const Index* at = list.data();
+        const IndexedMesh consumed = clusters_mesh(d, at + offset[2 * g], at + offset[2 * g + 1], ids);
+        const IndexedMesh made = clusters_mesh(d, at + offset[2 * g + 1], at + offset[2 * g + 2], ids);
+        own[g] = detail::hausdorff_bound(consumed, made);
       }
+    });
+  });
+  for (std::size_t g = 0; g < g_count; ++g) {
+    double children = 0.0;
+    for (Index k = offset[2 * g]; k < offset[2 * g + 1]; ++k) {
+      if (const Index m = d.cluster_maker[list[k]]; m != kInvalidIndex) children = std::max(children, d.group_error[m]);
     }
-    return std::max(bound_, seen_);
+    d.group_error[g] = children + own[g];
   }
-
- private:
-  static constexpr double kSlack = 0.05;
-  static constexpr int kMaxDepth = 7;
-  static constexpr double kFlatFraction = 1e-3;
-  struct Sub {
-    std::array<Vec3, 3> p;
-    std::array<Index, 3> face;  // closest triangle of `to` to each corner
-    std::array<double, 3> d;
-    int depth;
-  };
-
-  void query(Sub& s, int k) {
-    const ClosestPoint cp = bvh_.closest_point(s.p[k], std::numeric_limits<double>::infinity(), hint_);
-    hint_ = cp.face;
-    s.face[k] = cp.face;
-    s.d[k] = cp.distance;
-  }
-
-  // The smaller of the two bounds, computed only until it is below `enough` (the cheaper first).
-  [[nodiscard]] double upper_bound(const Sub& s, double enough) const {
-    double longest = 0.0;
-    for (int k = 0; k < 3; ++k) longest = std::max(longest, (s.p[k] - s.p[(k + 1) % 3]).norm());
-    double bound = std::max({s.d[0], s.d[1], s.d[2]}) + longest / std::numbers::sqrt3;
-    for (int i = 0; i < 3 && bound > enough; ++i) {
-      const Index f = s.face[i];
-      if (f == kInvalidIndex || (i > 0 && f == s.face[0]) || (i > 1 && f == s.face[1])) continue;
-      const Vec3& a = to_.positions[to_.indices[3 * f]];
-      const Vec3& b = to_.positions[to_.indices[3 * f + 1]];
-      const Vec3& c = to_.positions[to_.indices[3 * f + 2]];
-      double over_triangle = s.d[i];
-      for (int j = 0; j < 3 && over_triangle < bound; ++j) {
-        if (j != i) over_triangle = std::max(over_triangle, point_triangle_distance(s.p[j], a, b, c));
-      }
-      bound = std::min(bound, over_triangle);
-    }
-    // The closest-point search and the distance above may round differently by a few ulps.
-    return bound * (1.0 + 1e-12);
-  }
-
-  void split(const Sub& s) {
-    Sub mid{{0.5 * (s.p[0] + s.p[1]), 0.5 * (s.p[1] + s.p[2]), 0.5 * (s.p[2] + s.p[0])}, {}, {}, s.depth + 1};
-    for (int k = 0; k < 3; ++k) query(mid, k);
-    const auto child = [&](int corner, int m_before, int m_after) {
-      return Sub{{s.p[corner], mid.p[m_before], mid.p[m_after]},
-                 {s.face[corner], mid.face[m_before], mid.face[m_after]},
-                 {s.d[corner], mid.d[m_before], mid.d[m_after]},
-                 s.depth + 1};
-    };
-    stack_.push_back(child(0, 0, 2));
-    stack_.push_back(child(1, 1, 0));
-    stack_.push_back(child(2, 2, 1));
-    stack_.push_back(mid);
-  }
-
-  const IndexedMesh& to_;
-  const TriangleBvh& bvh_;
-  Index hint_ = kInvalidIndex;
-  double seen_ = 0.0, bound_ = 0.0;
-  std::vector<Sub> stack_;
-};
-
-// A certified upper bound on the Hausdorff distance between two triangle meshes.
-double hausdorff_bound(const IndexedMesh& a, const IndexedMesh& b) {
-  const TriangleBvh bvh_a(a), bvh_b(b);
-  return std::max(DistanceBound(b, bvh_b)(a), DistanceBound(a, bvh_a)(b));
 }
 
 // Grows (center, radius) to enclose the sphere (other_center, other_radius).
@@ -309,6 +256,7 @@ MultiTriangulation MultiTriangulation::build(const IndexedMesh& input, const Mul
   if (settings.group_clusters < 1 || settings.group_clusters > 64) {
     throw InvalidInput("multi-triangulation: group_clusters must be in [1, 64]");
   }
+  if (settings.threads < 0) throw InvalidInput("multi-triangulation: threads must be >= 0");
   check_consistent(input);
   IndexedMesh storage;
   const IndexedMesh& mesh = as_triangle_mesh(input, storage);
@@ -415,9 +363,7 @@ MultiTriangulation MultiTriangulation::build(const IndexedMesh& input, const Mul
                                                       .target_faces = context + std::max<std::size_t>(1, faces / 2),
                                                       .locked_vertices = locked});
       // Back to the group's own triangles (context triangles have only locked corners: they come out unchanged).
-      IndexedMesh before, after;
-      before.positions = sub.positions;
-      before.indices.assign(sub.indices.begin(), sub.indices.begin() + static_cast<std::ptrdiff_t>(3 * faces));
+      IndexedMesh after;
       after.positions = coarse.positions;
       for (std::size_t f = 0; f < coarse.face_count(); ++f) {
         if (result.face_origin[f] < faces) after.add_triangle(coarse.indices[3 * f], coarse.indices[3 * f + 1], coarse.indices[3 * f + 2]);
@@ -428,8 +374,6 @@ MultiTriangulation MultiTriangulation::build(const IndexedMesh& input, const Mul
       }
       progress = true;
       const auto g = static_cast<Index>(d.group_error.size());
-      const double own = hausdorff_bound(before, after);
-      double children = 0.0;
       BoundingBox box;
       for (std::size_t l = 0; l < inner_vertices; ++l) box.add(sub.positions[l]);
       Vec3 center = 0.5 * (box.min + box.max);
@@ -438,12 +382,9 @@ MultiTriangulation MultiTriangulation::build(const IndexedMesh& input, const Mul
       for (const Index p : group) {
         const Index c = pending[p];
         d.cluster_consumer[c] = g;
-        if (const Index m = d.cluster_maker[c]; m != kInvalidIndex) {
-          children = std::max(children, d.group_error[m]);
-          enclose(center, radius, d.group_center[m], d.group_radius[m]);
-        }
+        if (const Index m = d.cluster_maker[c]; m != kInvalidIndex) enclose(center, radius, d.group_center[m], d.group_radius[m]);
       }
-      d.group_error.push_back(children + own);
+      d.group_error.push_back(0.0);  // set by assign_group_errors
       d.group_center.push_back(center);
       d.group_radius.push_back(radius);
       std::vector<Index> coarse_global(after.positions.size());
@@ -462,6 +403,7 @@ MultiTriangulation MultiTriangulation::build(const IndexedMesh& input, const Mul
     group_size = settings.group_clusters;
     pending.swap(next);
   }
+  assign_group_errors(d, settings.threads);
   // Vertices renumbered in order of first use by the clusters (full-resolution ones first): a cluster's vertices
   // then lie close together in memory, which the extraction's stamp and position lookups need (on a
   // 3.3 M-triangle subdivided mesh the input order made the full cut 3x slower).

@@ -5,4 +5,5 @@ list(APPEND MESHLOD_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/multi_triangulation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/mt_extract.cpp
   ${CMAKE_CURRENT_LIST_DIR}/mt_format.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/hausdorff_bound.cpp
 )

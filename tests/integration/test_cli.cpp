@@ -577,6 +577,14 @@ TEST_F(Cli, MtBuildExtractInfoGiveConformingCutsWithinTheirBound) {
   ASSERT_EQ(run.status, 0) << run.err;
   const auto built = nlohmann::json::parse(run.out);
   EXPECT_EQ(built["faces"], 1024);
+  // All cores (the default) and one thread write the same file.
+  ASSERT_EQ(run_cli("mt build --threads 1 " + path("torus.ply") + " " + path("t1.mt")).status, 0);
+  const auto bytes_of = [](const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(bytes_of(path("t1.mt")), bytes_of(path("t.mt")));
+  EXPECT_EQ(run_cli("mt build --threads -1 " + path("torus.ply") + " " + path("t1.mt")).status, 2);
   run = run_cli("mt info --json " + path("t.mt"));
   ASSERT_EQ(run.status, 0) << run.err;
   const auto info = nlohmann::json::parse(run.out);

@@ -11,11 +11,12 @@
 ///                   for each group G:  sub-mesh of its clusters; lock every vertex another pending cluster uses
 ///                       simplify(sub-mesh, halfedge, half the triangles, locked vertices)  (positions stay)
 ///                       if it removed less than 15 %: its clusters stay pending for the next level
-///                       own(G)   = certified bound on the two-sided Hausdorff distance between the result
-///                                  and the clusters (branch and bound over the result's and the clusters' triangles)
-///                       error(G) = own(G) + max error of the groups that made its clusters  (monotone)
 ///                       sphere(G) ⊇ its vertices and the spheres of the groups that made its clusters
 ///                       split the result into clusters (made by G); G consumes the old ones
+///               for every group G, in parallel (each reads only the clusters G consumed and made):
+///                   own(G)   = certified bound on the two-sided Hausdorff distance between the clusters G made and
+///                              those it consumed (best-first branch and bound over both sides' triangles)
+///               in build order: error(G) = own(G) + max error of the groups that made its clusters  (monotone)
 ///     select:   refined(G) = needs(G) and every cluster G made is consumed by a refined group (or is a root)
 ///               cut = the clusters whose consumer is refined (roots: always) and whose maker is not (or none)
 ///               walked from the roots down through refined groups only: O(cut)
@@ -24,8 +25,7 @@
 /// vertices are the input's and every cut is a conforming (crack-free) triangulation with the input's topology:
 /// the clusters a group consumes and those it makes cover the same area with the same border. The error bound of
 /// a cut is the largest error of a group that made one of its clusters; error(G) adds the children's bound to the
-/// distance G itself introduced, so it bounds (up to the sampling of own) the Hausdorff distance of the cut to the
-/// input in both directions.
+/// distance G itself introduced, so it bounds the Hausdorff distance of the cut to the input in both directions.
 ///
 /// References: L. De Floriani, P. Magillo, E. Puppo, "Efficient implementation of multi-triangulations", IEEE
 /// Visualization 1998; B. Karis et al., "Nanite: a deep dive", SIGGRAPH 2021 course; A. Kapoulkine,
@@ -48,6 +48,9 @@ struct MultiTriangulationSettings {
   /// Stop adding levels once the pending clusters hold at most this many triangles (1: as far as the topology and
   /// the locked borders allow).
   std::size_t base_faces = 1;
+  /// Worker threads for the groups' error bounds (the groups are simplified on the calling thread); 0 = all
+  /// hardware threads. The result does not depend on this value.
+  int threads = 0;
 };
 
 /// A camera for view-dependent extraction. The predicate: a group is refined when its bounding sphere meets the

@@ -279,6 +279,22 @@ TEST(MultiTriangulation, RejectsBadSettingsAndCameras) {
   EXPECT_THROW((void)mt.extract(MtView{.eye = Vec3(3, 0, 0), .target = Vec3::Zero(), .pixel_error = 0}), InvalidInput);
 }
 
+TEST(MultiTriangulation, BuildDoesNotDependOnTheThreadCount) {
+  const IndexedMesh torus = generate::torus(64, 32);
+  const auto build = [&](int threads) {
+    MultiTriangulationSettings settings = kSmall;
+    settings.threads = threads;
+    return encode_multi_triangulation(MultiTriangulation::build(torus, settings));
+  };
+  const auto one = build(1);
+  EXPECT_EQ(build(2), one);
+  EXPECT_EQ(build(3), one);
+  EXPECT_EQ(build(0), one);
+  MultiTriangulationSettings negative;
+  negative.threads = -1;
+  EXPECT_THROW((void)MultiTriangulation::build(torus, negative), InvalidInput);
+}
+
 TEST(MtFormat, RoundTripIsIdentical) {
   const MultiTriangulation mt = MultiTriangulation::build(generate::torus(48, 24), kSmall);
   const auto bytes = encode_multi_triangulation(mt);
