@@ -1,6 +1,6 @@
-// RTIN with exact per-triangle errors. The traversal order and the triangle numbering follow martini
-// (github.com/mapbox/martini, ISC): triangle id i + 2 encodes the path from the two root triangles, one bit per
-// level, so iterating ids downwards visits every finer level before any coarser one.
+// RTIN with exact per-triangle errors. The bintree is martini's (github.com/mapbox/martini, ISC): two roots on the
+// main diagonal, each triangle split at its hypotenuse midpoint; the build walks it level by level from the finest,
+// by midpoint (no per-triangle path decoding).
 #include "meshlod/terrain/rtin.hpp"
 
 #include <algorithm>
@@ -68,49 +68,20 @@ RtinModel::RtinModel(const HeightField& field, const RtinBorderErrors& floors, s
     return std::abs(height(mx, my) - 0.5 * (height(px, py) + height(qx, qy)));
   };
 
-  const std::int64_t smallest = tile * tile;
-  const std::int64_t count = smallest * 2 - 2;
-  const std::int64_t last_level = count - smallest;
-  (void)last_level;  // ids >= last_level are the smallest numbered triangles (unit-diagonal legs)
-  for (std::int64_t i = count - 1; i >= 0; --i) {
-    std::int64_t id = i + 2;
-    std::int64_t ax = 0, ay = 0, bx = 0, by = 0, cx = 0, cy = 0;
-    if (id & 1) {
-      bx = by = cx = tile;  // bottom-left root
-    } else {
-      ax = ay = cy = tile;  // top-right root
-    }
-    while ((id >>= 1) > 1) {
-      const std::int64_t mx = (ax + bx) >> 1, my = (ay + by) >> 1;
-      if (id & 1) {  // left child
-        bx = ax;
-        by = ay;
-        ax = cx;
-        ay = cy;
-      } else {  // right child
-        ax = bx;
-        ay = by;
-        bx = cx;
-        by = cy;
-      }
-      cx = mx;
-      cy = my;
-    }
+  // Triangle (a, b, c): hypotenuse a-b with midpoint m, right angle at c. `finest`: legs are unit diagonals (a, b, c
+  // and m are its only samples, and its children cannot split); `small`: legs of length 2 along the axes.
+  auto visit = [&](std::int64_t ax, std::int64_t ay, std::int64_t bx, std::int64_t by, std::int64_t cx,
+                   std::int64_t cy, bool finest, bool small) {
     const std::int64_t mx = (ax + bx) >> 1, my = (ay + by) >> 1;
-    const std::int64_t leg = std::abs(ax - cx) + std::abs(ay - cy);  // 1-norm of a leg
     const std::size_t m = static_cast<std::size_t>(my * n + mx);
-    // Children (c, a, m) and (b, c, m) have their hypotenuse midpoints at (a + c) / 2 and (b + c) / 2, grid points
-    // unless the children are the finest (unsplittable) level.
-    const bool has_children = ((ax + cx) & 1) == 0 && ((ay + cy) & 1) == 0;
+    // Children (c, a, m) and (b, c, m) have their hypotenuse midpoints at (a + c) / 2 and (b + c) / 2.
     const std::size_t c1 = static_cast<std::size_t>(((ay + cy) >> 1) * n + ((ax + cx) >> 1));
     const std::size_t c2 = static_cast<std::size_t>(((by + cy) >> 1) * n + ((bx + cx) >> 1));
-    const double children = has_children ? std::max(errors_[c1], errors_[c2]) : 0.0;
+    const double children = finest ? 0.0 : std::max(errors_[c1], errors_[c2]);
     double exact;  // E(T), or for one tolerance an upper bound of it where that decides the same
-    if (leg == 2 && ax != cx && ay != cy) {
-      // Legs are unit diagonals, hypotenuse of length 2: samples a, b, c, m; only m is not a vertex.
+    if (finest) {
       exact = is_valid(cx, cy) ? mid_error(ax, ay, bx, by) : kNoData;
-    } else if (leg == 2) {
-      // Legs of length 2 along the axes: samples are the vertices and the three edge midpoints.
+    } else if (small) {  // samples: the vertices and the three edge midpoints
       exact = std::max({mid_error(ax, ay, bx, by), mid_error(ax, ay, cx, cy), mid_error(bx, by, cx, cy)});
     } else if (!tolerance) {
       exact = scan_error(ax, ay, bx, by, cx, cy);
@@ -129,8 +100,39 @@ RtinModel::RtinModel(const HeightField& field, const RtinBorderErrors& floors, s
         upper[m] = std::max(upper[m], exact);
       }
     }
-    if (tolerance && leg == 2) upper[m] = std::max(upper[m], exact);
+    if (tolerance && (finest || small)) upper[m] = std::max(upper[m], exact);
     errors_[m] = std::max({errors_[m], exact, children});
+  };
+  // Level by level from the finest, each midpoint with its diamond's one or two triangles. At half-size `half`:
+  // axis midpoints (hypotenuse of length 2 half along a row or column, right angles half above and below, or left
+  // and right), then the centres of the squares of side 2 half (hypotenuse a diagonal of the square: the main one
+  // where the square's column + row index is even, as in martini's bintree from the main diagonal; right angles at
+  // the other two corners).
+  for (std::int64_t half = 1; half < tile; half *= 2) {
+    const bool finest = half == 1;
+    for (std::int64_t y = 0; y <= tile; y += 2 * half) {
+      for (std::int64_t x = half; x < tile; x += 2 * half) {
+        if (y >= half) visit(x - half, y, x + half, y, x, y - half, finest, false);
+        if (y + half <= tile) visit(x - half, y, x + half, y, x, y + half, finest, false);
+      }
+    }
+    for (std::int64_t y = half; y < tile; y += 2 * half) {
+      for (std::int64_t x = 0; x <= tile; x += 2 * half) {
+        if (x >= half) visit(x, y - half, x, y + half, x - half, y, finest, false);
+        if (x + half <= tile) visit(x, y - half, x, y + half, x + half, y, finest, false);
+      }
+    }
+    for (std::int64_t y = half; y < tile; y += 2 * half) {
+      for (std::int64_t x = half; x < tile; x += 2 * half) {
+        if ((((x - half) / (2 * half) + (y - half) / (2 * half)) & 1) == 0) {
+          visit(x - half, y - half, x + half, y + half, x + half, y - half, false, finest);
+          visit(x - half, y - half, x + half, y + half, x - half, y + half, false, finest);
+        } else {
+          visit(x + half, y - half, x - half, y + half, x - half, y - half, false, finest);
+          visit(x + half, y - half, x - half, y + half, x + half, y + half, false, finest);
+        }
+      }
+    }
   }
 }
 
