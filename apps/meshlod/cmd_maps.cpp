@@ -10,6 +10,7 @@
 #include "meshlod/core/error.hpp"
 #include "meshlod/io/atomic_file.hpp"
 #include "meshlod/maps/dk_hierarchy.hpp"
+#include "meshlod/maps/orientation.hpp"
 #include "meshlod/maps/remesh.hpp"
 #include "meshlod/metrics/compare.hpp"
 
@@ -104,7 +105,9 @@ Action add_maps_command(CLI::App& app) {
       return static_cast<int>(kUsageError);
     }
     const auto start = std::chrono::steady_clock::now();
-    const IndexedMesh mesh = read_input(options->input, options->common);
+    IndexedMesh mesh = read_input(options->input, options->common);
+    // Faces listed with random windings are re-oriented first; only a non-orientable surface is refused.
+    const std::size_t reoriented = mesh.is_triangle_mesh() ? maps::orient_for_hierarchy(mesh) : 0;
     if (!options->features.empty()) read_features(options->features, options->settings);
     // Without --max-normal-cone, an adaptive remesh that misses the bound is retried with narrower cones (a larger
     // base where the surface bends); the first to meet it is kept, else the one nearest to it.
@@ -147,6 +150,7 @@ Action add_maps_command(CLI::App& app) {
       j["mode"] = is_uniform ? "uniform" : "adaptive";
       j["input_vertices"] = mesh.vertex_count();
       j["input_faces"] = mesh.face_count();
+      j["reoriented_faces"] = reoriented;
       j["max_normal_cone"] = cone;
       j["levels"] = h.levels;
       j["base_vertices"] = h.base.vertex_count();

@@ -52,7 +52,8 @@ void check_topology(const IndexedMesh& mesh, const Connectivity& topology) {
   }
   for (Index e = 0; e < topology.edge_count(); ++e) {
     if (topology.is_inconsistent_edge(e)) {
-      throw TopologyError("maps: the mesh is not consistently oriented (run meshlod repair)");
+      throw TopologyError(
+          "maps: the mesh is not consistently oriented (maps::orient_for_hierarchy or meshlod repair orients it)");
     }
   }
   if (const auto vertices = topology.nonmanifold_vertices(); !vertices.empty()) {

@@ -1,5 +1,6 @@
 # Sources of the maps module (MAPS parameterization and remeshing).
 list(APPEND MESHLOD_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/orientation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/polygon_triangulation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/level_mesh.cpp
   ${CMAKE_CURRENT_LIST_DIR}/dk_hierarchy.cpp

@@ -652,6 +652,18 @@ TEST_F(Cli, MapsUniformLevelsMultiplyTheBaseByFourPerLevel) {
   EXPECT_TRUE(j["tolerance"].is_null());
 }
 
+TEST_F(Cli, MapsReorientsShuffledWindingsAndRefusesNonManifoldInput) {
+  IndexedMesh sphere = generate::icosphere(3);
+  for (std::size_t f = 0; f < sphere.face_count(); f += 3) std::swap(sphere.indices[3 * f + 1], sphere.indices[3 * f + 2]);
+  write_mesh(sphere, path("shuffled.ply"));
+  const CliRun run = run_cli("maps " + path("shuffled.ply") + " " + path("remesh.ply") + " --tolerance 0.01 --json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  EXPECT_GT(j["reoriented_faces"].get<std::size_t>(), 0u);
+  EXPECT_TRUE(j["bound_met"].get<bool>());
+  EXPECT_EQ(nlohmann::json::parse(run_cli("info --json " + path("remesh.ply")).out)["oriented"], true);
+}
+
 TEST_F(Cli, MapsRejectsNonManifoldInputAndMissingModes) {
   write_mesh(generate::edge_fan(3), path("fan.ply"));
   const CliRun bad = run_cli("maps " + path("fan.ply") + " " + path("x.ply") + " --tolerance 0.01");

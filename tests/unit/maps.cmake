@@ -2,6 +2,7 @@
 meshlod_add_test(test_maps
   ${CMAKE_CURRENT_LIST_DIR}/maps/test_polygon_triangulation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/maps/test_dk_hierarchy.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/maps/test_orientation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/maps/test_remesh.cpp
   ${CMAKE_CURRENT_LIST_DIR}/maps/test_maps_real_data.cpp
 )
