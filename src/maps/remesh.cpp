@@ -121,15 +121,21 @@ class AdaptiveRemesher {
       const DomainPoint& p = hierarchy_.parameter[v];
       if (p.face != kInvalidIndex) nodes_[p.face].points.push_back(v);
     }
-    for (bool changed = true; changed;) {
-      changed = false;
-      for (std::size_t i = 0; i < nodes_.size(); ++i) {
-        if (nodes_[i].first_child != kInvalidIndex || nodes_[i].level >= settings_.max_level) continue;
-        if (error(i) > result_.bound || needs_red(i) || green_fails(i)) {
-          split(i);
-          changed = true;
-        }
-      }
+    // A worklist instead of sweeps over all nodes until none changes (quadratic: joint.off took minutes). Whether
+    // a leaf must split only grows with the set of split edges, so any order reaches the same subdivision; a leaf
+    // is looked at again only when an edge it holds, or half of one, is split.
+    // Refinement for the error stops at a budget of triangles (closure still completes, so the remesh stays
+    // crack-free): where Π⁻¹ falls back to a nearest triangle, E(t) need not shrink with t, and splitting on
+    // would fill a region down to max_level (4^12 triangles per base triangle; joint.off at 45° ran for minutes).
+    const std::size_t budget = std::max<std::size_t>(64 * original_.face_count(), std::size_t{1} << 16);
+    for (std::size_t i = 0; i < nodes_.size(); ++i) enqueue(i);
+    while (!work_.empty()) {
+      const std::size_t i = work_.back();
+      work_.pop_back();
+      is_queued_[i] = 0;
+      if (nodes_[i].first_child != kInvalidIndex || nodes_[i].level >= settings_.max_level) continue;
+      const bool may_refine = nodes_.size() < budget;
+      if ((may_refine && error(i) > result_.bound) || needs_red(i) || (may_refine && green_fails(i))) split(i);
     }
     emit();
   }
@@ -208,6 +214,28 @@ class AdaptiveRemesher {
     return std::max(e[0], e[1]) > result_.bound;
   }
 
+  // Queues node i (once) and, the first time, files it under its edges and their halves (see run()).
+  void enqueue(std::size_t i) {
+    if (is_queued_.size() < nodes_.size()) {
+      const std::size_t from = is_queued_.size();
+      is_queued_.resize(nodes_.size(), 0);
+      for (std::size_t n = from; n < nodes_.size(); ++n) {
+        const Node& node = nodes_[n];
+        for (int k = 0; k < 3; ++k) {
+          const Weights& a = node.corners[k];
+          const Weights& b = node.corners[(k + 1) % 3];
+          const Weights m = midpoint(a, b);
+          for (const auto& [p, q] : {std::pair{a, b}, std::pair{a, m}, std::pair{m, b}}) {
+            holders_[vertices_.edge_key(node.face, p, q)].push_back(static_cast<Index>(n));
+          }
+        }
+      }
+    }
+    if (is_queued_[i]) return;
+    is_queued_[i] = 1;
+    work_.push_back(i);
+  }
+
   void split(std::size_t i) {
     const Index face = nodes_[i].face;
     const std::array<Weights, 3> c = nodes_[i].corners;
@@ -224,6 +252,14 @@ class AdaptiveRemesher {
       child.level = level;
       nodes_.push_back(std::move(child));
     }
+    // The leaves that may have to split now: those holding one of the three edges just split (one more split
+    // side) or an edge of which it is a half (a neighbour two levels finer); then the children.
+    for (int k = 0; k < 3; ++k) {
+      const auto holders = holders_.find(vertices_.edge_key(face, c[k], c[(k + 1) % 3]));
+      if (holders == holders_.end()) continue;
+      for (const Index n : holders->second) enqueue(n);
+    }
+    for (Index c4 = 0; c4 < 4; ++c4) enqueue(first + c4);
     result_.max_level = std::max(result_.max_level, level);
     // Each point goes to the child that holds it best (largest smallest barycentric).
     std::vector<Index> points = std::move(nodes_[i].points);
@@ -278,6 +314,9 @@ class AdaptiveRemesher {
   DomainVertices vertices_;
   std::vector<Node> nodes_;
   std::unordered_set<EdgeKey, ArrayHash<8>> split_edges_;
+  std::unordered_map<EdgeKey, std::vector<Index>, ArrayHash<8>> holders_;  ///< edge -> nodes holding it or a half
+  std::vector<std::size_t> work_;
+  std::vector<std::uint8_t> is_queued_;
 };
 
 }  // namespace

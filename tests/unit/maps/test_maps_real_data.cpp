@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -33,6 +34,25 @@ TEST(MapsRealData, FandiskAgainstThePaper) {
     const CompareResult c = compare(fandisk, r.mesh, {.samples = 20000, .per_vertex_error = true});
     for (const float d : c.a_vertex_distance) EXPECT_LE(d, r.bound * (1 + 1e-6));
   }
+}
+
+// libcgal-demo's joint.off at a 45° cone: a base of nearly the input's size whose Π⁻¹ leaves small gaps (points
+// placed on a nearest triangle, where E(t) does not shrink with t). Refinement used to fill those regions down to
+// level 12 for minutes; it stops at its budget of max(64 · input faces, 2^16) domain triangles, crack-free.
+TEST(MapsRealData, JointRefinementStopsAtItsBudgetAndStaysCrackFree) {
+  const char* cache = std::getenv("MESHLOD_DATA_CACHE");
+  if (cache == nullptr) GTEST_SKIP() << "MESHLOD_DATA_CACHE not set";
+  const std::filesystem::path file = std::filesystem::path(cache) / "cgal" / "joint.off";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " missing";
+  const IndexedMesh joint = read_mesh(file);
+  const Hierarchy h = build_hierarchy(joint, {.max_normal_cone_degrees = 45});
+  const RemeshResult r = adaptive_remesh(joint, h, {.tolerance = 0.01, .max_level = 12});
+  const std::size_t budget = std::max<std::size_t>(64 * joint.face_count(), std::size_t{1} << 16);
+  // Leaves are at most the nodes; closure after the budget adds a bounded layer.
+  EXPECT_LT(r.mesh.face_count(), 2 * budget);
+  const MeshInfo info = mesh_info(r.mesh);
+  EXPECT_TRUE(info.closed && info.manifold && info.oriented);
+  EXPECT_EQ(info.genus, mesh_info(joint).genus);
 }
 
 }  // namespace
