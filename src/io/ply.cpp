@@ -388,6 +388,36 @@ class PlyReader {
     }
   }
 
+  /// x, y and z as the first three properties, of one floating-point type in the machine's byte order (what
+  /// writers emit): decoded in one pass over the vertices, a plain copy for doubles, instead of one pass per
+  /// property. Returns false for any other layout.
+  bool decode_positions(const Element& e, const unsigned char* src, std::size_t stride, bool swap) {
+    const std::vector<Property>& p = e.properties;
+    if (swap || p.size() < 3 || p[0].role != Role::x || p[1].role != Role::y || p[2].role != Role::z ||
+        p[1].type != p[0].type || p[2].type != p[0].type) {
+      return false;
+    }
+    double* out = b_.mesh.positions.data()->data();
+    const auto n = static_cast<std::size_t>(e.count);
+    if (p[0].type == PlyType::float64) {
+      if (stride == 3 * sizeof(double)) {
+        std::memcpy(out, src, n * stride);
+      } else {
+        for (std::size_t i = 0; i < n; ++i) std::memcpy(out + 3 * i, src + i * stride, 3 * sizeof(double));
+      }
+      return true;
+    }
+    if (p[0].type == PlyType::float32) {
+      for (std::size_t i = 0; i < n; ++i) {
+        float xyz[3];
+        std::memcpy(xyz, src + i * stride, sizeof xyz);
+        for (int k = 0; k < 3; ++k) out[3 * i + static_cast<std::size_t>(k)] = static_cast<double>(xyz[k]);
+      }
+      return true;
+    }
+    return false;
+  }
+
   /// The common face layout (one `list uchar int|uint vertex_indices`): decoded without the generic machinery.
   /// Returns false when the element has another layout.
   bool read_simple_faces(const Element& e, std::size_t& pos, bool swap) {
@@ -402,6 +432,14 @@ class PlyReader {
     const std::uint64_t nv = vertex_element_ ? vertex_element_->count : 0;
     std::vector<Index>& indices = b_.mesh.indices;
     std::vector<std::int64_t> list;
+    // Triangles gather in a small buffer appended in blocks: a push_back per index was a sixth of the load.
+    constexpr std::size_t kBuffer = 3 * 1024;
+    Index buffer[kBuffer];
+    std::size_t buffered = 0;
+    const auto flush = [&] {
+      indices.insert(indices.end(), buffer, buffer + buffered);
+      buffered = 0;
+    };
     for (std::uint64_t i = 0; i < e.count; ++i) {
       const std::size_t start = pos;
       if (pos >= size) {
@@ -422,9 +460,11 @@ class PlyReader {
             const std::int64_t shown = p.type == PlyType::int32 ? static_cast<std::int32_t>(raw) : std::int64_t{raw};
             fail_at_byte(start, fmt::format("vertex index {} is out of range: the file has {} vertices", shown, nv));
           }
-          indices.push_back(static_cast<Index>(raw));
+          buffer[buffered++] = static_cast<Index>(raw);
         }
+        if (buffered == kBuffer) flush();
       } else {
+        flush();
         list.resize(n);
         for (std::size_t k = 0; k < n; ++k) {
           const auto raw = load<std::uint32_t>(bytes + pos + 4 * k, swap);
@@ -433,8 +473,11 @@ class PlyReader {
         add_index_list(e, list, [&](const std::string& reason) { fail_at_byte(start, reason); });
       }
       pos += 4 * n;
-      if (indices.size() > options_.max_elements) fail_at_byte(start, "too many face corners (ReadOptions::max_elements)");
+      if (indices.size() + buffered > options_.max_elements) {
+        fail_at_byte(start, "too many face corners (ReadOptions::max_elements)");
+      }
     }
+    flush();
     return true;
   }
 
@@ -456,8 +499,13 @@ class PlyReader {
       need(stride * e.count, 0);  // cannot overflow: prepare() bounded count by the file size
       if (is_vertex && e.count != 0) {
         // Column by column: the type switch is outside the loops, which then compile to tight conversions.
-        std::size_t offset = 0;
-        for (const Property& p : e.properties) {
+        std::size_t offset = 0, first = 0;
+        if (decode_positions(e, bytes + pos, stride, swap)) {
+          first = 3;
+          offset = 3 * type_size(e.properties[0].type);
+        }
+        for (std::size_t k = first; k < e.properties.size(); ++k) {
+          const Property& p = e.properties[k];
           if (p.role != Role::skip) decode_column(p, bytes + pos + offset, stride, static_cast<std::size_t>(e.count), swap);
           offset += type_size(p.type);
         }

@@ -135,6 +135,32 @@ TEST(PlyRoundTrip, DoublePositionsAreKeptWhenFloatWouldLoseThem) {
   expect_same_geometry(mesh, parse(bytes, FileFormat::ply), 0.0);
 }
 
+/// Positions decode alike in every binary layout: x, y, z alone (one copy), followed by other properties, in float
+/// or double, in either byte order (the big-endian ones take the property-by-property path).
+TEST(PlyRoundTrip, BinaryPositionsOfEveryLayoutAreExact) {
+  IndexedMesh doubles = generate::icosphere(2);
+  for (Vec3& p : doubles.positions) p *= 1.0 + 1e-12;  // not float-exact: written as double
+  IndexedMesh floats = generate::icosphere(2);
+  // Multiples of 2^-10 in [-1, 1] are float-exact. (GCC 12 at -O2 drops a double -> float -> double round trip
+  // written into a Vec3, so the rounding is not done with casts.)
+  const auto to_float = [](double x) { return std::ldexp(std::round(std::ldexp(x, 10)), -10); };
+  for (Vec3& p : floats.positions) p = Vec3(to_float(p.x()), to_float(p.y()), to_float(p.z()));
+  for (IndexedMesh* mesh : {&doubles, &floats}) {
+    for (bool normals : {false, true}) {
+      IndexedMesh m = *mesh;
+      if (normals) m.normals.assign(m.vertex_count(), Vec3(0, 0, 1));
+      for (bool big_endian : {false, true}) {
+        const std::string bytes = write_ply(m, {.big_endian = big_endian});
+        EXPECT_NE(bytes.find(mesh == &doubles ? "property double x" : "property float x"), std::string::npos);
+        const IndexedMesh back = parse(bytes, FileFormat::ply);
+        EXPECT_EQ(back.positions, m.positions) << normals << big_endian;
+        EXPECT_EQ(back.indices, m.indices);
+        EXPECT_EQ(back.normals, m.normals);
+      }
+    }
+  }
+}
+
 TEST(GltfRoundTrip, NormalsUvsAndColorsSurvive) {
   const IndexedMesh mesh = attributed_mesh();
   for (bool binary : {false, true}) {
