@@ -231,11 +231,12 @@ struct SimplifyObserver {
 /// Simplifies a triangle mesh in place.
 ///
 /// Polygon meshes are triangulated first. Per-vertex attributes (normals, colors, uvs, channels) and face materials
-/// are carried to the surviving vertices and faces. Corner (wedge) attributes — corner_uvs, corner_normals — are
-/// carried by qem and halfedge: seams (edges where the corners of the two faces differ, or the materials do) are
-/// kept like a boundary (a seam vertex moves only along its seam, seam corners never move), no UV triangle turns
-/// over, and where qem moves a vertex its corners get the attributes interpolated at the new position (halfedge
-/// keeps input values); the other methods drop them.
+/// are carried to the surviving vertices and faces; with qem and halfedge, normals, colors and uvs also enter the
+/// error metric when their weight is positive (SimplifySettings::normal_weight, color_weight, uv_weight). Corner
+/// (wedge) attributes — corner_uvs, corner_normals — are carried by qem and halfedge: seams (edges where the corners
+/// of the two faces differ, or the materials do) are kept like a boundary (a seam vertex moves only along its seam,
+/// seam corners never move), no UV triangle turns over, and where qem moves a vertex its corners get the attributes
+/// interpolated at the new position (halfedge keeps input values); the other methods drop them.
 /// Vertices no face uses are dropped. Non-manifold vertices are kept fixed; the topology of the manifold part
 /// (Euler characteristic, genus, boundary loops, no new non-manifold edge) is preserved — except by cluster, and by
 /// pair with pair_distance > 0, which may change it. Deterministic.

@@ -83,6 +83,28 @@ TEST(SimplifyAttributes, WeightedNormalsKeepANormalBorderOnAFlatSheet) {
   for (const Vec3& n : weighted.normals) EXPECT_NEAR(n.norm(), 1.0, 1e-12);
 }
 
+TEST(SimplifyAttributes, WeightedUvsKeepAChartBorderOfPerVertexUvs) {
+  // Per-vertex UVs that jump by 5 in u at the border (two charts; unlike corner UVs, no seam tells the engine).
+  IndexedMesh input = generate::grid(40, 40);
+  for (const Vec3& p : input.positions) input.uvs.emplace_back(p.x() + (p.x() < kBorder ? 0 : 5), p.y());
+  IndexedMesh plain = input, weighted = input;
+  (void)simplify(plain, {.target_ratio = 0.1});
+  const SimplifyResult r = simplify(weighted, {.target_ratio = 0.1, .uv_weight = 0.01});
+  const AttributeErrorResult e0 = attribute_error(input, plain);
+  const AttributeErrorResult e1 = attribute_error(input, weighted);
+  EXPECT_LT(e1.uv.mean, 0.5 * e0.uv.mean) << e1.uv.mean << " vs " << e0.uv.mean;
+  EXPECT_LT(faces_across_border(weighted), faces_across_border(plain));
+  test::expect_valid_simplification(known_grid(input), weighted, r.vertex_origin);
+  // Inside a chart the map is affine, so the optimum of a moved vertex is its own UV (not clamped to [0, 1]).
+  for (std::size_t v = 0; v < weighted.vertex_count(); ++v) {
+    const Vec3& p = weighted.positions[v];
+    if (p.x() < 0.5 - 1e-9 || p.x() > 0.525 + 1e-9) {
+      EXPECT_NEAR(weighted.uvs[v].x(), p.x() + (p.x() < kBorder ? 0 : 5), 1e-9) << v;
+      EXPECT_NEAR(weighted.uvs[v].y(), p.y(), 1e-9) << v;
+    }
+  }
+}
+
 TEST(SimplifyAttributes, QemMovesNormalsToTheOptimumAndKeepsThemUnit) {
   IndexedMesh sphere = generate::icosphere(4);
   sphere.normals = sphere.positions;  // the exact unit normals
