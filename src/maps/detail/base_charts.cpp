@@ -14,6 +14,9 @@ namespace meshlod::maps::detail {
 
 namespace {
 
+// The largest angle of a boundary vertex's chart (see chart_layout()).
+constexpr double kMaxBoundaryAngle = 0.8 * std::numbers::pi;
+
 // The ring evenly spread over the (half) disk: always star-shaped.
 std::vector<Vec2> uniform_layout(std::size_t k, bool is_open) {
   std::vector<Vec2> points(k);
@@ -38,7 +41,17 @@ std::vector<Vec2> chart_layout(const Vec3& centre, const std::vector<Vec3>& poin
     const double angle = std::atan2(u.cross(w).norm(), u.dot(w));
     layout = {Vec2(u.norm(), 0), w.norm() * Vec2(std::cos(angle), std::sin(angle))};
   } else if (k >= (is_open ? 2u : 3u)) {
-    layout = geometry::flatten_one_ring(centre, points, is_open).points;
+    const geometry::FlattenedRing flat = geometry::flatten_one_ring(centre, points, is_open);
+    layout = flat.points;
+    if (is_open) {
+      // Not a half disk: an original triangle with both boundary edges of X (an ear kept as a base vertex) would
+      // lie flat along the diameter and count as folded. The boundary angle stays below π, as in 3D if smaller.
+      const double spread = std::min(std::numbers::pi / flat.exponent, kMaxBoundaryAngle) / std::numbers::pi;
+      for (Vec2& p : layout) {
+        const double angle = std::atan2(std::abs(p.y()), p.x()) * spread;  // in [0, π] before: a half disk
+        p = p.norm() * Vec2(std::cos(angle), std::sin(angle));
+      }
+    }
   }
   if (layout.empty() || !geometry::is_star_shaped_fan(layout, is_open)) return uniform_layout(k, is_open);
   return layout;

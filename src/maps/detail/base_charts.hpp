@@ -8,8 +8,9 @@
 
 #include "meshlod/maps/dk_hierarchy.hpp"
 
-/// A chart per base vertex X: X's base 1-ring flattened with z^a (a half disk on the boundary, a lone boundary
-/// triangle as it is, an even spread when the conformal layout is not star-shaped). Every base triangle around X
+/// A chart per base vertex X: X's base 1-ring flattened with z^a (on the boundary a wedge of X's 3D angle but at
+/// most 0.8π, not a half disk, which would lay an ear triangle flat; a lone boundary triangle as it is; an even
+/// spread when the conformal layout is not star-shaped). Every base triangle around X
 /// maps linearly into it, and so does every original vertex mapped into those triangles.
 ///
 /// The extended chart of X adds the base triangles across the rim of X's star, each unfolded flat across its rim

@@ -184,8 +184,26 @@ bool LevelMesh::retriangulate_side(Index v, const Ring& ring, const Side& side, 
     }
     return Vec2(0, 0);  // unreachable: every corner of a ring face is v or a ring vertex
   };
+  // A half disk's path a - v - b (boundary or feature) is straightened onto the new edge (a, b) by arc length.
+  // z^a puts v at |v - a|^α : |v - b|^α with a different α on each side of a feature path, which could swap
+  // neighbours along the path between the sides and fold both triangles at them.
+  const Index path_a = polygon.front(), path_b = polygon.back();
+  const double to_a = (positions_[v] - positions_[path_a]).norm(), to_b = (positions_[v] - positions_[path_b]).norm();
+  const double centre_along = to_a / (to_a + to_b);
+  // Position along a -> b of a point of face f on the spoke v - a or v - b; false if it is on neither.
+  auto along_path = [&](const Face& f, const Vec3& w, double& along) {
+    double wv = 0, wa = 0, wb = 0, other = 0;
+    for (int m = 0; m < 3; ++m) {
+      (f[m] == v ? wv : f[m] == path_a ? wa : f[m] == path_b ? wb : other) += w[m];
+    }
+    if (other != 0 || (wa != 0 && wb != 0)) return false;
+    along = wb == 0 ? wv * centre_along : 1 - wv * (1 - centre_along);
+    return true;
+  };
   std::vector<std::pair<Index, Vec2>> moving;
-  if (takes_centre) moving.emplace_back(v, Vec2(0, 0));
+  if (takes_centre && !(side.is_open && place_on_path(path_a, path_b, centre_along, first_face, out, v))) {
+    moving.emplace_back(v, Vec2(0, 0));
+  }
   for (std::size_t j = 0; j < side.count; ++j) {
     const Index f = ring.faces[(side.first + j) % k];
     const Face& corners_of = faces_[f];
@@ -194,6 +212,10 @@ bool LevelMesh::retriangulate_side(Index v, const Ring& ring, const Side& side, 
       const Vec3& w = parameter_[p].barycentric;
       const int centre = corners_of[0] == v ? 0 : corners_of[1] == v ? 1 : 2;
       if (w[centre] == 0 && place_on_side(corners_of, centre, w, first_face, out, p)) continue;
+      double along = 0;
+      if (side.is_open && along_path(corners_of, w, along) && place_on_path(path_a, path_b, along, first_face, out, p)) {
+        continue;
+      }
       moving.emplace_back(p, w[0] * a + w[1] * b + w[2] * c);
     }
   }
@@ -234,6 +256,22 @@ bool LevelMesh::place_on_side(const Face& old_face, int centre, const Vec3& w, s
       out.moved.emplace_back(p, located);
       return true;
     }
+  }
+  return false;
+}
+
+bool LevelMesh::place_on_path(Index a, Index b, double along, std::size_t first_face, Replacement& out,
+                              Index p) const {
+  for (std::size_t t = first_face; t < out.faces.size(); ++t) {
+    const Face& f = out.faces[t];
+    const auto ia = std::find(f.begin(), f.end(), a), ib = std::find(f.begin(), f.end(), b);
+    if (ia == f.end() || ib == f.end()) continue;
+    DomainPoint located;
+    located.face = static_cast<Index>(t);
+    located.barycentric[ia - f.begin()] = 1 - along;
+    located.barycentric[ib - f.begin()] = along;
+    out.moved.emplace_back(p, located);
+    return true;
   }
   return false;
 }

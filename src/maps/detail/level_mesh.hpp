@@ -80,6 +80,9 @@ class LevelMesh {
   /// out.faces[first_face..] that holds that side; false if none does.
   bool place_on_side(const Face& old_face, int centre, const Vec3& w, std::size_t first_face, Replacement& out,
                      Index p) const;
+  /// Moves point p to `along` (0 at a, 1 at b) on the edge (a, b) of the new face of out.faces[first_face..] that
+  /// holds it; false if none does.
+  bool place_on_path(Index a, Index b, double along, std::size_t first_face, Replacement& out, Index p) const;
   /// Retriangulates one side of v's ring into `out`; false if that side cannot be removed.
   bool retriangulate_side(Index v, const Ring& ring, const Side& side, bool takes_centre, Replacement& out) const;
 

@@ -24,6 +24,8 @@ TEST(MapsRealData, FandiskAgainstThePaper) {
   const Hierarchy h = build_hierarchy(fandisk, {.feature_angle_degrees = 75});
   EXPECT_LE(h.base.face_count(), 168u);
   EXPECT_EQ(mesh_info(h.base).genus, mesh_info(fandisk).genus);
+  // Feature paths are straightened by arc length on both of their sides (10 folds were left when z^a placed them).
+  EXPECT_EQ(h.folded_triangles, 0u);
   for (const auto& [tolerance, paper_faces] : {std::pair{0.01, 3430u}, std::pair{0.05, 1130u}}) {
     SCOPED_TRACE(tolerance);
     const RemeshResult r = adaptive_remesh(fandisk, h, {.tolerance = tolerance});
