@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "meshlod/core/error.hpp"
+#include "terrain/detail/populated_buffer.hpp"
 #include "terrain/detail/triangle_raster.hpp"
 
 namespace meshlod {
@@ -40,10 +41,10 @@ RtinModel::RtinModel(const HeightField& field, const RtinBorderErrors& floors, s
   }
   const std::int64_t n = static_cast<std::int64_t>(size_);
   const std::int64_t tile = n - 1;
-  errors_.assign(size_ * size_, 0.0);
+  terrain_detail::assign_populated(errors_, size_ * size_, 0.0);
   // For one tolerance, upper bounds of the triangles' errors per midpoint (both triangles of its diamond).
   std::vector<double> upper;
-  if (tolerance) upper.assign(size_ * size_, 0.0);
+  if (tolerance) terrain_detail::assign_populated(upper, size_ * size_, 0.0);
   // The floors go in first: the build takes the max with what is there, and propagates it towards the root.
   for (int side = 0; side < 4; ++side) {
     const std::vector<double>& line = floors.lines[static_cast<std::size_t>(side)];
@@ -203,7 +204,8 @@ IndexedMesh RtinModel::extract(double max_error, double* bound) const {
   IndexedMesh mesh;
   const auto n = static_cast<std::int64_t>(size_), t = n - 1;
   const HeightField& field = *field_;
-  std::vector<Index> vertex_of(size_ * size_, kInvalidIndex);
+  std::vector<Index> vertex_of;
+  terrain_detail::assign_populated(vertex_of, size_ * size_, kInvalidIndex);
   const bool flip = field.geo.cell_x * field.geo.cell_y < 0;
   double worst = 0.0;
   auto vertex = [&](std::int64_t x, std::int64_t y) {
