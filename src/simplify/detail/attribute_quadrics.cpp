@@ -43,8 +43,8 @@ void AttributeQuadrics::build(const IndexedMesh& mesh, const SimplifySettings& s
 
 // The gradient g (in the face's plane) and offset d of the linear function taking the channel's values at the
 // three corners: g·e1 = s1 − s0, g·e2 = s2 − s0 for the edge vectors e1, e2 (a 2×2 system in their Gram matrix).
-void AttributeQuadrics::add_face(Index v, Index v0, Index v1, Index v2, const Vec3& p0, const Vec3& p1,
-                                 const Vec3& p2, double area, Quadric& q) {
+void AttributeQuadrics::add_face(Index v0, Index v1, Index v2, const Vec3& p0, const Vec3& p1, const Vec3& p2,
+                                 double area, Quadric& q) {
   const Vec3 e1 = p1 - p0, e2 = p2 - p0;
   const double d00 = e1.dot(e1), d01 = e1.dot(e2), d11 = e2.dot(e2);
   const double det = d00 * d11 - d01 * d01;
@@ -54,7 +54,9 @@ void AttributeQuadrics::add_face(Index v, Index v0, Index v1, Index v2, const Ve
   const double* s0 = record(v0) + 4 * channels_;
   const double* s1 = record(v1) + 4 * channels_;
   const double* s2 = record(v2) + 4 * channels_;
-  double* gd = record(v);
+  double* g0 = record(v0);
+  double* g1 = record(v1);
+  double* g2 = record(v2);
   for (int j = 0; j < channels_; ++j) {
     const Vec3 g = (s1[j] - s0[j]) * u1 + (s2[j] - s0[j]) * u2;
     const double d = s0[j] - g.dot(p0);
@@ -62,8 +64,8 @@ void AttributeQuadrics::add_face(Index v, Index v0, Index v1, Index v2, const Ve
     q.a11 += area * g.y() * g.y(), q.a12 += area * g.y() * g.z(), q.a22 += area * g.z() * g.z();
     q.b0 += area * g.x() * d, q.b1 += area * g.y() * d, q.b2 += area * g.z() * d;
     q.c += area * d * d;
-    gd[4 * j] += area * g.x(), gd[4 * j + 1] += area * g.y(), gd[4 * j + 2] += area * g.z();
-    gd[4 * j + 3] += area * d;
+    const double sum[4] = {area * g.x(), area * g.y(), area * g.z(), area * d};
+    for (int k = 0; k < 4; ++k) g0[4 * j + k] += sum[k], g1[4 * j + k] += sum[k], g2[4 * j + k] += sum[k];
   }
 }
 
@@ -80,6 +82,24 @@ double AttributeQuadrics::mean_squared_error(const Quadric& q, Index a, Index b,
   }
   e = std::max(e, 0.0);
   return q.weight > 0 ? e / q.weight : e;
+}
+
+void AttributeQuadrics::endpoint_errors(const Quadric& q, Index a, Index b, const Vec3& pa, const Vec3& pb,
+                                        double& e_a, double& e_b) const {
+  const double* ga = record(a);
+  const double* gb = record(b);
+  const double* sa = ga + 4 * channels_;
+  const double* sb = gb + 4 * channels_;
+  double ea = q.evaluate(pa), eb = q.evaluate(pb);
+  for (int j = 0; j < channels_; ++j) {
+    const double gx = ga[4 * j] + gb[4 * j], gy = ga[4 * j + 1] + gb[4 * j + 1], gz = ga[4 * j + 2] + gb[4 * j + 2];
+    const double d = ga[4 * j + 3] + gb[4 * j + 3];
+    ea += sa[j] * (q.weight * sa[j] - 2 * (gx * pa.x() + gy * pa.y() + gz * pa.z() + d));
+    eb += sb[j] * (q.weight * sb[j] - 2 * (gx * pb.x() + gy * pb.y() + gz * pb.z() + d));
+  }
+  ea = std::max(ea, 0.0), eb = std::max(eb, 0.0);
+  e_a = q.weight > 0 ? ea / q.weight : ea;
+  e_b = q.weight > 0 ? eb / q.weight : eb;
 }
 
 Quadric AttributeQuadrics::reduced(const Quadric& q, Index a, Index b) const {

@@ -39,14 +39,18 @@ class AttributeQuadrics {
              double diagonal);
   [[nodiscard]] bool is_active() const { return channels_ > 0; }
 
-  /// Adds face (v0, v1, v2) with area `area` to vertex v's quadric `q` and to v's gradient sums (v is one of the
-  /// three corners).
-  void add_face(Index v, Index v0, Index v1, Index v2, const Vec3& p0, const Vec3& p1, const Vec3& p2, double area,
-                Quadric& q);
+  /// Adds face (v0, v1, v2) of area `area` to its corners' gradient sums, and its attribute terms (the same for the
+  /// three corners; weight 0) to `terms`, for the caller to add to each corner's quadric.
+  void add_face(Index v0, Index v1, Index v2, const Vec3& p0, const Vec3& p1, const Vec3& p2, double area,
+                Quadric& terms);
 
   /// E(p, s) / W of the quadric q = Q[a] + Q[b] (with a's and b's gradient sums) at position p with the channel
   /// values of vertex `values_of`: a mean squared error in length².
   [[nodiscard]] double mean_squared_error(const Quadric& q, Index a, Index b, const Vec3& p, Index values_of) const;
+  /// mean_squared_error() at each endpoint with its own values: e_a at (p_a, s_a), e_b at (p_b, s_b), summing the
+  /// two gradient records once.
+  void endpoint_errors(const Quadric& q, Index a, Index b, const Vec3& pa, const Vec3& pb, double& e_a,
+                       double& e_b) const;
   /// The quadric of q = Q[a] + Q[b] minimised over the channels: its value at p is min_s E(p, s).
   [[nodiscard]] Quadric reduced(const Quadric& q, Index a, Index b) const;
 

@@ -462,15 +462,18 @@ void Engine::classify_and_build_quadrics() {
     }
     if (!complex && seams > 0) vx_[v].flags |= (seams == 2 && boundary_out == 0) ? kSeam : kSeamCorner;
     if (!settings_.locked_vertices.empty() && settings_.locked_vertices[vertex_old_[v]]) vx_[v].flags |= kLocked;
-    if (attributes_.is_active()) {
-      for (std::size_t i = 0; i < d; ++i) {
-        const Index* t = &tri_[3 * face[i]];
-        attributes_.add_face(v, t[0], t[1], t[2], vx_[t[0]].p, vx_[t[1]].p, vx_[t[2]].p, face_area[face[i]], q);
-      }
-    }
     vx_[v].q = q;
     const double len = ref.norm();
     reference_normal_[v] = len > 0 ? Vec3(ref / len) : Vec3::Zero();
+  }
+  if (!attributes_.is_active()) return;
+  // A face's attribute terms are the same at its three corners: computed once per face.
+  for (std::size_t f = 0; f < nf; ++f) {
+    const Index* t = &tri_[3 * f];
+    if (t[0] == kInvalidIndex) continue;
+    Quadric terms;
+    attributes_.add_face(t[0], t[1], t[2], vx_[t[0]].p, vx_[t[1]].p, vx_[t[2]].p, face_area[f], terms);
+    vx_[t[0]].q += terms, vx_[t[1]].q += terms, vx_[t[2]].q += terms;
   }
 }
 
@@ -512,8 +515,13 @@ bool Engine::choose(Index a, Index b, Choice& c, RejectReason& why) const {
     // Two seam vertices of one seam edge: one goes into the other, so seam vertices stay input seam vertices and
     // the seam keeps its polyline (a position on the edge would drift off it collapse after collapse).
     if (placement_ == Placement::endpoint || on_seam) {
-      const double cost_keep_b = cost_keeping(b);
-      const double cost_keep_a = cost_keeping(a);
+      double cost_keep_b, cost_keep_a;
+      if (attributes_.is_active()) {
+        attributes_.endpoint_errors(q, a, b, vx_[a].p, vx_[b].p, cost_keep_a, cost_keep_b);
+      } else {
+        cost_keep_b = q.mean_squared_distance(vx_[b].p);
+        cost_keep_a = q.mean_squared_distance(vx_[a].p);
+      }
       const bool keep_b = cost_keep_b < cost_keep_a || (cost_keep_b == cost_keep_a && b < a);
       c.removed = keep_b ? a : b;
       c.kept = keep_b ? b : a;
