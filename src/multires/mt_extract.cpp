@@ -7,6 +7,7 @@
 
 #include "meshlod/core/error.hpp"
 #include "meshlod/multires/multi_triangulation.hpp"
+#include "multires/detail/cluster_interior.hpp"
 
 namespace meshlod {
 namespace {
@@ -53,6 +54,19 @@ void MultiTriangulation::derive() {
     levels_ = std::max(levels_, level[g] + 1);
     arcs_ += static_cast<std::size_t>(input_offset_[g + 1] - input_offset_[g]) * made_count_[g];
   }
+  interior_count_.assign(c_count, 0);
+  std::vector<std::uint16_t> edges;
+  for (std::size_t c = 0; c < c_count; ++c) {
+    const Index tb = d.cluster_triangle_offset[c];
+    const detail::VertexMask interior =
+        detail::cluster_interior(d.cluster_corners.data() + 3 * std::size_t{tb}, d.cluster_triangle_offset[c + 1] - tb, edges);
+    const unsigned n = d.cluster_vertex_offset[c + 1] - d.cluster_vertex_offset[c];
+    unsigned leading = 0;
+    while (leading < n && detail::has_vertex(interior, leading)) ++leading;
+    interior_count_[c] = static_cast<std::uint8_t>(leading);
+  }
+  cluster_positions_.resize(d.cluster_vertices.size());
+  for (std::size_t i = 0; i < d.cluster_vertices.size(); ++i) cluster_positions_[i] = d.positions[d.cluster_vertices[i]];
   group_stamp_.assign(g_count, 0);
   group_reached_.assign(g_count, 0);
   refined_stamp_.assign(g_count, 0);
@@ -176,18 +190,21 @@ void MultiTriangulation::extract_where(const Needs& needs, MtCut& cut) const {
   Index vertices = 0;
   Index local[256];
   for (const Index c : reached) {
-    const Index vb = d.cluster_vertex_offset[c], ve = d.cluster_vertex_offset[c + 1];
-    for (Index i = vb; i < ve; ++i) {
+    const Index vb = d.cluster_vertex_offset[c], ve = d.cluster_vertex_offset[c + 1], inner_end = vb + interior_count_[c];
+    for (Index i = vb; i < inner_end; ++i) {  // this cut's only copies
+      positions[vertices] = cluster_positions_[i];
+      ids[vertices] = d.cluster_vertices[i];
+      local[i - vb] = vertices++;
+    }
+    for (Index i = inner_end; i < ve; ++i) {
       if (i + kPrefetchAhead < ve) {  // the lookups miss the cache for mid-level clusters: start them early
-        const Index ahead = d.cluster_vertices[i + kPrefetchAhead];
-        __builtin_prefetch(&vertex_slot_[ahead]);
-        __builtin_prefetch(&d.positions[ahead]);
+        __builtin_prefetch(&vertex_slot_[d.cluster_vertices[i + kPrefetchAhead]]);
       }
       const Index v = d.cluster_vertices[i];
       std::uint64_t& slot = vertex_slot_[v];
       if (slot >> 32 != epoch) {
         slot = std::uint64_t{epoch} << 32 | vertices;
-        positions[vertices] = d.positions[v];
+        positions[vertices] = cluster_positions_[i];
         ids[vertices] = v;
         ++vertices;
       }

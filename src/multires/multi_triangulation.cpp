@@ -2,6 +2,7 @@
 #include "meshlod/multires/multi_triangulation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <utility>
@@ -12,6 +13,7 @@
 
 #include "meshlod/core/error.hpp"
 #include "meshlod/simplify/simplify.hpp"
+#include "multires/detail/cluster_interior.hpp"
 #include "multires/detail/hausdorff_bound.hpp"
 #include "multires/detail/region_growing.hpp"
 
@@ -86,6 +88,27 @@ struct NoBudget {
   bool operator()(Index /*node*/) { return true; }
 };
 
+// Reorders the last cluster's vertex list (from vertex_begin; its corners from corner_begin) so that its interior
+// vertices come first: extraction appends those without the shared-vertex lookup (detail/cluster_interior.hpp).
+void interior_first(MultiTriangulationData& d, std::size_t vertex_begin, std::size_t corner_begin,
+                    std::vector<std::uint16_t>& edges) {
+  const std::size_t n = d.cluster_vertices.size() - vertex_begin;
+  const detail::VertexMask interior =
+      detail::cluster_interior(&d.cluster_corners[corner_begin], (d.cluster_corners.size() - corner_begin) / 3, edges);
+  std::array<std::uint8_t, 256> renumbered{};
+  std::array<Index, 256> reordered{};
+  std::size_t next = 0;
+  for (const bool inner : {true, false}) {
+    for (std::size_t l = 0; l < n; ++l) {
+      if (detail::has_vertex(interior, static_cast<unsigned>(l)) != inner) continue;
+      renumbered[l] = static_cast<std::uint8_t>(next);
+      reordered[next++] = d.cluster_vertices[vertex_begin + l];
+    }
+  }
+  std::copy(reordered.begin(), reordered.begin() + static_cast<std::ptrdiff_t>(n), d.cluster_vertices.begin() + static_cast<std::ptrdiff_t>(vertex_begin));
+  for (std::size_t k = corner_begin; k < d.cluster_corners.size(); ++k) d.cluster_corners[k] = renumbered[d.cluster_corners[k]];
+}
+
 // Splits triangles (corners over local vertices, `global` maps them to the MT's) into clusters appended to `d`,
 // made by group `maker`; returns the new clusters' ids.
 std::vector<Index> append_clusters(const std::vector<Index>& corners, const std::vector<Vec3>& positions,
@@ -100,12 +123,13 @@ std::vector<Index> append_clusters(const std::vector<Index>& corners, const std:
   std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) { return region[a] < region[b]; });
   std::vector<Index> made;
   std::vector<Index> local(positions.size(), kInvalidIndex);
+  std::vector<std::uint16_t> edges;
   std::size_t k = 0;
   while (k < order.size()) {
     const Index r = region[order[k]];
     const auto c = static_cast<Index>(d.cluster_maker.size());
     made.push_back(c);
-    const std::size_t vertex_begin = d.cluster_vertices.size();
+    const std::size_t vertex_begin = d.cluster_vertices.size(), corner_begin = d.cluster_corners.size();
     for (; k < order.size() && region[order[k]] == r; ++k) {
       for (int j = 0; j < 3; ++j) {
         const Index v = corners[3 * order[k] + j];
@@ -116,6 +140,7 @@ std::vector<Index> append_clusters(const std::vector<Index>& corners, const std:
         d.cluster_corners.push_back(static_cast<std::uint8_t>(local[v] - vertex_begin));
       }
     }
+    interior_first(d, vertex_begin, corner_begin, edges);
     d.cluster_vertex_offset.push_back(static_cast<Index>(d.cluster_vertices.size()));
     d.cluster_triangle_offset.push_back(static_cast<Index>(d.cluster_corners.size() / 3));
     d.cluster_maker.push_back(maker);
@@ -404,13 +429,15 @@ MultiTriangulation MultiTriangulation::build(const IndexedMesh& input, const Mul
     pending.swap(next);
   }
   assign_group_errors(d, settings.threads);
-  // Vertices renumbered in order of first use by the clusters (full-resolution ones first): a cluster's vertices
-  // then lie close together in memory, which the extraction's stamp and position lookups need (on a
-  // 3.3 M-triangle subdivided mesh the input order made the full cut 3x slower).
+  // Vertices renumbered in order of first use by the clusters, coarsest (last made) first: the vertices of a cut
+  // are then those of its level and the levels above, a prefix of the array, and a cluster's own vertices lie
+  // together, which the extraction's stamp and position lookups need (on a 3.3 M-triangle subdivided mesh the
+  // input order made the full cut 3x slower, and finest-first a 1 M-triangle cut 1.2x slower).
   std::vector<Index> renumbered(d.positions.size(), kInvalidIndex);
   std::vector<Index>& origin = identity;
   origin.clear();
-  for (Index& v : d.cluster_vertices) {
+  for (std::size_t i = d.cluster_vertices.size(); i-- > 0;) {
+    Index& v = d.cluster_vertices[i];
     if (renumbered[v] == kInvalidIndex) {
       renumbered[v] = static_cast<Index>(origin.size());
       origin.push_back(v);

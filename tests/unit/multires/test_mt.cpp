@@ -279,6 +279,28 @@ TEST(MultiTriangulation, RejectsBadSettingsAndCameras) {
   EXPECT_THROW((void)mt.extract(MtView{.eye = Vec3(3, 0, 0), .target = Vec3::Zero(), .pixel_error = 0}), InvalidInput);
 }
 
+TEST(MultiTriangulation, CutsDoNotDependOnTheOrderOfAClustersVertices) {
+  // build() lists a cluster's interior vertices first and extraction appends those without the shared-vertex
+  // lookup; a file listing them in another order must give the same cuts.
+  const IndexedMesh torus = generate::torus(48, 24);
+  const MultiTriangulation mt = MultiTriangulation::build(torus, kSmall);
+  MultiTriangulationData reversed = mt.data();
+  for (std::size_t c = 0; c < mt.node_count(); ++c) {
+    const Index vb = reversed.cluster_vertex_offset[c], ve = reversed.cluster_vertex_offset[c + 1];
+    std::reverse(reversed.cluster_vertices.begin() + vb, reversed.cluster_vertices.begin() + ve);
+    for (Index k = 3 * reversed.cluster_triangle_offset[c]; k < 3 * reversed.cluster_triangle_offset[c + 1]; ++k) {
+      reversed.cluster_corners[k] = static_cast<std::uint8_t>(ve - vb - 1 - reversed.cluster_corners[k]);
+    }
+  }
+  const MultiTriangulation back = MultiTriangulation::from_data(reversed);
+  for (const double error : {-1.0, 0.003, 0.01, 0.05}) {
+    const MtCut a = mt.extract(error), b = back.extract(error);
+    EXPECT_EQ(input_faces(b, mt.vertex_origin()), input_faces(a, mt.vertex_origin())) << error;
+    EXPECT_EQ(b.mesh.vertex_count(), a.mesh.vertex_count()) << error;
+    expect_conforming(b, {0, 0, 1}, "reversed, error " + std::to_string(error));
+  }
+}
+
 TEST(MultiTriangulation, BuildDoesNotDependOnTheThreadCount) {
   const IndexedMesh torus = generate::torus(64, 32);
   const auto build = [&](int threads) {
