@@ -31,7 +31,7 @@ best_time() {  # method tolerance -> "faces time_ms max rms" (best time of $reps
   for ((i = 0; i < reps; i++)); do
     line=$("$meshlod" terrain "$grid" "$out/meshlod_$1_$2.obj" --method "$1" --max-error "$2" --json |
       node -e 'let s="";process.stdin.on("data",d=>s+=d).on("end",()=>{const j=JSON.parse(s);
-               console.log(j.faces, j.cpu_ms.toFixed(2), j.max_error.toFixed(4), j.rms_error.toFixed(4))})')
+               console.log(j.faces, j.triangulation_cpu_ms.toFixed(2), j.max_error.toFixed(4), j.rms_error.toFixed(4))})')
     if [[ -z $best ]] || awk -v a="$(echo "$line" | cut -d' ' -f2)" -v b="$(echo "$best" | cut -d' ' -f2)" \
          'BEGIN { exit !(a + 0 < b + 0) }'; then best=$line; fi
   done
@@ -64,4 +64,4 @@ for e in 1 5 20; do
     fi
   done < <(grep '"peer":"martini"' "$out/peers.jsonl" | grep "\"tolerance\":$e,")
 done
-echo "(times: CPU ms, best of $reps; martini time = getMesh + createTile; meshes and grid in $out)"
+echo "(times: CPU ms, best of $reps; meshlod: triangulation_cpu_ms (no output writing); martini time = getMesh + createTile; meshes and grid in $out)"

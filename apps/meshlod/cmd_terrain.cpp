@@ -202,6 +202,7 @@ int run_build(const TerrainOptions& o) {
   const std::clock_t cpu_start = std::clock();
   const auto cpu_elapsed_ms = [&] { return 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC; };
   TerrainBuild b = build_terrain(field, o, o.max_error.value_or(0.0));
+  const double triangulation_cpu_ms = cpu_elapsed_ms();
   const double allowed = o.max_error ? allowed_error(*o.max_error, field) : 0.0;
   double time_ms = b.time_ms, cpu_ms = 0.0;
   IndexedMesh mesh;
@@ -257,6 +258,7 @@ int run_build(const TerrainOptions& o) {
   j["stop_reason"] = stop_reason;
   j["time_ms"] = time_ms;
   j["cpu_ms"] = cpu_ms;
+  j["triangulation_cpu_ms"] = triangulation_cpu_ms;
   if (!o.sequence.empty()) j["sequence"] = o.sequence;
   if (o.tile_size) {
     j["tile_size"] = *o.tile_size;
