@@ -583,6 +583,11 @@ IndexedMesh read_pieces(const std::vector<std::span<const char>>& texts, const s
   // One piece keeps growable vectors of its own; several write into the file's arrays, sized to the counts once
   // (positions are not filled: Eigen leaves them uninitialised).
   const bool several = texts.size() > 1;
+  const auto over = [&](std::size_t count) { return count >= options.max_elements; };
+  // Sized arrays are touched before any line is read: above the element limit, one serial pass names the line.
+  if (several && (over(total.v) || over(total.vt) || over(total.vn) || over(3 * total.f))) {
+    throw PieceNeedsItsPredecessors{};
+  }
   ObjArrays arrays;
   if (several) {
     arrays.positions.reserve(total.v);
@@ -627,7 +632,6 @@ IndexedMesh read_pieces(const std::vector<std::span<const char>>& texts, const s
     joined.corners += sizes[k].corners;
   }
   // Each piece checked its own counts against the limit; the file's totals are checked by the serial parse.
-  const auto over = [&](std::size_t count) { return count >= options.max_elements; };
   if (several && (over(arrays.positions.size()) || over(arrays.uv_values.size()) ||
                   over(arrays.normal_values.size()) || over(arrays.indices.size()))) {
     throw PieceNeedsItsPredecessors{};

@@ -42,8 +42,7 @@ std::string random_text(std::mt19937& rng, std::size_t size) {
 
 TEST(ObjLines, VectorCountsEqualALineByLineCount) {
   std::mt19937 rng(7);
-  // Lengths around the 16-byte blocks and the 255-block lane flush; a run of 6,000 "\nv " lines overflows a byte
-  // lane if the flush is wrong.
+  // Lengths around the 16-byte blocks; a run of 6,000 "\nv " lines puts several newlines in every block.
   std::vector<std::string> texts;
   for (std::size_t size : {0, 1, 2, 3, 17, 18, 19, 33, 100, 4096, 4097, 4113, 70000}) {
     texts.push_back(random_text(rng, size));
@@ -259,6 +258,19 @@ TEST(ObjPieces, ElementLimitIsTheFilesNotEachPieces) {
   ReadOptions options;
   options.max_elements = 60;  // each of 4 pieces holds fewer than 60 vertices, the file 100
   EXPECT_THROW((void)io_detail::read_obj_in_parts(bytes_of(text), "mem.obj", options, 4), IoError);
+  // Lines the statement count misses (a blank before "v"): only the joined pieces see the file's total.
+  std::string uncounted;
+  for (int i = 0; i < 100; ++i) uncounted += "  v 0 0 0\n";
+  const auto error_of = [&](std::size_t parts) {
+    try {
+      (void)io_detail::read_obj_in_parts(bytes_of(uncounted), "mem.obj", options, parts);
+    } catch (const IoError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_of(1).find("max_elements"), std::string::npos) << error_of(1);
+  EXPECT_EQ(error_of(4), error_of(1));
 }
 
 }  // namespace
