@@ -6,6 +6,7 @@
 ///
 ///     classify vertices: interior | boundary | complex (non-manifold) | locked
 ///     Q[v] = sum of area-weighted plane quadrics of v's faces (+ boundary_weight × perpendicular planes on borders)
+///            (+ per-vertex attribute quadrics when normal_weight, color_weight or uv_weight > 0)
 ///     while no stop rule holds:                  // target_faces | target_ratio | max_error | cancelled
 ///         evaluate every edge (a, b): placement p, error E = Q(p) / weight(Q)  (a mean squared distance)
 ///         sort the edges by E; limit = 1.5 × E at half the collapses still needed
@@ -17,7 +18,8 @@
 ///
 /// References: M. Garland, P. Heckbert, "Surface simplification using quadric error metrics", SIGGRAPH 1997;
 /// T. Dey et al., "Topology preserving edge contraction", 1999 (link condition);
-/// A. Kapoulkine, meshoptimizer (vertex-kind legality table, error normalisation).
+/// A. Kapoulkine, meshoptimizer (vertex-kind legality table, error normalisation);
+/// H. Hoppe, "New quadric metric for simplifying meshes with appearance attributes", IEEE Visualization 1999.
 
 #include <array>
 #include <cstddef>

@@ -1,6 +1,5 @@
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -28,9 +27,7 @@
 /// (IndexedMesh::normals, colors, uvs) enter it; corner attributes keep their own seam handling (wedges.hpp).
 namespace meshlod::detail {
 
-/// Normal (3) + colour (RGB, plus alpha where it varies) + UV (2).
-inline constexpr int kMaxAttributeChannels = 9;
-
+/// The weighted channels, in this order: normal (3), colour (RGB, plus alpha where it varies), UV (2).
 class AttributeQuadrics {
  public:
   /// Reads the per-vertex attributes of `mesh` whose weight in `settings` is positive; `vertex_old[n]` is the input
