@@ -206,6 +206,11 @@ IndexedMesh RtinModel::extract(double max_error, double* bound) const {
   const HeightField& field = *field_;
   std::vector<Index> vertex_of;
   terrain_detail::assign_populated(vertex_of, size_ * size_, kInvalidIndex);
+  // Sized once (a counting pass costs less than growing, which copies and faults in every page twice): a
+  // triangulation of a planar region has at most faces + 2 vertices.
+  const std::size_t faces = count_faces(max_error);
+  mesh.indices.reserve(3 * faces);
+  mesh.positions.reserve(std::min(faces + 2, size_ * size_));
   const bool flip = field.geo.cell_x * field.geo.cell_y < 0;
   double worst = 0.0;
   auto vertex = [&](std::int64_t x, std::int64_t y) {
