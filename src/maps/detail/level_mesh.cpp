@@ -184,9 +184,11 @@ bool LevelMesh::retriangulate_side(Index v, const Ring& ring, const Side& side, 
     }
     return Vec2(0, 0);  // unreachable: every corner of a ring face is v or a ring vertex
   };
-  // A half disk's path a - v - b (boundary or feature) is straightened onto the new edge (a, b) by arc length.
-  // z^a puts v at |v - a|^α : |v - b|^α with a different α on each side of a feature path, which could swap
-  // neighbours along the path between the sides and fold both triangles at them.
+  // A feature path a - v - b is straightened onto the new edge (a, b) by arc length. z^a puts v at
+  // |v - a|^α : |v - b|^α with a different α on each side of the path, which could swap neighbours along it
+  // between the sides and fold both triangles at them. A boundary has one side: z^a agrees with itself there, and
+  // arc length would disagree with the points inside (ALSTOM_TEST4 at 45°: 35 folds instead of 1).
+  const bool is_feature_side = side.is_open && !ring.is_open;
   const Index path_a = polygon.front(), path_b = polygon.back();
   const double to_a = (positions_[v] - positions_[path_a]).norm(), to_b = (positions_[v] - positions_[path_b]).norm();
   const double centre_along = to_a / (to_a + to_b);
@@ -201,7 +203,7 @@ bool LevelMesh::retriangulate_side(Index v, const Ring& ring, const Side& side, 
     return true;
   };
   std::vector<std::pair<Index, Vec2>> moving;
-  if (takes_centre && !(side.is_open && place_on_path(path_a, path_b, centre_along, first_face, out, v))) {
+  if (takes_centre && !(is_feature_side && place_on_path(path_a, path_b, centre_along, first_face, out, v))) {
     moving.emplace_back(v, Vec2(0, 0));
   }
   for (std::size_t j = 0; j < side.count; ++j) {
@@ -213,7 +215,8 @@ bool LevelMesh::retriangulate_side(Index v, const Ring& ring, const Side& side, 
       const int centre = corners_of[0] == v ? 0 : corners_of[1] == v ? 1 : 2;
       if (w[centre] == 0 && place_on_side(corners_of, centre, w, first_face, out, p)) continue;
       double along = 0;
-      if (side.is_open && along_path(corners_of, w, along) && place_on_path(path_a, path_b, along, first_face, out, p)) {
+      if (is_feature_side && along_path(corners_of, w, along) &&
+          place_on_path(path_a, path_b, along, first_face, out, p)) {
         continue;
       }
       moving.emplace_back(p, w[0] * a + w[1] * b + w[2] * c);
