@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <tbb/parallel_for.h>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -16,6 +17,13 @@ namespace {
 using Coords = std::array<std::int64_t, 3>;
 
 constexpr int kRefinementSteps = 12;
+/// Grey cells that would lose the input are refined this many depths below the level at most.
+constexpr int kRefinementLevels = 3;
+/// Deepest grid the points are named on: coordinates up to 2^19 fit the 20 bits of SolidOctree::key().
+constexpr int kMaxFinest = 19;
+/// A cell without a sign change beside one with loops is refined when the input passes this close (a fraction of
+/// its side) to its centre.
+constexpr double kDeep = 0.25;
 
 std::uint64_t corner_key(const Coords& c) {
   return SolidOctree::key(static_cast<std::uint64_t>(c[0]), static_cast<std::uint64_t>(c[1]),
@@ -137,44 +145,191 @@ LevelSurface build_level_surface(const SolidOctree& octree, int level, bool with
   out.cell_side = std::ldexp(1.0, octree.depth() - level);
   const std::vector<std::uint64_t>& cells = octree.grey_cells(level);
   const SurfaceField field(octree.surface());
+  // Points are named by their coordinates on the grid of the finest refinement, `finest`.
+  const int finest = std::min(level + kRefinementLevels, kMaxFinest);
+  const int shift = finest - level;
+  const double point_unit = std::ldexp(1.0, octree.depth() - finest);  // grid units per finest step
+  const auto grid_point = [&](const Coords& c) -> Vec3 {
+    return Vec3(static_cast<double>(c[0]), static_cast<double>(c[1]), static_cast<double>(c[2])) * point_unit;
+  };
 
-  std::vector<std::uint64_t> corners;
+  std::vector<std::uint64_t> corners;  // of the depth-k cells, sorted
   corners.reserve(8 * cells.size());
   for (std::uint64_t cell : cells) {
     const Coords c = SolidOctree::coords(cell);
-    for (int b = 0; b < 8; ++b) corners.push_back(corner_key({c[0] + (b & 1), c[1] + ((b >> 1) & 1), c[2] + (b >> 2)}));
+    for (int b = 0; b < 8; ++b) {
+      corners.push_back(corner_key({(c[0] + (b & 1)) << shift, (c[1] + ((b >> 1) & 1)) << shift,
+                                    (c[2] + (b >> 2)) << shift}));
+    }
   }
   std::sort(corners.begin(), corners.end());
   corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
 
-  // Signed distance at each corner, grid units, negative inside (a corner on the surface gets -0 and counts inside).
+  // Distance at each point, grid units, and its side (a point on the surface gets 0 and counts inside); the depth-k
+  // corners first, then the points of refined cells, found through `refined_point`.
   std::vector<double> value(corners.size());
   std::vector<std::uint8_t> is_inside(corners.size());
   tbb::parallel_for(std::size_t{0}, corners.size(), [&](std::size_t n) {
-    const Coords c = SolidOctree::coords(corners[n]);
+    Coords c = SolidOctree::coords(corners[n]);
+    for (std::int64_t& x : c) x >>= shift;
     int forced = -1;
     for (int b = 0; b < 8 && forced < 0; ++b) {
       const NodeColor color = octree.color(level, c[0] - (b & 1), c[1] - ((b >> 1) & 1), c[2] - (b >> 2));
       if (color != NodeColor::grey) forced = color == NodeColor::black ? 1 : 0;
     }
-    const Vec3 grid_point = Vec3(static_cast<double>(c[0]), static_cast<double>(c[1]), static_cast<double>(c[2])) *
-                            out.cell_side;
-    const FieldSample s = field.sample(octree.to_mesh_units(grid_point));
+    const FieldSample s = field.sample(octree.to_mesh_units(grid_point(SolidOctree::coords(corners[n]))));
     is_inside[n] = forced >= 0 ? static_cast<std::uint8_t>(forced) : static_cast<std::uint8_t>(s.inside);
     value[n] = s.distance / octree.cell_size();
   });
-
-  // Loops per cell, first with their crossings named by edge key.
-  std::vector<std::uint64_t> loop_edge_keys;
-  for (std::uint64_t cell : cells) {
-    const Coords c = SolidOctree::coords(cell);
-    std::array<Index, 8> corner_index;
-    unsigned inside = 0;
+  std::unordered_map<std::uint64_t, Index> refined_point;
+  const auto point_index = [&](const Coords& c) {
+    const std::uint64_t key = corner_key(c);
+    const auto it = std::lower_bound(corners.begin(), corners.end(), key);
+    if (it != corners.end() && *it == key) return static_cast<Index>(it - corners.begin());
+    return refined_point.at(key);
+  };
+  // The cell of depth d at (i, j, l): its corners (finest coordinates) and the inside bits of their signs.
+  const auto cell_corners = [&](int d, const Coords& c) {
+    std::array<Coords, 8> out_corners;
+    const int s_d = finest - d;
     for (int b = 0; b < 8; ++b) {
-      corner_index[b] = find_sorted(corners, corner_key({c[0] + (b & 1), c[1] + ((b >> 1) & 1), c[2] + (b >> 2)}));
-      inside |= static_cast<unsigned>(is_inside[corner_index[b]]) << b;
+      out_corners[b] = {(c[0] + (b & 1)) << s_d, (c[1] + ((b >> 1) & 1)) << s_d, (c[2] + (b >> 2)) << s_d};
     }
-    if (inside == 0 || inside == 255) continue;
+    return out_corners;
+  };
+  const auto inside_bits = [&](int d, const Coords& c) {
+    unsigned inside = 0;
+    const auto at = cell_corners(d, c);
+    for (int b = 0; b < 8; ++b) inside |= static_cast<unsigned>(is_inside[point_index(at[b])]) << b;
+    return inside;
+  };
+
+  // Cells that hold loops, (depth, key): the depth-k grey cells with a sign change, and the cells of refinements.
+  // A grey cell without one would lose the input inside it (a part thinner than the cell between corners of one
+  // sign) and with it the bound dist(P -> P_k); it is refined: its points of the next depth that lie only in such
+  // cells sample the input, the others (on the boundary of the refined region) keep the cells' one sign, so the
+  // surface found inside meets no face of a cell that is not refined and closes up on its own. Refined cells
+  // without a sign change that may still hold the input (its distance from the centre within half a diagonal) are
+  // refined again, down to depth `finest`. All of it lies in the grey cells of depth k: P_k stays feasible.
+  std::vector<std::pair<int, std::uint64_t>> active;
+  std::vector<std::uint64_t> refine;
+  // Of the cells of depth d without a sign change, keeps in `refine` those that the input crosses deeply (within
+  // kDeep of a side from the centre) or that have no face neighbour among `with_loops` (sorted, depth d). Next to a
+  // cell the surface crosses, input that only grazes a cell is near P_k already, and a separate closed piece there
+  // would only add a component (the tip of a box's corner poking into a cell).
+  const auto keep_lost = [&](int d, std::vector<std::uint64_t>& candidates,
+                             const std::vector<std::uint64_t>& with_loops) {
+    const double deep = kDeep * std::ldexp(1.0, octree.depth() - d) * octree.cell_size();
+    std::erase_if(candidates, [&](std::uint64_t cell) {
+      const Coords c = SolidOctree::coords(cell);
+      bool beside_loops = false;
+      for (int face = 0; face < 6 && !beside_loops; ++face) {
+        Coords n = c;
+        n[face / 2] += face % 2 ? 1 : -1;
+        beside_loops = std::min({n[0], n[1], n[2]}) >= 0 &&
+                       std::binary_search(with_loops.begin(), with_loops.end(), corner_key(n));
+      }
+      if (!beside_loops) return false;
+      const int s_centre = finest - d - 1;
+      const Vec3 centre = grid_point({(2 * c[0] + 1) << s_centre, (2 * c[1] + 1) << s_centre,
+                                      (2 * c[2] + 1) << s_centre});
+      return field.sample(octree.to_mesh_units(centre)).distance > deep;
+    });
+  };
+  {
+    std::vector<std::uint64_t> with_loops;
+    for (std::uint64_t cell : cells) {
+      const unsigned inside = inside_bits(level, SolidOctree::coords(cell));
+      if (inside == 0 || inside == 255) {
+        refine.push_back(cell);
+      } else {
+        active.emplace_back(level, cell);
+        with_loops.push_back(cell);
+      }
+    }
+    if (level < finest) keep_lost(level, refine, with_loops);
+  }
+  for (int d = level; d < finest && !refine.empty(); ++d) {
+    const int s_next = finest - d - 1;
+    // New points of depth d + 1: cell centres, face centres and edge midpoints of the refined cells.
+    std::vector<std::uint64_t> fresh;
+    for (std::uint64_t cell : refine) {
+      const Coords c = SolidOctree::coords(cell);
+      for (int n = 0; n < 27; ++n) {
+        const Coords p{(2 * c[0] + n % 3) << s_next, (2 * c[1] + (n / 3) % 3) << s_next, (2 * c[2] + n / 9) << s_next};
+        const std::uint64_t key = corner_key(p);
+        if (!std::binary_search(corners.begin(), corners.end(), key) && !refined_point.contains(key)) {
+          fresh.push_back(key);
+        }
+      }
+    }
+    std::sort(fresh.begin(), fresh.end());
+    fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
+    const std::size_t first = value.size();
+    value.resize(first + fresh.size());
+    is_inside.resize(first + fresh.size());
+    for (std::size_t n = 0; n < fresh.size(); ++n) refined_point.emplace(fresh[n], static_cast<Index>(first + n));
+    tbb::parallel_for(std::size_t{0}, fresh.size(), [&](std::size_t n) {
+      const Coords p = SolidOctree::coords(fresh[n]);
+      // The depth-d cells holding p (1, 2 or 4 of them: p is no corner of depth d); free when all are refined.
+      const std::int64_t step = std::int64_t{1} << (finest - d);
+      std::uint64_t holder = 0;
+      bool free = true;
+      for (int b = 0; b < 8; ++b) {
+        Coords cell;
+        bool exists = true;
+        for (int a = 0; a < 3; ++a) {
+          const bool on_plane = p[a] % step == 0;
+          if (!on_plane && ((b >> a) & 1)) exists = false;
+          cell[a] = p[a] / step - (on_plane && ((b >> a) & 1) ? 1 : 0);
+        }
+        if (!exists) continue;
+        const std::uint64_t key = SolidOctree::key(static_cast<std::uint64_t>(std::max<std::int64_t>(cell[0], 0)),
+                                                   static_cast<std::uint64_t>(std::max<std::int64_t>(cell[1], 0)),
+                                                   static_cast<std::uint64_t>(std::max<std::int64_t>(cell[2], 0)));
+        const bool refined = std::min({cell[0], cell[1], cell[2]}) >= 0 &&
+                             std::binary_search(refine.begin(), refine.end(), key);
+        if (refined) holder = key;
+        free = free && refined;
+      }
+      const FieldSample s = field.sample(octree.to_mesh_units(grid_point(p)));
+      value[first + n] = s.distance / octree.cell_size();
+      is_inside[first + n] = free ? static_cast<std::uint8_t>(s.inside)
+                                  : static_cast<std::uint8_t>(inside_bits(d, SolidOctree::coords(holder)) & 1);
+    });
+    std::vector<std::uint64_t> next_refine, with_loops;
+    const double half_diagonal = 0.5 * std::sqrt(3.0) * std::ldexp(1.0, octree.depth() - d - 1) * octree.cell_size();
+    for (std::uint64_t cell : refine) {
+      const Coords c = SolidOctree::coords(cell);
+      for (int b = 0; b < 8; ++b) {
+        const Coords child{2 * c[0] + (b & 1), 2 * c[1] + ((b >> 1) & 1), 2 * c[2] + (b >> 2)};
+        const std::uint64_t key = corner_key(child);
+        const unsigned inside = inside_bits(d + 1, child);
+        if (inside != 0 && inside != 255) {
+          active.emplace_back(d + 1, key);
+          with_loops.push_back(key);
+          continue;
+        }
+        if (d + 1 == finest) continue;
+        const Vec3 centre = grid_point({(2 * child[0] + 1) << (s_next - 1), (2 * child[1] + 1) << (s_next - 1),
+                                        (2 * child[2] + 1) << (s_next - 1)});
+        if (field.sample(octree.to_mesh_units(centre)).distance <= half_diagonal) next_refine.push_back(key);
+      }
+    }
+    std::sort(next_refine.begin(), next_refine.end());
+    std::sort(with_loops.begin(), with_loops.end());
+    if (d + 1 < finest) keep_lost(d + 1, next_refine, with_loops);
+    refine = std::move(next_refine);
+  }
+
+  // Loops per cell, first with their crossings named by edge key (finest lower corner · 4 + axis; a sign-changing
+  // edge is an edge of no refined cell, so edges of different depths never share a key).
+  std::vector<std::uint64_t> loop_edge_keys;
+  std::vector<int> loop_edge_depth;
+  for (const auto& [d, cell] : active) {
+    const Coords c = SolidOctree::coords(cell);
+    const double side = std::ldexp(1.0, octree.depth() - d);
+    const unsigned inside = inside_bits(d, c);
     unsigned joined = 0;
     const unsigned ambiguous = ambiguous_faces(inside);
     for (int face = 0; face < 6; ++face) {
@@ -183,7 +338,7 @@ LevelSurface build_level_surface(const SolidOctree& octree, int level, bool with
       Coords lower = c;
       lower[axis] += face % 2;
       const bool corner_00_inside = ((inside >> ((face % 2) << axis)) & 1) != 0;
-      if (joins_inside_corners(field, octree, lower, axis, out.cell_side, corner_00_inside)) joined |= 1u << face;
+      if (joins_inside_corners(field, octree, lower, axis, side, corner_00_inside)) joined |= 1u << face;
     }
     const std::array<int, 12> next = loop_successors(inside, joined);
     std::array<bool, 12> used{};
@@ -199,20 +354,26 @@ LevelSurface build_level_surface(const SolidOctree& octree, int level, bool with
       std::reverse(loop.begin(), loop.end());
       for (int e : loop) {
         const int lower = cube_edge_lower_corner(e);
-        const Coords at{c[0] + (lower & 1), c[1] + ((lower >> 1) & 1), c[2] + (lower >> 2)};
+        const Coords at{(c[0] + (lower & 1)) << (finest - d), (c[1] + ((lower >> 1) & 1)) << (finest - d),
+                        (c[2] + (lower >> 2)) << (finest - d)};
         loop_edge_keys.push_back(corner_key(at) * 4 + static_cast<std::uint64_t>(e / 4));
+        loop_edge_depth.push_back(d);
         out.loop_cube_edges.push_back(static_cast<std::uint8_t>(e));
       }
       out.loop_offsets.push_back(static_cast<Index>(loop_edge_keys.size()));
-      out.loop_cell.push_back(cell);
+      out.loop_cell_lo.push_back(Vec3(static_cast<double>(c[0]), static_cast<double>(c[1]),
+                                      static_cast<double>(c[2])) * side);
+      out.loop_cell_side.push_back(side);
     }
   }
   out.crossing_edges = loop_edge_keys;
   std::sort(out.crossing_edges.begin(), out.crossing_edges.end());
   out.crossing_edges.erase(std::unique(out.crossing_edges.begin(), out.crossing_edges.end()), out.crossing_edges.end());
   out.loop_vertices.resize(loop_edge_keys.size());
+  out.edge_sides.resize(out.crossing_edges.size());
   for (std::size_t n = 0; n < loop_edge_keys.size(); ++n) {
     out.loop_vertices[n] = find_sorted(out.crossing_edges, loop_edge_keys[n]);
+    out.edge_sides[out.loop_vertices[n]] = std::ldexp(1.0, octree.depth() - loop_edge_depth[n]);
   }
 
   out.crossings.resize(out.crossing_edges.size());
@@ -223,15 +384,15 @@ LevelSurface build_level_surface(const SolidOctree& octree, int level, bool with
   tbb::parallel_for(std::size_t{0}, out.crossing_edges.size(), [&](std::size_t n) {
     const std::uint64_t edge = out.crossing_edges[n];
     const int axis = static_cast<int>(edge & 3);
+    const double side = out.edge_sides[n];
     const Coords a = SolidOctree::coords(edge >> 2);
     Coords b = a;
-    ++b[axis];
-    const Index ia = find_sorted(corners, edge >> 2), ib = find_sorted(corners, corner_key(b));
-    const Vec3 pa = Vec3(static_cast<double>(a[0]), static_cast<double>(a[1]), static_cast<double>(a[2])) *
-                    out.cell_side;
+    b[axis] += static_cast<std::int64_t>(std::llround(side / point_unit));
+    const Index ia = point_index(a), ib = point_index(b);
+    const Vec3 pa = grid_point(a);
     const auto point_at = [&](double t) {
       Vec3 p = pa;
-      p[axis] += t * out.cell_side;
+      p[axis] += t * side;
       return p;
     };
     // Signed distances, negative inside; the corner with the inside flag is the negative end.
@@ -243,7 +404,7 @@ LevelSurface build_level_surface(const SolidOctree& octree, int level, bool with
     // ends, a few steps near edges and corners of the input. Stopped where the field's sign disagrees with the
     // corners' (a corner the octree forced, on a defective input): the interpolated point is kept then.
     const bool consistent = (fa <= 0) != (fb <= 0);
-    const double tolerance = 1e-10 * out.cell_side * octree.cell_size();  // mesh units
+    const double tolerance = 1e-10 * side * octree.cell_size();  // mesh units
     for (int iteration = 0; consistent && iteration < kRefinementSteps && s.distance > tolerance;
          ++iteration) {
       const double f = s.inside ? -s.distance / octree.cell_size() : s.distance / octree.cell_size();

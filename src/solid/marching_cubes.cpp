@@ -32,8 +32,9 @@ IndexedMesh marching_cubes_mesh(const LevelSurface& surface) {
   for (std::size_t n = 0; n < surface.crossings.size(); ++n) {
     const int axis = static_cast<int>(surface.crossing_edges[n] & 3);
     Vec3 p = surface.crossings[n];
-    const double lower = std::floor(p[axis] / surface.cell_side + 1e-9) * surface.cell_side;
-    p[axis] = std::clamp(p[axis], lower + kCornerGap * surface.cell_side, lower + (1 - kCornerGap) * surface.cell_side);
+    const double side = surface.edge_sides[n];
+    const double lower = std::floor(p[axis] / side + 1e-9) * side;
+    p[axis] = std::clamp(p[axis], lower + kCornerGap * side, lower + (1 - kCornerGap) * side);
     mesh.positions.push_back(p);
   }
   for (std::size_t l = 0; l < surface.loop_count(); ++l) {

@@ -119,13 +119,11 @@ VertexChoices vertex_choices(const LevelSurface& surface) {
       mass_point += surface.crossings[v];
     }
     mass_point /= static_cast<double>(surface.loop_offsets[l + 1] - surface.loop_offsets[l]);
-    const auto cell = SolidOctree::coords(surface.loop_cell[l]);
-    const Vec3 lo = Vec3(static_cast<double>(cell[0]), static_cast<double>(cell[1]), static_cast<double>(cell[2])) *
-                    surface.cell_side;
-    const Vec3 hi = lo + Vec3::Constant(surface.cell_side);
+    const Vec3& lo = surface.loop_cell_lo[l];
+    const Vec3 hi = lo + Vec3::Constant(surface.loop_cell_side[l]);
     choices.in_cell[l] = solve_in_box(q, mass_point, lo, hi);
     const Vec3 free_solution = solve_restricted(q, mass_point, mass_point, {true, true, true});
-    const Vec3 margin = Vec3::Constant(surface.cell_side);
+    const Vec3 margin = Vec3::Constant(surface.loop_cell_side[l]);
     const bool near = (free_solution.array() >= (lo - margin).array()).all() &&
                       (free_solution.array() <= (hi + margin).array()).all();
     choices.preferred[l] = near ? free_solution : choices.in_cell[l];

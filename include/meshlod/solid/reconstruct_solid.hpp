@@ -6,15 +6,22 @@
 //             (black inside, white outside; forced, which keeps the surface out of uniform cells), or, for a
 //             corner touched only by grey cells, the side of the input surface it lies on (closest point and
 //             angle-weighted pseudo-normal, Bærentzen–Aanæs 2005): free, so only the shape depends on it
-//   loops  <- per grey cell, the boundary of its inside corners on its six faces: a face with two diagonal inside
-//             corners cuts each off (the same rule seen from both cells of a face, so the loops close up into a
-//             2-manifold), loops chained through the cell's edges
+//   refine <- a grey cell with one sign at all eight corners would lose the input inside it (a part thinner than
+//             a cell): when no neighbour across a face has loops, or the input passes within a quarter side of its
+//             centre, it is split into eight whose new corners sample the input, except those on the boundary of
+//             the refined cells, which keep their one sign (so the surface found inside closes up on its own); down
+//             to three depths below k. It all stays inside grey cells of depth k.
+//   loops  <- per grey cell (or refined cell), the boundary of its inside corners on its six faces: a face with
+//             two diagonal inside corners joins them when the input connects them on the face (a grid of samples,
+//             4-connected) and cuts each off otherwise; both cells of a face decide alike, so the loops close up
+//             into a 2-manifold; loops chained through the cell's edges
 //   marching_cubes: one vertex per sign-changing grid edge, at the interpolated crossing of the distance field
 //             (kept 1% away from the grid corners), each loop a fan of triangles (a centroid star when no fan
 //             corner avoids laying a triangle or a chord on a cell face)
 //   planar:   the dual of those loops (the manifold dual contouring of Schaefer, Ju and Warren 2007 on the grid):
 //             one vertex per loop at the minimiser of its crossings' quadric error (Ju et al. 2002), constrained
-//             to its cell, which places it on the input's sharp edges and corners; one quad per crossing, lying in
+//             to its cell, which places it on the input's sharp edges and corners; one quad per crossing (an edge
+//             that two segments of one cell face would both give is split at a segment's midpoint), lying in
 //             the convex 2×2×1 block of the four grey cells around its edge; then coplanar triangles are merged
 //             into planar polygons and vertices on a straight polygon edge between two polygons dropped, which
 //             leaves the surface exactly where it was, so it stays feasible; before merging, quadric edge
@@ -52,9 +59,10 @@ struct SolidLevel {
   double seconds = 0;            ///< time of the reconstruction
 };
 
-/// Reconstructs P_k from O_k. Every vertex and face lies in the closed grey cells of depth `level`.
-/// A grey cell whose eight corners have one sign contributes no face: a feature thinner than a cell there is lost,
-/// and the distance from it to P_k is then not covered by the bound (the other direction always is).
+/// Reconstructs P_k from O_k. Every vertex and face lies in the closed grey cells of depth `level`, so
+/// dist(P_k -> P) <= error_bound always. The other direction holds where P_k crosses every grey cell; a grey cell
+/// with one sign at its eight corners is refined (see above), but a part thinner than an eighth of a cell, or one
+/// grazing a cell beside one with loops, may still be lost there.
 /// Throws InvalidInput when level is outside [1, octree.depth()] or threads < 0.
 /// O(grey cells of depth k · log) time and memory.
 [[nodiscard]] SolidLevel reconstruct_solid(const SolidOctree& octree, int level, const ReconstructSettings& settings = {});

@@ -11,18 +11,21 @@ namespace meshlod::solid::detail {
 struct LevelSurface {
   int level = 0;
   double cell_side = 0;  ///< side of a depth-k cell, grid units
-  /// Sign-changing edges of the depth-k grid, sorted: key(lower corner) · 4 + axis.
+  /// Sign-changing edges, sorted: key(lower corner, on the grid of the finest refinement) · 4 + axis.
   std::vector<std::uint64_t> crossing_edges;
   std::vector<Vec3> crossings;        ///< where the interpolated distance field vanishes on each edge
   std::vector<Vec3> surface_points;   ///< closest input point to each crossing (planar method only)
   std::vector<Vec3> surface_normals;  ///< unit normal of the input face there (planar method only)
+  std::vector<double> edge_sides;      ///< length of each crossing's edge: cell_side, or less in a refined cell
   /// Loop l: crossings loop_vertices[loop_offsets[l] .. loop_offsets[l+1]), oriented with the outside on the
   /// left of the cell seen from outside the loop's cell; loop_cube_edges gives each one's edge in the cell
-  /// (axis·4 + the two other coordinate bits) and loop_cell the cell's key.
+  /// (axis·4 + the two other coordinate bits), loop_cell_lo and loop_cell_side the cell's lowest corner and side:
+  /// a cell of depth k, or a smaller one inside a grey cell that a coarse grid would lose (see build_level_surface).
   std::vector<Index> loop_vertices;
   std::vector<std::uint8_t> loop_cube_edges;
   std::vector<Index> loop_offsets{0};
-  std::vector<std::uint64_t> loop_cell;
+  std::vector<Vec3> loop_cell_lo;
+  std::vector<double> loop_cell_side;
 
   [[nodiscard]] std::size_t loop_count() const { return loop_offsets.size() - 1; }
 };

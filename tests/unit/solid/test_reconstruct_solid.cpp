@@ -123,6 +123,44 @@ TEST_P(ReconstructSolid, ThinDiagonalPlateStaysOnePiece) {
   }
 }
 
+// A torus whose tube (diameter 0.1) is thinner than the cells of levels 2-4 (0.55, 0.27, 0.14): every corner near
+// it lies outside, so a grid surface of that level loses it, all of it at level 2 (an empty P_k) and much of it at
+// levels 3-4 (3.0x the bound from the torus to P_k at level 3). Refining the grey cells that would lose it keeps it.
+TEST_P(ReconstructSolid, ThinTubeIsKeptWithinTheBound) {
+  const IndexedMesh torus = rotated(generate::torus(64, 32, 1.0, 0.05), 0.3);
+  const SolidOctree octree(torus, {.depth = 5});
+  for (int level = 2; level <= 5; ++level) {
+    SCOPED_TRACE("level " + std::to_string(level));
+    const SolidLevel p = reconstruct_solid(octree, level, {.method = GetParam()});
+    ASSERT_GT(p.mesh.face_count(), 0u);
+    const MeshInfo info = mesh_info(p.mesh);
+    EXPECT_TRUE(info.closed && info.manifold && info.oriented);
+    ASSERT_TRUE(faces_in_grey_cells(octree, level, p.mesh));
+    const CompareResult distance = compare(torus, p.mesh, {.samples = 20000});
+    EXPECT_LE(distance.a_to_b.max, p.error_bound);
+    EXPECT_LE(distance.b_to_a.max, p.error_bound);
+    ASSERT_TRUE(info.genus.has_value());
+    EXPECT_LE(*info.genus, 1);
+  }
+}
+
+// The rotated three-holed plate has cell faces with two diagonal inside corners whose cut-off segments both belong
+// to one loop on each side; the dual would join those two loops by two quads' edges at once (a non-manifold edge),
+// unless it splits the edge.
+TEST_P(ReconstructSolid, RotatedHoledPlateIsAClosedManifold) {
+  const IndexedMesh plate = rotated(generate::holed_plate(3), 0.7);
+  const SolidOctree octree(plate, {.depth = 5});
+  for (int level = 2; level <= 5; ++level) {
+    SCOPED_TRACE("level " + std::to_string(level));
+    const SolidLevel p = reconstruct_solid(octree, level, {.method = GetParam()});
+    const MeshInfo info = mesh_info(p.mesh);
+    EXPECT_TRUE(info.closed && info.manifold && info.oriented);
+    EXPECT_EQ(info.nonmanifold_edges, 0u);
+    ASSERT_TRUE(faces_in_grey_cells(octree, level, p.mesh));
+    EXPECT_LE(compare(plate, p.mesh, {.samples = 20000}).hausdorff, p.error_bound);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Methods, ReconstructSolid,
                          ::testing::Values(SolidMethod::marching_cubes, SolidMethod::planar),
                          [](const auto& method) {
