@@ -30,6 +30,7 @@ foreach(format obj ply off stl gltf quantized_mesh)
   else()
     add_executable(fuzz_${format} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_reader.cpp)
     target_compile_definitions(fuzz_${format} PRIVATE MESHLOD_FUZZ_FORMAT=${format})
+    target_include_directories(fuzz_${format} PRIVATE ${PROJECT_SOURCE_DIR}/src)  # fuzz_obj reads in pieces
   endif()
   target_compile_options(fuzz_${format} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
                                                 -fno-omit-frame-pointer -g)
