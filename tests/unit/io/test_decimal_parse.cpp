@@ -11,9 +11,16 @@
 #include <vector>
 
 #include "io/detail/decimal_parse.hpp"
+#include "skip_under_sanitizers.hpp"
 
 namespace meshlod::test {
 namespace {
+
+#ifdef MESHLOD_TEST_SANITIZED
+constexpr int kScale = 10;  // a tenth of the strings under the sanitizers: the release build runs them all
+#else
+constexpr int kScale = 1;
+#endif
 
 /// Returns an empty string when both parsers agree, else what differs.
 std::string disagreement(const std::string& text) {
@@ -82,7 +89,7 @@ std::string random_decimal(std::mt19937_64& rng) {
 TEST(DecimalParse, RandomDecimalsEqualFromChars) {
   std::mt19937_64 rng(20261222);
   int failures = 0;
-  for (int i = 0; i < 2'000'000 && failures < 10; ++i) {
+  for (int i = 0; i < 2'000'000 / kScale && failures < 10; ++i) {
     const std::string text = random_decimal(rng);
     const std::string why = disagreement(text);
     if (!why.empty()) {
@@ -98,7 +105,7 @@ TEST(DecimalParse, PrintedDoublesEqualFromChars) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   std::uniform_int_distribution<int> scale(-30, 30);
   int failures = 0;
-  for (int i = 0; i < 500'000 && failures < 10; ++i) {
+  for (int i = 0; i < 500'000 / kScale && failures < 10; ++i) {
     const double x = unit(rng) * std::pow(10.0, scale(rng));
     char buffer[64];
     const int precision = 1 + i % 17;
