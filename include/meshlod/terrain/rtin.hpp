@@ -31,7 +31,6 @@ namespace meshlod {
 struct RtinBorderErrors {
   enum Side { north, south, west, east };
   std::array<std::vector<double>, 4> lines;
-  friend bool operator==(const RtinBorderErrors&, const RtinBorderErrors&) = default;
 };
 
 class RtinModel {
