@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 #include <unordered_map>
 #include <vector>
 
@@ -246,9 +247,14 @@ TiledTerrainResult tiled_triangulate(const HeightField& field, const TiledTerrai
     // Rebuild every tile with its neighbours' border errors as floors until both sides of every border split the
     // same midpoints. Whether a midpoint splits only ever turns from no to yes between rounds (a floor above the
     // tolerance forces the split, and forced splits only force more), towards the fixpoint where both sides agree,
-    // so this ends (in practice after two or three rounds).
+    // so this ends (in practice after two or three rounds). A forced split crosses one border per round, so a
+    // chain of them is bounded by the tiles across; the generous cap turns a broken argument into an error, not a hang.
+    const std::size_t max_rounds = 64 + 4 * (tiling.count_x + tiling.count_y);
     std::vector<RtinBorderErrors> last, next(tiling.count());
     for (result.rounds = 1;; ++result.rounds) {
+      if (result.rounds > max_rounds) {
+        throw std::logic_error(fmt::format("tiled quadtree: tile borders still disagree after {} rounds", max_rounds));
+      }
       run_tiles(0, tiling.count(), [&](std::size_t tile) {
         return rtin_tile(field, tiling.box(tile), settings.max_error, facing_floors(tiling, last, tile), next[tile]);
       });

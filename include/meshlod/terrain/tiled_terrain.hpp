@@ -6,8 +6,8 @@
 #include "meshlod/terrain/height_field.hpp"
 
 /// Tiled triangulation of large height fields: the grid is cut into square tiles of `tile_size` cells that share
-/// their border rows and columns, each tile is triangulated on its own (at most a few tiles in memory at once, on
-/// several threads), and the tiles are welded into one conforming mesh.
+/// their border rows and columns, each tile is triangulated on its own (on several threads), and the tiles are welded
+/// into one conforming mesh.
 ///
 ///   greedy insertion: each border is first reduced to a polyline by 1D greedy insertion over its own samples
 ///     (deterministic from those samples alone, so both tiles sharing it get the same vertices); a tile starts from
@@ -43,8 +43,9 @@ struct TiledTerrainResult {
 };
 
 /// Triangulates `field` tile by tile at `settings.max_error` into one mesh: manifold, no cracks or T-junctions,
-/// its only boundary the raster's outline (and holes at no-data samples). Memory: the field, the output, and
-/// per worker thread one tile's copy and builder. Throws InvalidInput for a field smaller than 2 x 2, a negative
+/// its only boundary the raster's outline (and holes at no-data samples). Memory: the field, the output, and per
+/// worker thread one tile's copy and builder; besides these, greedy insertion holds one row of tiles' meshes, the
+/// quadtree every tile's mesh (its borders settle only when all tiles agree). Throws InvalidInput for a field smaller than 2 x 2, a negative
 /// max_error, a tile_size below 2, or (quadtree) a tile_size or grid the quadtree cannot tile.
 [[nodiscard]] TiledTerrainResult tiled_triangulate(const HeightField& field, const TiledTerrainSettings& settings);
 

@@ -131,7 +131,11 @@ TEST(TiledTerrain, QuadtreeTilesAgreeOnTheirBorders) {
       SCOPED_TRACE(testing::Message() << "seed " << seed << " tolerance " << tolerance);
       const TiledTerrainResult r = tiled_triangulate(f, {TerrainMethod::quadtree, tolerance, 64, 0});
       EXPECT_EQ(r.tiles_x * r.tiles_y, 8u);
-      EXPECT_GE(r.rounds, 1u);
+      // At 0.5 every triangle splits to the finest level at once; at 2 some border midpoint splits on one side only
+      // at first, so the exchange itself is exercised.
+      if (tolerance == 2.0) {
+        EXPECT_GE(r.rounds, 2u);
+      }
       expect_seamless(r, f, tolerance);
     }
   }
