@@ -122,7 +122,8 @@ class AdaptiveRemesher {
       if (p.face != kInvalidIndex) nodes_[p.face].points.push_back(v);
     }
     // A worklist instead of sweeps over all nodes until none changes (quadratic: joint.off took minutes). Whether
-    // a leaf must split only grows with the set of split edges, so any order reaches the same subdivision; a leaf
+    // a leaf must split only grows with the set of split edges, so any order reaches the same subdivision (until the
+    // budget below cuts in: then the worklist's order decides which leaves were refined, deterministically); a leaf
     // is looked at again only when an edge it holds, or half of one, is split.
     // Refinement for the error stops at a budget of triangles (closure still completes, so the remesh stays
     // crack-free): where Π⁻¹ falls back to a nearest triangle, E(t) need not shrink with t, and splitting on

@@ -35,7 +35,8 @@ struct RemeshResult {
   double bound = 0;              ///< adaptive: ε · B (absolute units); uniform: 0
   /// Largest E(t) over the output triangles (absolute units): the vertex-to-remesh bound the remesh guarantees.
   double estimated_error = 0;
-  bool is_bound_met = true;      ///< adaptive: every triangle has E(t) ≤ bound (false when max_level stopped it)
+  bool is_bound_met = true;      ///< adaptive: every triangle has E(t) ≤ bound (false when max_level or the
+                                 ///< triangle budget, 64 × the input's faces, stopped it)
   double seconds = 0;
 };
 

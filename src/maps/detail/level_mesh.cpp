@@ -191,7 +191,8 @@ bool LevelMesh::retriangulate_side(Index v, const Ring& ring, const Side& side, 
   const bool is_feature_side = side.is_open && !ring.is_open;
   const Index path_a = polygon.front(), path_b = polygon.back();
   const double to_a = (positions_[v] - positions_[path_a]).norm(), to_b = (positions_[v] - positions_[path_b]).norm();
-  const double centre_along = to_a / (to_a + to_b);
+  // A degenerate ring (v on both a and b) has no position along the path: the middle, not 0 / 0.
+  const double centre_along = to_a + to_b > 0 ? to_a / (to_a + to_b) : 0.5;
   // Position along a -> b of a point of face f on the spoke v - a or v - b; false if it is on neither.
   auto along_path = [&](const Face& f, const Vec3& w, double& along) {
     double wv = 0, wa = 0, wb = 0, other = 0;
