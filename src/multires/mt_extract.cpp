@@ -1,5 +1,6 @@
 // MultiTriangulation: validation of raw arrays, the derived DAG, and selective refinement (cut extraction).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -14,6 +15,51 @@ namespace {
 
 constexpr double kDegenerateDistance = 1e-300;  // keeps the view tolerance positive for an eye on a sphere
 constexpr Index kPrefetchAhead = 8;             // vertices of a cluster's list prefetched ahead of the lookup
+
+// Per vertex: whether a cluster holds a closed fan of it (`interior`, per cluster) but fewer of the triangles at it
+// than the clusters made by the same group (the input, for the leaves) do: a non-manifold vertex whose fans lie in
+// different clusters, which no cluster may treat as interior. The link condition keeps manifold vertices manifold,
+// and fans held by one cluster are split next among the clusters of the one group that consumes it, so every vertex
+// with fans in two clusters of a cut is found. O(corners).
+std::vector<bool> singular_vertices(const MultiTriangulationData& d, const std::vector<detail::VertexMask>& interior) {
+  const std::size_t c_count = d.cluster_maker.size(), g_count = d.group_error.size();
+  // The clusters by maker (the leaves last, as one more maker): each bucket covers its region once.
+  std::vector<Index> bucket_offset(g_count + 2, 0), by_maker(c_count);
+  const auto bucket = [&](std::size_t c) {
+    return d.cluster_maker[c] == kInvalidIndex ? g_count : std::size_t{d.cluster_maker[c]};
+  };
+  for (std::size_t c = 0; c < c_count; ++c) ++bucket_offset[bucket(c) + 1];
+  for (std::size_t b = 0; b <= g_count; ++b) bucket_offset[b + 1] += bucket_offset[b];
+  {
+    std::vector<Index> fill(bucket_offset.begin(), bucket_offset.end() - 1);
+    for (std::size_t c = 0; c < c_count; ++c) by_maker[fill[bucket(c)]++] = static_cast<Index>(c);
+  }
+  std::vector<bool> singular(d.positions.size(), false);
+  std::vector<Index> fan(d.positions.size(), 0);  // triangles at a vertex in the current bucket
+  const auto corners_of = [&](Index c, auto&& visit) {
+    const Index vb = d.cluster_vertex_offset[c];
+    const std::size_t kb = 3 * std::size_t{d.cluster_triangle_offset[c]};
+    const std::size_t ke = 3 * std::size_t{d.cluster_triangle_offset[c + 1]};
+    for (std::size_t k = kb; k < ke; ++k) visit(d.cluster_vertices[vb + d.cluster_corners[k]]);
+  };
+  for (std::size_t b = 0; b <= g_count; ++b) {
+    const Index first = bucket_offset[b], last = bucket_offset[b + 1];
+    for (Index i = first; i < last; ++i) corners_of(by_maker[i], [&](Index v) { ++fan[v]; });
+    for (Index i = first; i < last; ++i) {
+      const Index c = by_maker[i], vb = d.cluster_vertex_offset[c];
+      const std::size_t kb = 3 * std::size_t{d.cluster_triangle_offset[c]};
+      const std::size_t ke = 3 * std::size_t{d.cluster_triangle_offset[c + 1]};
+      std::array<Index, 256> own{};  // triangles at each local vertex
+      for (std::size_t k = kb; k < ke; ++k) ++own[d.cluster_corners[k]];
+      for (unsigned l = 0; l < d.cluster_vertex_offset[c + 1] - vb; ++l) {
+        const Index v = d.cluster_vertices[vb + l];
+        if (detail::has_vertex(interior[c], l) && own[l] < fan[v]) singular[v] = true;
+      }
+    }
+    for (Index i = first; i < last; ++i) corners_of(by_maker[i], [&](Index v) { fan[v] = 0; });
+  }
+  return singular;
+}
 
 }  // namespace
 
@@ -54,15 +100,22 @@ void MultiTriangulation::derive() {
     levels_ = std::max(levels_, level[g] + 1);
     arcs_ += static_cast<std::size_t>(input_offset_[g + 1] - input_offset_[g]) * made_count_[g];
   }
-  interior_count_.assign(c_count, 0);
+  std::vector<detail::VertexMask> interior(c_count);
   std::vector<std::uint16_t> edges;
   for (std::size_t c = 0; c < c_count; ++c) {
     const Index tb = d.cluster_triangle_offset[c];
-    const detail::VertexMask interior =
-        detail::cluster_interior(d.cluster_corners.data() + 3 * std::size_t{tb}, d.cluster_triangle_offset[c + 1] - tb, edges);
-    const unsigned n = d.cluster_vertex_offset[c + 1] - d.cluster_vertex_offset[c];
+    const std::uint8_t* corners = d.cluster_corners.data() + 3 * std::size_t{tb};
+    interior[c] = detail::cluster_interior(corners, d.cluster_triangle_offset[c + 1] - tb, edges);
+  }
+  const std::vector<bool> singular = singular_vertices(d, interior);
+  interior_count_.assign(c_count, 0);
+  for (std::size_t c = 0; c < c_count; ++c) {
+    const Index vb = d.cluster_vertex_offset[c];
+    const unsigned n = d.cluster_vertex_offset[c + 1] - vb;
     unsigned leading = 0;
-    while (leading < n && detail::has_vertex(interior, leading)) ++leading;
+    while (leading < n && detail::has_vertex(interior[c], leading) && !singular[d.cluster_vertices[vb + leading]]) {
+      ++leading;
+    }
     interior_count_[c] = static_cast<std::uint8_t>(leading);
   }
   cluster_positions_.resize(d.cluster_vertices.size());

@@ -161,8 +161,9 @@ class MultiTriangulation {
   // Per entry of cluster_vertices: its position. Extraction reads a cluster's positions in one run instead of one
   // cache miss per vertex of a mid-level cluster (whose vertices are spread over the finer levels' ranges).
   std::vector<Vec3> cluster_positions_;
-  // Per cluster: how many of its leading vertices are interior (their whole fan lies in it). No other cluster of a
-  // cut holds them, so extraction appends them without the shared-vertex lookup; build() lists them first.
+  // Per cluster: how many of its leading vertices are interior (their whole fan lies in it), up to the first
+  // singular one. No other cluster of a cut holds them, so extraction appends them without the shared-vertex
+  // lookup; build() lists them first.
   std::vector<std::uint8_t> interior_count_;
   std::size_t arcs_ = 0, levels_ = 0, base_faces_ = 0, full_faces_ = 0;
   double base_error_ = 0.0;

@@ -1,7 +1,8 @@
 #pragma once
 // The interior vertices of a cluster: those whose whole fan of triangles lies in it, found as the used vertices on
-// no edge without its twin. No other cluster of a cut holds one (a cut is manifold), so the build lists them first
-// and extraction appends them without the shared-vertex lookup.
+// no edge without its twin. At a manifold vertex no other cluster of a cut holds one, so the build lists them first
+// and extraction appends them without the shared-vertex lookup; a non-manifold vertex (two closed fans, each in its
+// own cluster) is excluded by MultiTriangulation::singular_vertices().
 
 #include <algorithm>
 #include <array>

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <random>
 #include <set>
+#include <utility>
 
 #include "meshlod/core/error.hpp"
 #include "meshlod/core/generators.hpp"
@@ -298,6 +299,59 @@ TEST(MultiTriangulation, CutsDoNotDependOnTheOrderOfAClustersVertices) {
     EXPECT_EQ(input_faces(b, mt.vertex_origin()), input_faces(a, mt.vertex_origin())) << error;
     EXPECT_EQ(b.mesh.vertex_count(), a.mesh.vertex_count()) << error;
     expect_conforming(b, {0, 0, 1}, "reversed, error " + std::to_string(error));
+  }
+}
+
+// Two copies of `part` sharing one vertex: the second is translated so that its vertex opposite the first's
+// vertex 0 lands on it, and that vertex is welded (a non-manifold vertex with two closed fans).
+IndexedMesh welded_at_a_vertex(const IndexedMesh& part) {
+  Vec3 center = Vec3::Zero();
+  for (const Vec3& p : part.positions) center += p / static_cast<double>(part.vertex_count());
+  const Vec3 at = part.positions[0], direction = at - center;
+  std::size_t opposite = 0;
+  for (std::size_t v = 1; v < part.vertex_count(); ++v) {
+    if (part.positions[v].dot(direction) < part.positions[opposite].dot(direction)) opposite = v;
+  }
+  IndexedMesh mesh = part;
+  std::vector<Index> second(part.vertex_count());
+  for (std::size_t v = 0; v < part.vertex_count(); ++v) {
+    if (v == opposite) {
+      second[v] = 0;
+    } else {
+      second[v] = static_cast<Index>(mesh.positions.size());
+      mesh.positions.push_back(part.positions[v] + (at - part.positions[opposite]));
+    }
+  }
+  for (const Index v : part.indices) mesh.indices.push_back(second[v]);
+  return mesh;
+}
+
+TEST(MultiTriangulation, NonManifoldVertexIsEmittedOncePerCut) {
+  // Each sphere's (torus's) closed fan at the welded vertex can lie in a cluster of its own, where the vertex looks
+  // interior; extraction must still give it one cut vertex.
+  const std::pair<IndexedMesh, MultiTriangulationSettings> cases[] = {
+      {welded_at_a_vertex(generate::icosphere(3)), MultiTriangulationSettings{}},
+      {welded_at_a_vertex(generate::icosphere(3)), kSmall},
+      {welded_at_a_vertex(generate::torus(48, 24)), kSmall}};
+  for (const auto& [mesh, settings] : cases) {
+    ASSERT_EQ(mesh_info(mesh).nonmanifold_vertices, 1u);
+    const MultiTriangulation mt = MultiTriangulation::build(mesh, settings);
+    const MultiTriangulation loaded = decode_multi_triangulation(encode_multi_triangulation(mt), "welded.mt");
+    for (const MultiTriangulation* m : {&mt, &loaded}) {
+      for (const double error : {-1.0, 0.003, 0.01, 0.05}) {
+        const std::string what = std::to_string(mesh.face_count()) + " faces, cluster " +
+                                 std::to_string(settings.cluster_triangles) + ", error " + std::to_string(error);
+        const MtCut cut = m->extract(error);
+        const std::set<Index> ids(cut.vertex_id.begin(), cut.vertex_id.end());
+        EXPECT_EQ(ids.size(), cut.vertex_id.size()) << what;
+        std::set<Index> referenced;  // the ids of the vertices the faces use
+        for (const Index v : cut.mesh.indices) referenced.insert(cut.vertex_id[v]);
+        EXPECT_EQ(referenced.size(), cut.mesh.vertex_count()) << what;
+        if (error < 0.0) {
+          EXPECT_EQ(cut.mesh.vertex_count(), mesh.vertex_count()) << what;
+        }
+      }
+    }
   }
 }
 
