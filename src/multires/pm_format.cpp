@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -20,10 +21,13 @@ using detail::UIntModel;
 using QPos = std::array<std::int64_t, 3>;
 
 constexpr char kMagic[8] = {'M', 'E', 'S', 'H', 'L', 'D', 'P', 'M'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;
 constexpr std::size_t kHeaderBytes = 80;
 constexpr std::uint32_t kFlagKeptMoves = 1;
 constexpr std::size_t kFirstBlock = 64, kMaxBlock = 16384;
+// Split residuals are coded with one model per role (two tangent axes, then the normal axis) and per bit length of
+// the neighbours' spread along that axis.
+constexpr std::size_t kScaleContexts = 18;
 
 // Error levels: 16 steps per octave, 0 = exactly zero.
 std::uint32_t quantize_error(double e) {
@@ -41,7 +45,8 @@ struct Models {
   std::uint16_t mask_bit = detail::kProbInit;
   std::uint16_t face_pair = detail::kProbInit;
   std::uint16_t orientation = detail::kProbInit;
-  std::array<UIntModel, 3> residual, kept_residual, base_residual;
+  std::array<std::array<UIntModel, 3>, kScaleContexts> residual;
+  std::array<UIntModel, 3> kept_residual, base_residual;
   UIntModel error_step;
   UIntModel split_vertex;
 };
@@ -112,21 +117,69 @@ struct Replay {
     vertex_faces[r].push_back(f);
   }
 
-  // Prediction of a new vertex: the rounded mean of its neighbours (the corners of its faces other than itself).
-  QPos predict(Index r) const {
+  // Prediction of the new vertex r split from s: the rounded mean of the corners of r's faces other than r, where a
+  // face holding s counts s twice instead of its third corner. A half-edge collapse takes a short edge, so r lies
+  // nearer s than the centre of its ring (armadillo: 40.5 -> 39.9 bits/vertex).
+  QPos predict(Index r, Index s) const {
+    QPos sum{0, 0, 0};
+    std::int64_t count = 0;
+    for (const Index f : vertex_faces[r]) {
+      const Index* t = &corners[3 * f];
+      const bool holds_s = t[0] == s || t[1] == s || t[2] == s;
+      for (int slot = 0; slot < 3; ++slot) {
+        const Index v = t[slot];
+        if (v == r || (holds_s && v != s)) continue;
+        const std::int64_t w = holds_s ? 2 : 1;
+        for (int a = 0; a < 3; ++a) sum[a] += w * pos[v][a];
+        count += w;
+      }
+    }
+    if (count == 0) return sum;
+    for (auto& x : sum) x = static_cast<std::int64_t>(std::floor(static_cast<double>(x) / count + 0.5));
+    return sum;
+  }
+
+  // The area vector of the polygon of r's neighbours (the sum over r's faces of (a − c) × (b − c) with a, b the
+  // corners after r): the normal of the surface there, without r's own position.
+  std::array<double, 3> ring_normal(Index r, const QPos& c) const {
+    std::array<double, 3> n{0.0, 0.0, 0.0};
+    for (const Index f : vertex_faces[r]) {
+      int slot = 0;
+      while (slot < 3 && corners[3 * f + slot] != r) ++slot;
+      const QPos& a = pos[corners[3 * f + (slot + 1) % 3]];
+      const QPos& b = pos[corners[3 * f + (slot + 2) % 3]];
+      std::array<double, 3> u, w;
+      for (int k = 0; k < 3; ++k) {
+        u[k] = static_cast<double>(a[k] - c[k]);
+        w[k] = static_cast<double>(b[k] - c[k]);
+      }
+      n[0] += u[1] * w[2] - u[2] * w[1];
+      n[1] += u[2] * w[0] - u[0] * w[2];
+      n[2] += u[0] * w[1] - u[1] * w[0];
+    }
+    return n;
+  }
+
+  // The context of each axis of r's residual: the bit length of the neighbours' mean distance from the prediction
+  // along that axis (residuals scale with the local edge length and are smaller across a flat patch).
+  std::array<std::size_t, 3> scale_contexts(Index r, const QPos& pred) const {
     QPos sum{0, 0, 0};
     std::int64_t count = 0;
     for (const Index f : vertex_faces[r]) {
       for (int slot = 0; slot < 3; ++slot) {
         const Index v = corners[3 * f + slot];
         if (v == r) continue;
-        for (int a = 0; a < 3; ++a) sum[a] += pos[v][a];
+        for (int a = 0; a < 3; ++a) sum[a] += std::abs(pos[v][a] - pred[a]);
         ++count;
       }
     }
-    if (count == 0) return sum;
-    for (auto& x : sum) x = static_cast<std::int64_t>(std::floor(static_cast<double>(x) / count + 0.5));
-    return sum;
+    std::array<std::size_t, 3> ctx{0, 0, 0};
+    if (count == 0) return ctx;
+    for (int a = 0; a < 3; ++a) {
+      const auto mean = static_cast<std::uint32_t>(std::min<std::int64_t>(sum[a] / count, 0xFFFFFFFF));
+      ctx[a] = std::min<std::size_t>(UIntModel::length_of(mean), kScaleContexts - 1);
+    }
+    return ctx;
   }
 };
 
@@ -232,6 +285,56 @@ void append_chunk(std::vector<std::byte>& out, const std::vector<std::uint8_t>& 
   for (const auto b : payload) out.push_back(static_cast<std::byte>(b));
 }
 
+// The order a split's axes are coded in: the two tangent axes, then the axis closest to the ring's normal, whose
+// prediction moves onto the ring's plane once the tangent offsets are known (a tilted surface turns a tangent
+// offset into a normal-axis one). Integer-exact on both ends: the plane offset is one rounded double division.
+struct SplitFrame {
+  std::array<int, 3> axis{0, 1, 2};
+  std::array<double, 3> normal{0.0, 0.0, 0.0};
+  bool plane = false;
+
+  SplitFrame(const Replay& replay, Index r, const QPos& pred) {
+    normal = replay.ring_normal(r, pred);
+    int k = 0;
+    for (int a = 1; a < 3; ++a) {
+      if (std::abs(normal[a]) > std::abs(normal[k])) k = a;
+    }
+    plane = std::abs(normal[k]) > 0;
+    axis = {(k + 1) % 3, (k + 2) % 3, k};
+  }
+  // The prediction of the normal axis given the actual tangent coordinates q[axis[0]], q[axis[1]].
+  std::int64_t normal_prediction(const QPos& q, const QPos& pred) const {
+    const int i = axis[0], j = axis[1], k = axis[2];
+    if (!plane) return pred[k];
+    const double offset = (normal[i] * static_cast<double>(q[i] - pred[i]) +
+                           normal[j] * static_cast<double>(q[j] - pred[j])) / normal[k];
+    return pred[k] - static_cast<std::int64_t>(std::round(offset));
+  }
+};
+
+void encode_split_residual(RangeEncoder& rc, Models& models, const Replay& replay, Index r, const QPos& actual,
+                           const QPos& pred) {
+  const auto ctx = replay.scale_contexts(r, pred);
+  const SplitFrame frame(replay, r, pred);
+  for (int role = 0; role < 2; ++role) {
+    const int a = frame.axis[role];
+    models.residual[ctx[a]][role].encode(rc, detail::zigzag(actual[a] - pred[a]));
+  }
+  const int k = frame.axis[2];
+  models.residual[ctx[k]][2].encode(rc, detail::zigzag(actual[k] - frame.normal_prediction(actual, pred)));
+}
+QPos decode_split_residual(RangeDecoder& rc, Models& models, const Replay& replay, Index r, const QPos& pred) {
+  const auto ctx = replay.scale_contexts(r, pred);
+  const SplitFrame frame(replay, r, pred);
+  QPos q = pred;
+  for (int role = 0; role < 2; ++role) {
+    const int a = frame.axis[role];
+    q[a] = pred[a] + detail::unzigzag(models.residual[ctx[a]][role].decode(rc));
+  }
+  const int k = frame.axis[2];
+  q[k] = frame.normal_prediction(q, pred) + detail::unzigzag(models.residual[ctx[k]][2].decode(rc));
+  return q;
+}
 void encode_residual(RangeEncoder& rc, std::array<UIntModel, 3>& models, const QPos& actual, const QPos& pred) {
   for (int a = 0; a < 3; ++a) models[a].encode(rc, detail::zigzag(actual[a] - pred[a]));
 }
@@ -377,9 +480,9 @@ std::vector<std::byte> encode_progressive_mesh(const ProgressiveMesh& pm, const 
           if (rotate_canonical(new_faces[q]) == t) face_map[f] = first + static_cast<Index>(q);
         }
       }
-      const QPos predicted = replay.predict(r);
+      const QPos predicted = replay.predict(r, s);
       replay.pos[r] = quantize(d.split_position[i]);
-      encode_residual(rc, models.residual, replay.pos[r], predicted);
+      encode_split_residual(rc, models, replay, r, replay.pos[r], predicted);
       if (moves) {
         const QPos fine = quantize(d.kept_fine[i]);
         encode_residual(rc, models.kept_residual, fine, replay.pos[s]);
@@ -407,7 +510,11 @@ ProgressiveMesh decode_progressive_mesh(std::span<const std::byte> in, const std
   };
   if (in.size() < kHeaderBytes) throw fail(in.size(), "truncated header (a .pm file starts with 80 bytes)");
   if (std::memcmp(in.data(), kMagic, 8) != 0) throw fail(0, "not a meshlod .pm file (bad magic)");
-  if (get_u32(in, 8) != kVersion) throw fail(8, "unsupported .pm version " + std::to_string(get_u32(in, 8)));
+  if (const std::uint32_t version = get_u32(in, 8); version != kVersion) {
+    throw fail(8, "unsupported .pm version " + std::to_string(version) + " (this meshlod reads version " +
+                      std::to_string(kVersion) + "; version 1 predicted and coded split positions differently: " +
+                      "rebuild the file with meshlod pm build)");
+  }
   const std::uint32_t flags = get_u32(in, 12);
   if ((flags & ~kFlagKeptMoves) != 0) throw fail(12, "unknown flags");
   const bool moves = (flags & kFlagKeptMoves) != 0;
@@ -554,8 +661,8 @@ ProgressiveMesh decode_progressive_mesh(std::span<const std::byte> in, const std
         replay.add_face(t[0], t[1], t[2]);
         d.corners.insert(d.corners.end(), t.begin(), t.end());
       }
-      const QPos predicted = replay.predict(r);
-      replay.pos[r] = decode_residual(rc, models.residual, predicted);
+      const QPos predicted = replay.predict(r, s);
+      replay.pos[r] = decode_split_residual(rc, models, replay, r, predicted);
       if (!in_grid(replay.pos[r])) throw bad("position outside the grid");
       d.split_vertex.push_back(s);
       d.split_position.push_back(dequantize(replay.pos[r]));

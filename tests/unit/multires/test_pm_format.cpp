@@ -102,6 +102,20 @@ TEST(PmFormat, MalformedFilesGiveIoErrorNeverACrash) {
   }
 }
 
+TEST(PmFormat, RefusesAVersionOneFileAndSaysToRebuildIt) {
+  auto old = encode_progressive_mesh(ProgressiveMesh::build(generate::icosphere(1)));
+  old[8] = std::byte{1};  // version 1 predicted and coded split positions differently
+  try {
+    const auto r = decode_progressive_mesh(old, "old.pm");
+    (void)r;
+    ADD_FAILURE() << "a version-1 file was decoded";
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.where().byte_offset, std::optional<std::uint64_t>(8));
+    EXPECT_NE(std::string(e.what()).find("unsupported .pm version 1"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("rebuild"), std::string::npos);
+  }
+}
+
 TEST(PmFormat, RejectsBadSettings) {
   ProgressiveMesh pm = ProgressiveMesh::build(generate::icosphere(1));
   EXPECT_THROW({ const auto r = encode_progressive_mesh(pm, {.position_bits = 30}); (void)r; }, InvalidInput);
