@@ -21,14 +21,13 @@
 #include <numbers>
 #include <type_traits>
 
-#include <sys/mman.h>
-
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "meshlod/core/connectivity.hpp"
 #include "meshlod/core/error.hpp"
+#include "core/detail/populated_reserve.hpp"
 #include "meshlod/geometry/curvature.hpp"
 #include "subdivision_schemes.hpp"
 
@@ -45,28 +44,11 @@ double loop_beta(std::size_t n) {
   return (5.0 / 8 - c * c) / static_cast<double>(n);
 }
 
-/// Resizes a vector whose every element will be overwritten. Faulting in fresh pages one by one is most of the time
-/// of a Loop call on a virtual machine (~14 µs a 4 KiB page on the one measured, ~5.5 µs once populated;
-/// docs/GEOMETRY.md), so a fresh buffer is asked to be backed by transparent huge pages where it spans whole ones,
-/// and all its pages are then populated by one madvise call instead of one fault each (Linux ≥ 5.14; older kernels
-/// refuse the advice and the pages fault in as before). Both are hints: the contents are unaffected.
+/// Resizes a vector whose every element will be overwritten, on populated pages (first touches are most of a Loop
+/// call's time on a virtual machine; src/core/detail/populated_reserve.hpp).
 template <typename Vector>
 void resize_for_overwrite(Vector& v, std::size_t n) {
-  using T = typename Vector::value_type;
-  if (v.capacity() < n) {
-    Vector fresh;
-    fresh.reserve(n);
-    const auto data = reinterpret_cast<std::uintptr_t>(fresh.data());
-    auto advise = [&](std::uintptr_t unit, int advice) {
-      const std::uintptr_t begin = (data + unit - 1) & ~(unit - 1), end = (data + n * sizeof(T)) & ~(unit - 1);
-      if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, advice);
-    };
-    advise(std::uintptr_t{2} << 20, MADV_HUGEPAGE);
-#ifdef MADV_POPULATE_WRITE
-    advise(std::uintptr_t{4} << 10, MADV_POPULATE_WRITE);
-#endif
-    v.swap(fresh);
-  }
+  meshlod::detail::reserve_populated(v, n);
   v.resize(n);
 }
 

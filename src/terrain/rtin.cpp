@@ -13,13 +13,20 @@
 #include <fmt/format.h>
 
 #include "meshlod/core/error.hpp"
-#include "terrain/detail/populated_buffer.hpp"
+#include "core/detail/populated_reserve.hpp"
 #include "terrain/detail/triangle_raster.hpp"
 
 namespace meshlod {
 namespace {
 
 bool is_power_of_two(std::size_t n) { return n != 0 && (n & (n - 1)) == 0; }
+
+// The per-sample arrays on populated pages: first touches of fresh pages were most of a 513² build on this VM.
+template <typename T>
+void assign_populated(std::vector<T>& v, std::size_t n, const T& value) {
+  detail::reserve_populated(v, n);
+  v.assign(n, value);
+}
 
 }  // namespace
 
@@ -41,10 +48,10 @@ RtinModel::RtinModel(const HeightField& field, const RtinBorderErrors& floors, s
   }
   const std::int64_t n = static_cast<std::int64_t>(size_);
   const std::int64_t tile = n - 1;
-  terrain_detail::assign_populated(errors_, size_ * size_, 0.0);
+  assign_populated(errors_, size_ * size_, 0.0);
   // For one tolerance, upper bounds of the triangles' errors per midpoint (both triangles of its diamond).
   std::vector<double> upper;
-  if (tolerance) terrain_detail::assign_populated(upper, size_ * size_, 0.0);
+  if (tolerance) assign_populated(upper, size_ * size_, 0.0);
   // The floors go in first: the build takes the max with what is there, and propagates it towards the root.
   for (int side = 0; side < 4; ++side) {
     const std::vector<double>& line = floors.lines[static_cast<std::size_t>(side)];
@@ -205,7 +212,7 @@ IndexedMesh RtinModel::extract(double max_error, double* bound) const {
   const auto n = static_cast<std::int64_t>(size_), t = n - 1;
   const HeightField& field = *field_;
   std::vector<Index> vertex_of;
-  terrain_detail::assign_populated(vertex_of, size_ * size_, kInvalidIndex);
+  assign_populated(vertex_of, size_ * size_, kInvalidIndex);
   // Sized once (a counting pass costs less than growing, which copies and faults in every page twice): a
   // triangulation of a planar region has at most faces + 2 vertices.
   const std::size_t faces = count_faces(max_error);
