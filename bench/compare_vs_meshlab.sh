@@ -65,28 +65,7 @@ meshlab() {
   return 1
 }
 
-simplify_mlx() {  # $1 = target face count
-  cat <<XML
-<!DOCTYPE FilterScript>
-<FilterScript>
- <filter name="Simplification: Quadric Edge Collapse Decimation">
-  <Param type="RichInt" value="$1" name="TargetFaceNum"/>
-  <Param type="RichFloat" value="0" name="TargetPerc"/>
-  <Param type="RichFloat" value="0.3" name="QualityThr"/>
-  <Param type="RichBool" value="false" name="PreserveBoundary"/>
-  <Param type="RichFloat" value="1" name="BoundaryWeight"/>
-  <Param type="RichBool" value="false" name="PreserveNormal"/>
-  <Param type="RichBool" value="true" name="PreserveTopology"/>
-  <Param type="RichBool" value="true" name="OptimalPlacement"/>
-  <Param type="RichBool" value="false" name="PlanarQuadric"/>
-  <Param type="RichFloat" value="0.001" name="PlanarWeight"/>
-  <Param type="RichBool" value="false" name="QualityWeight"/>
-  <Param type="RichBool" value="true" name="AutoClean"/>
-  <Param type="RichBool" value="false" name="Selected"/>
- </filter>
-</FilterScript>
-XML
-}
+source "$(dirname "$0")/meshlab_quadric_filter.sh"
 
 # Hausdorff both ways: layer 0 = original A, layer 1 = simplified B. MaxDist is set far beyond any distance
 # (its default, 5% of the diagonal, would drop the samples farther than that from the statistics).
@@ -122,7 +101,7 @@ for m in "${MESHES[@]}"; do
     target=$((faces * pct / 100))
     simp=$W/${m}_${pct}.off
     if [[ ! -f $simp ]]; then
-      simplify_mlx "$target" >"$W/simplify.mlx"
+      quadric_collapse_mlx "$target" >"$W/simplify.mlx"
       meshlab -i "$W/$m.off" -o "$simp" -s "$W/simplify.mlx"
     fi
     # MeshLab's sampling is deterministic (fixed seed), so a complete log of this sample count is kept and reused.

@@ -26,28 +26,7 @@ trap 'kill "$XVFB_PID" 2>/dev/null || true; rm -rf "$W"' EXIT
 export DISPLAY=":$DISPLAY_NUMBER"
 sleep 1
 
-decimate_mlx() {  # $1 = target face count
-  cat <<XML
-<!DOCTYPE FilterScript>
-<FilterScript>
- <filter name="Simplification: Quadric Edge Collapse Decimation">
-  <Param type="RichInt" value="$1" name="TargetFaceNum"/>
-  <Param type="RichFloat" value="0" name="TargetPerc"/>
-  <Param type="RichFloat" value="0.3" name="QualityThr"/>
-  <Param type="RichBool" value="false" name="PreserveBoundary"/>
-  <Param type="RichFloat" value="1" name="BoundaryWeight"/>
-  <Param type="RichBool" value="false" name="PreserveNormal"/>
-  <Param type="RichBool" value="true" name="PreserveTopology"/>
-  <Param type="RichBool" value="true" name="OptimalPlacement"/>
-  <Param type="RichBool" value="false" name="PlanarQuadric"/>
-  <Param type="RichFloat" value="0.001" name="PlanarWeight"/>
-  <Param type="RichBool" value="false" name="QualityWeight"/>
-  <Param type="RichBool" value="true" name="AutoClean"/>
-  <Param type="RichBool" value="false" name="Selected"/>
- </filter>
-</FilterScript>
-XML
-}
+source "$(dirname "$0")/meshlab_quadric_filter.sh"
 cat >"$W/baseline.mlx" <<'XML'
 <!DOCTYPE FilterScript>
 <FilterScript>
@@ -90,7 +69,7 @@ for mesh in "$@"; do
   read -r base_cpu _ <<<"$(best_of -i "$W/in.off" -o "$W/empty.off" -s "$W/baseline.mlx")"
   for ratio in $RATIOS; do
     target=$(python3 -c "print(round($ratio * $faces))")
-    decimate_mlx "$target" >"$W/decimate.mlx"
+    quadric_collapse_mlx "$target" >"$W/decimate.mlx"
     read -r cpu rss <<<"$(best_of -i "$W/in.off" -o "$W/out.off" -s "$W/decimate.mlx")"
     cmp_json=$("$MESHLOD" compare "$W/in.off" "$W/out.off" --samples 200000 --seed 1 --threads 1 --json)
     info_json=$("$MESHLOD" info "$W/out.off" --reference "$W/in.off" --json)
