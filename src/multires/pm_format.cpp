@@ -287,7 +287,9 @@ void append_chunk(std::vector<std::byte>& out, const std::vector<std::uint8_t>& 
 
 // The order a split's axes are coded in: the two tangent axes, then the axis closest to the ring's normal, whose
 // prediction moves onto the ring's plane once the tangent offsets are known (a tilted surface turns a tangent
-// offset into a normal-axis one). Integer-exact on both ends: the plane offset is one rounded double division.
+// offset into a normal-axis one). The ring normal and the plane offset are doubles: encoder and decoder agree because
+// they evaluate the same expressions in the same order and src/CMakeLists.txt sets -ffp-contract=off (no fused
+// multiply-adds on one side only); keep both.
 struct SplitFrame {
   std::array<int, 3> axis{0, 1, 2};
   std::array<double, 3> normal{0.0, 0.0, 0.0};

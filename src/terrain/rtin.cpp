@@ -214,7 +214,7 @@ IndexedMesh RtinModel::extract(double max_error, double* bound) const {
   std::vector<Index> vertex_of;
   assign_populated(vertex_of, size_ * size_, kInvalidIndex);
   // Sized once (a counting pass costs less than growing, which copies and faults in every page twice): a
-  // triangulation of a planar region has at most faces + 2 vertices.
+  // triangulation of a planar region usually has at most faces + 2 vertices (no-data holes can add a few).
   const std::size_t faces = count_faces(max_error);
   mesh.indices.reserve(3 * faces);
   mesh.positions.reserve(std::min(faces + 2, size_ * size_));

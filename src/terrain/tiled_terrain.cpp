@@ -247,9 +247,11 @@ TiledTerrainResult tiled_triangulate(const HeightField& field, const TiledTerrai
     // Rebuild every tile with its neighbours' border errors as floors until both sides of every border split the
     // same midpoints. Whether a midpoint splits only ever turns from no to yes between rounds (a floor above the
     // tolerance forces the split, and forced splits only force more), towards the fixpoint where both sides agree,
-    // so this ends (in practice after two or three rounds). A forced split crosses one border per round, so a
-    // chain of them is bounded by the tiles across; the generous cap turns a broken argument into an error, not a hang.
-    const std::size_t max_rounds = 64 + 4 * (tiling.count_x + tiling.count_y);
+    // so this ends (in practice after two or three rounds): each round short of the fixpoint turns at least one
+    // midpoint on an inner border from no to yes, and every sample is the midpoint of one diamond. The cap, one more
+    // than the inner borders' samples, turns a broken argument into an error instead of a hang.
+    const std::size_t max_rounds =
+        (tiling.count_x - 1) * tiling.height + (tiling.count_y - 1) * tiling.width + 1;
     std::vector<RtinBorderErrors> last, next(tiling.count());
     for (result.rounds = 1;; ++result.rounds) {
       if (result.rounds > max_rounds) {

@@ -64,7 +64,8 @@ struct SolidLevel {
 /// with one sign at its eight corners is refined (see above), but a part thinner than an eighth of a cell, or one
 /// grazing a cell beside one with loops, may still be lost there.
 /// Throws InvalidInput when level is outside [1, octree.depth()] or threads < 0.
-/// O(grey cells of depth k · log) time and memory.
+/// O(grey cells of depth k · log) time and memory, times up to 8³ sub-cells (and their field samples) for each grey
+/// cell refined because its corners share one sign.
 [[nodiscard]] SolidLevel reconstruct_solid(const SolidOctree& octree, int level, const ReconstructSettings& settings = {});
 
 }  // namespace meshlod::solid

@@ -45,8 +45,9 @@ struct TiledTerrainResult {
 /// Triangulates `field` tile by tile at `settings.max_error` into one mesh: manifold, no cracks or T-junctions,
 /// its only boundary the raster's outline (and holes at no-data samples). Memory: the field, the output, and per
 /// worker thread one tile's copy and builder; besides these, greedy insertion holds one row of tiles' meshes, the
-/// quadtree every tile's mesh (its borders settle only when all tiles agree). Throws InvalidInput for a field smaller than 2 x 2, a negative
-/// max_error, a tile_size below 2, or (quadtree) a tile_size or grid the quadtree cannot tile.
+/// quadtree every tile's mesh (its borders settle only when all tiles agree). Throws InvalidInput for a field
+/// smaller than 2 x 2, a negative max_error, a tile_size below 2, or (quadtree) a tile_size or grid the quadtree
+/// cannot tile.
 [[nodiscard]] TiledTerrainResult tiled_triangulate(const HeightField& field, const TiledTerrainSettings& settings);
 
 }  // namespace meshlod

@@ -2,7 +2,7 @@
 // The interior vertices of a cluster: those whose whole fan of triangles lies in it, found as the used vertices on
 // no edge without its twin. At a manifold vertex no other cluster of a cut holds one, so the build lists them first
 // and extraction appends them without the shared-vertex lookup; a non-manifold vertex (two closed fans, each in its
-// own cluster) is excluded by MultiTriangulation::singular_vertices().
+// own cluster) is excluded by singular_vertices() in mt_extract.cpp (called from derive()).
 
 #include <algorithm>
 #include <array>

@@ -18,10 +18,8 @@ using test::canonical;
 using test::face_set;
 using test::Tri;
 
-class PmFormatSuite : public ::testing::TestWithParam<test::KnownMesh> {};
-
-TEST_P(PmFormatSuite, RoundTripGivesEveryLevelBackWithinTheQuantizationBound) {
-  ProgressiveMesh pm = ProgressiveMesh::build(GetParam().mesh);
+// Encodes `pm` (built from input_mesh), decodes it and checks levels 0, n/3 and n against the original.
+void expect_round_trip(const IndexedMesh& input_mesh, ProgressiveMesh pm) {
   const auto bytes = encode_progressive_mesh(pm, {.position_bits = 14});
   PmFileInfo info;
   ProgressiveMesh back = decode_progressive_mesh(bytes, "memory.pm", &info);
@@ -35,20 +33,35 @@ TEST_P(PmFormatSuite, RoundTripGivesEveryLevelBackWithinTheQuantizationBound) {
     ASSERT_EQ(face_set(a), face_set(b)) << "level " << k;
     ASSERT_EQ(a.vertex_count(), b.vertex_count());
     for (std::size_t v = 0; v < a.vertex_count(); ++v) {
-      for (int c = 0; c < 3; ++c) ASSERT_LE(std::abs(a.positions[v][c] - b.positions[v][c]), 0.5 * info.quantization_step * 1.000001);
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_LE(std::abs(a.positions[v][c] - b.positions[v][c]), 0.5 * info.quantization_step * 1.000001);
+      }
     }
     EXPECT_NEAR(back.level_error(k), pm.level_error(k), 0.05 * pm.level_error(k));
   }
   // The full level is the input (through the birth indices).
   const IndexedMesh full = back.extract(n);
   std::multiset<Tri> input;
-  for (std::size_t f = 0; f < GetParam().mesh.face_count(); ++f) input.insert(canonical(GetParam().mesh.triangle(f)));
+  for (std::size_t f = 0; f < input_mesh.face_count(); ++f) input.insert(canonical(input_mesh.triangle(f)));
   std::multiset<Tri> mapped;
   for (std::size_t f = 0; f < full.face_count(); ++f) {
     const Tri t = full.triangle(f);
     mapped.insert(canonical({pm.vertex_origin()[t[0]], pm.vertex_origin()[t[1]], pm.vertex_origin()[t[2]]}));
   }
   EXPECT_EQ(mapped, input);
+}
+
+class PmFormatSuite : public ::testing::TestWithParam<test::KnownMesh> {};
+
+TEST_P(PmFormatSuite, RoundTripGivesEveryLevelBackWithinTheQuantizationBound) {
+  expect_round_trip(GetParam().mesh, ProgressiveMesh::build(GetParam().mesh));
+}
+
+// qem moves the split vertex at every collapse: the only case where version 2's prediction reads the split vertex's
+// coarse position before the split moves it back.
+TEST_P(PmFormatSuite, QemBuildRoundTripsToo) {
+  const ProgressiveMeshSettings qem{.simplify = {.method = SimplifyMethod::qem, .target_faces = 1}};
+  expect_round_trip(GetParam().mesh, ProgressiveMesh::build(GetParam().mesh, qem));
 }
 
 TEST_P(PmFormatSuite, EveryPrefixDecodesToAValidCoarserMesh) {
