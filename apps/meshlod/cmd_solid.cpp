@@ -79,6 +79,7 @@ Action add_solid_command(CLI::App& app) {
     j["depth"] = options->depth;
     j["epsilon"] = octree.finest_diagonal();
     j["input_faces"] = input.face_count();
+    j["reoriented_faces"] = octree.reoriented_faces();
     j["octree_seconds"] = octree_seconds;
     j["levels"] = Json::array();
     print_line(options->common, fmt::format("{}: octree of depth {} in {:.3f} s, epsilon {:.6g}", options->input,

@@ -8,6 +8,7 @@
 #include "detail/union_find.hpp"
 #include "meshlod/core/error.hpp"
 #include "solid/detail/triangle_box_overlap.hpp"
+#include "solid/detail/shell_orientation.hpp"
 #include "solid/detail/winding_number.hpp"
 
 namespace meshlod::solid {
@@ -16,9 +17,9 @@ namespace {
 constexpr int kMaxDepth = 16;
 constexpr double kPadding = 1.0 / 64.0;  // of the cube's side, on every side: no face touches the root's boundary
 
-/// Throws unless every edge is used as often in one direction as in the other: then the surface is a closed
-/// 2-cycle and its winding number is an integer off the surface (non-manifold but closed solids are accepted).
-void check_closed(const IndexedMesh& mesh) {
+/// The edges not used as often in one direction as in the other. With none, the surface is a closed 2-cycle and its
+/// winding number is an integer off the surface (non-manifold but closed solids are accepted).
+std::size_t unbalanced_edges(const IndexedMesh& mesh) {
   std::vector<std::pair<std::uint64_t, int>> uses;
   uses.reserve(mesh.indices.size());
   for (std::size_t t = 0; t < mesh.face_count(); ++t) {
@@ -38,11 +39,7 @@ void check_closed(const IndexedMesh& mesh) {
     if (balance != 0) ++unmatched;
     i = j;
   }
-  if (unmatched > 0) {
-    throw InvalidInput(fmt::format("solid: the mesh is not a closed solid: {} edges are not used equally often in "
-                                   "both directions (a boundary, or inconsistent orientation: try meshlod repair)",
-                                   unmatched));
-  }
+  return unmatched;
 }
 
 bool contains(const std::vector<std::uint64_t>& sorted, std::uint64_t key) {
@@ -67,7 +64,13 @@ SolidOctree::SolidOctree(const IndexedMesh& mesh, const SolidOctreeSettings& set
   surface_.corner_uvs = {};
   surface_.face_materials.clear();
   surface_.material_names.clear();
-  check_closed(surface_);
+  // Faces listed with random windings: orient the shells (outward, cavities inward) before giving up on the mesh.
+  if (unbalanced_edges(surface_) > 0) reoriented_faces_ = detail::orient_shells(surface_);
+  if (const std::size_t unmatched = unbalanced_edges(surface_); unmatched > 0) {
+    throw InvalidInput(fmt::format("solid: the mesh is not a closed solid: {} edges are not used equally often in "
+                                   "both directions, whatever the orientation (a boundary, or a non-orientable part)",
+                                   unmatched));
+  }
 
   BoundingBox box;
   for (std::size_t t = 0; t < surface_.face_count(); ++t) {

@@ -83,8 +83,11 @@ class SolidOctree {
   /// Uniform regions found, and winding-number evaluations made (one per region not touching the root boundary).
   [[nodiscard]] std::size_t uniform_regions() const { return regions_; }
 
-  /// The triangulated input, in mesh units.
+  /// The triangulated input, in mesh units (re-oriented if its faces' windings disagreed).
   [[nodiscard]] const IndexedMesh& surface() const { return surface_; }
+  /// Faces whose winding was changed because the input's windings disagreed (shells made outward, cavities
+  /// inward); 0 for a consistently oriented input.
+  [[nodiscard]] std::size_t reoriented_faces() const { return reoriented_faces_; }
   /// A position in grid units (finest cells, root at the origin) to mesh units.
   [[nodiscard]] Vec3 to_mesh_units(const Vec3& grid_point) const { return root_.min + grid_point * cell_size_; }
   /// A position in mesh units to grid units.
@@ -109,6 +112,7 @@ class SolidOctree {
   BoundingBox root_;
   double cell_size_ = 0;
   IndexedMesh surface_;
+  std::size_t reoriented_faces_ = 0;
   std::vector<std::vector<std::uint64_t>> grey_;     ///< per depth, sorted
   std::vector<std::vector<std::uint64_t>> uniform_;  ///< uniform leaves per depth, sorted
   std::vector<std::vector<NodeColor>> uniform_color_;  ///< colour of uniform_[d][n]

@@ -136,10 +136,44 @@ TEST(SolidOctree, RejectsAnOpenMesh) {
   }
 }
 
-TEST(SolidOctree, RejectsInconsistentOrientation) {
-  IndexedMesh cube = generate::cube(2);
-  std::swap(cube.indices[1], cube.indices[2]);
-  EXPECT_THROW(SolidOctree(cube, {.depth = 3}), InvalidInput);
+// A sphere of radius 1 holding a cavity of radius 0.5 (its shell facing inward), both centred at the origin.
+IndexedMesh hollow_sphere() {
+  IndexedMesh mesh = generate::icosphere(3, 1.0);
+  const IndexedMesh inner = generate::icosphere(3, 0.5);
+  const auto offset = static_cast<Index>(mesh.positions.size());
+  mesh.positions.insert(mesh.positions.end(), inner.positions.begin(), inner.positions.end());
+  for (std::size_t f = 0; f < inner.face_count(); ++f) {
+    const auto [a, b, c] = inner.triangle(f);
+    mesh.indices.insert(mesh.indices.end(), {a + offset, c + offset, b + offset});
+  }
+  return mesh;
+}
+
+void expect_same_octree(const SolidOctree& a, const SolidOctree& b, int depth) {
+  for (int k = 1; k <= depth; ++k) {
+    EXPECT_EQ(a.grey_cells(k), b.grey_cells(k)) << "depth " << k;
+    EXPECT_EQ(a.counts(k).black_leaves, b.counts(k).black_leaves) << "depth " << k;
+    EXPECT_EQ(a.counts(k).white_leaves, b.counts(k).white_leaves) << "depth " << k;
+  }
+}
+
+// Faces listed with random windings (as libcgal-demo's *-shuffled.off): the shells are oriented again, outward and
+// the cavity inward, so the octree is the consistent input's; turning every shell outward would fill the cavity.
+TEST(SolidOctree, ShuffledWindingsGiveTheConsistentSolidsOctree) {
+  for (const IndexedMesh& consistent : {generate::cube(2), hollow_sphere()}) {
+    IndexedMesh shuffled = consistent;
+    std::size_t flipped = 0;
+    for (std::size_t f = 0; f < shuffled.face_count(); ++f) {
+      if ((f * 2654435761u) % 7 < 3) std::swap(shuffled.indices[3 * f + 1], shuffled.indices[3 * f + 2]), ++flipped;
+    }
+    const SolidOctree reference(consistent, {.depth = 5}), repaired(shuffled, {.depth = 5});
+    EXPECT_EQ(reference.reoriented_faces(), 0u);
+    EXPECT_EQ(repaired.reoriented_faces(), flipped);
+    expect_same_octree(reference, repaired, 5);
+  }
+  // The cavity is really there: a cell at the centre is outside the hollow sphere, inside the solid one.
+  EXPECT_EQ(SolidOctree(hollow_sphere(), {.depth = 5}).color(5, 16, 16, 16), NodeColor::white);
+  EXPECT_EQ(SolidOctree(generate::icosphere(3, 1.0), {.depth = 5}).color(5, 16, 16, 16), NodeColor::black);
 }
 
 TEST(SolidOctree, RejectsBadSettingsAndEmptyInput) {
