@@ -54,9 +54,10 @@ struct OctreeLevelCounts {
 class SolidOctree {
  public:
   /// Builds the octree of depth settings.depth over `mesh` (triangles or polygons; polygons are triangulated).
-  /// Throws InvalidInput when the mesh has no face, fails check_consistent(), is not closed (an edge not used
-  /// equally often in both directions: a boundary, or inconsistent orientation; `meshlod repair` fixes the
-  /// latter), when depth is outside [1, 16], or when the octree would exceed settings.max_cells.
+  /// Faces whose windings disagree are oriented first (see reoriented_faces()). Throws InvalidInput when the mesh
+  /// has no face, fails check_consistent(), is not closed under any orientation (an edge not used equally often in
+  /// both directions: a boundary, or a non-orientable part), when depth is outside [1, 16], or when the octree
+  /// would exceed settings.max_cells.
   /// O(Σ_grey-nodes triangles touching them) time; O(cells + depth · T) memory.
   explicit SolidOctree(const IndexedMesh& mesh, const SolidOctreeSettings& settings = {});
 
