@@ -72,30 +72,6 @@ inline std::size_t table_size(std::size_t n) {
   return size;
 }
 
-/// Open-addressing set of triples (linear probing): flat, no per-element allocation.
-class TripleSet {
- public:
-  void reset(std::size_t n) {
-    slots_.assign(table_size(n), Triple{});
-    mask_ = slots_.size() - 1;
-  }
-  /// True if t was not in the set.
-  bool insert(const Triple& t) {
-    for (std::size_t i = hash(t) & mask_;; i = (i + 1) & mask_) {
-      Triple& s = slots_[i];
-      if (s.a == kEmptyKey) {
-        s = t;
-        return true;
-      }
-      if (s == t) return false;
-    }
-  }
-
- private:
-  std::vector<Triple> slots_;
-  std::size_t mask_ = 0;
-};
-
 /// The area-weighted plane quadric of triangle (p0, p1, p2), as both clustering paths accumulate it per cell.
 /// False (q untouched) for a triangle of zero area.
 inline bool triangle_quadric(const Vec3& p0, const Vec3& p1, const Vec3& p2, Quadric& q) {

@@ -15,21 +15,80 @@ namespace {
 
 // A locked vertex v gets the key kLockedBit | v instead of its cell's (cell keys leave the top bit free).
 constexpr std::uint64_t kLockedBit = std::uint64_t{1} << 63;
-constexpr int kMaxPasses = 64;       // first search, grid shift 0
-constexpr int kShiftPasses = 16;     // each further grid shift
+constexpr int kMaxPasses = 32;       // first search, grid shift 0
+constexpr int kShiftPasses = 8;      // each further grid shift
+constexpr double kJump = 1e-3;       // a measured bracket this narrow (relative) holds a jump of the count
 constexpr double kTolerance = 0.01;  // the promise: output within 1 % of the target
 constexpr double kGoal = 0.008;      // what the search aims for before it stops early (margin to 1 %)
+
+// The distinct cell triples of one grid's faces: open addressing with 4-byte slots (index + 1 into `triples_`, 0 =
+// empty), so the table stays small enough for the cache; grows at half load. Keeps, in input order, the first face
+// of every triple (either orientation), which is the output's face list.
+class DistinctTriangles {
+ public:
+  void clear() {
+    if (slots_.empty()) slots_.assign(1024, 0);
+    std::fill(slots_.begin(), slots_.end(), 0u);
+    mask_ = slots_.size() - 1;
+    triples_.clear();
+    faces_.clear();
+  }
+  void add(const Triple& t, Index face) {
+    if (2 * (triples_.size() + 1) > slots_.size()) grow();
+    for (std::size_t i = hash(t) & mask_;; i = (i + 1) & mask_) {
+      const std::uint32_t s = slots_[i];
+      if (s == 0) {
+        triples_.push_back(t);
+        faces_.push_back(face);
+        slots_[i] = static_cast<std::uint32_t>(triples_.size());
+        return;
+      }
+      if (triples_[s - 1] == t) return;
+    }
+  }
+  [[nodiscard]] const std::vector<Index>& faces() const { return faces_; }
+
+ private:
+  void grow() {
+    slots_.assign(2 * slots_.size(), 0);
+    mask_ = slots_.size() - 1;
+    for (std::size_t j = 0; j < triples_.size(); ++j) {
+      std::size_t i = hash(triples_[j]) & mask_;
+      while (slots_[i] != 0) i = (i + 1) & mask_;
+      slots_[i] = static_cast<std::uint32_t>(j + 1);
+    }
+  }
+  std::vector<std::uint32_t> slots_;
+  std::size_t mask_ = 0;
+  std::vector<Triple> triples_;
+  std::vector<Index> faces_;
+};
+
+// Fills `distinct` with the faces over three distinct keys, the first of each duplicate set.
+void distinct_faces(const IndexedMesh& mesh, const std::vector<std::uint64_t>& keys, DistinctTriangles& distinct) {
+  distinct.clear();
+  const Index* idx = mesh.indices.data();
+  const std::size_t nf = mesh.indices.size() / 3;
+  for (std::size_t f = 0; f < nf; ++f) {
+    const std::uint64_t k0 = keys[idx[3 * f]], k1 = keys[idx[3 * f + 1]], k2 = keys[idx[3 * f + 2]];
+    if (k0 != k1 && k1 != k2 && k0 != k2) distinct.add(sorted(k0, k1, k2), static_cast<Index>(f));
+  }
+}
 
 struct Search {
   const IndexedMesh& mesh;
   const std::vector<std::uint8_t>& locked;  // empty or one per vertex
   const BoundingBox& box;
-  std::vector<std::uint64_t> keys;
-  std::vector<Triple> survivors;
-  TripleSet set;
+  std::vector<std::uint64_t> keys;  // of the grid (keyed_h, keyed_shift)
+  DistinctTriangles distinct;       // of the same grid
+  double keyed_h = 0, keyed_shift = 0;
   int passes = 0;
 
-  void compute_keys(const Grid& grid) {
+  // Keys and distinct faces of the grid (h, shift), unless they are the latest grid's.
+  void measure(double h, double shift) {
+    if (h == keyed_h && shift == keyed_shift) return;
+    ++passes;
+    const Grid grid(box, h, shift);
     const std::size_t nv = mesh.vertex_count();
     keys.resize(nv);
     for (std::size_t v = 0; v < nv; ++v) keys[v] = grid.key(mesh.positions[v]);
@@ -38,23 +97,14 @@ struct Search {
         if (locked[v]) keys[v] = kLockedBit | v;
       }
     }
+    distinct_faces(mesh, keys, distinct);
+    keyed_h = h, keyed_shift = shift;
   }
 
   // The exact output face count of a grid: faces over three distinct cells, duplicates counted once.
   std::size_t count(double h, double shift) {
-    ++passes;
-    compute_keys(Grid(box, h, shift));
-    survivors.clear();
-    const Index* idx = mesh.indices.data();
-    const std::size_t nf = mesh.indices.size() / 3;
-    for (std::size_t f = 0; f < nf; ++f) {
-      const std::uint64_t k0 = keys[idx[3 * f]], k1 = keys[idx[3 * f + 1]], k2 = keys[idx[3 * f + 2]];
-      if (k0 != k1 && k1 != k2 && k0 != k2) survivors.push_back(sorted(k0, k1, k2));
-    }
-    set.reset(survivors.size());
-    std::size_t n = 0;
-    for (const Triple& t : survivors) n += set.insert(t) ? 1 : 0;
-    return n;
+    measure(h, shift);
+    return distinct.faces().size();
   }
 };
 
@@ -68,8 +118,9 @@ double distance_to(std::size_t faces, std::size_t target) {
   return std::abs(static_cast<double>(faces) - static_cast<double>(target));
 }
 
-// Searches the cell size for `target` faces on the grid shifted by `shift` cells, with h in [h_lo, h_hi]
-// (count(h_lo) assumed ≥ target, count(h_hi) ≤ target). Updates `best`; returns true once within kGoal.
+// Searches the cell size for `target` faces on the grid shifted by `shift` cells, starting at h0, with h in
+// [h_lo, h_hi]. Updates `best`; returns true once within kGoal, false after `max_passes` or once the measured
+// bracket is narrower than kJump (the count jumps over the target window there: another shift is worth more).
 bool search_cell_size(Search& search, std::size_t target, double shift, double h_lo, double h_hi, double h0,
                       int max_passes, Probe& best, const std::function<bool(double)>& progress, bool& cancelled) {
   Probe lo{h_lo, shift, search.mesh.face_count()};
@@ -88,22 +139,25 @@ bool search_cell_size(Search& search, std::size_t target, double shift, double h
     Probe& side = faces > target ? lo : hi;
     side = {h, shift, faces};
     (faces > target ? lo_measured : hi_measured) = true;
-    if (hi.h <= lo.h * (1 + 1e-12)) return false;  // the bracket has closed on a jump of the count
+    const bool bracketed = lo_measured && hi_measured;
+    if (bracketed && hi.h <= lo.h * (1 + kJump)) return false;
 
-    // Next cell size: a power law F ∝ h⁻² from the latest probe until both sides are measured, then the
-    // secant in log-log space; every third pass, and whenever the step leaves the bracket, bisect (in log h).
+    // Next cell size: a power law F ∝ h⁻² from the latest probe until both sides are measured, then the secant
+    // in log-log space; once bracketed, every third pass and whenever the secant leaves the bracket, bisect (in
+    // log h). An unmeasured side is only a bound: the power law is clamped to it, never bisected towards.
     double next = h * std::sqrt(static_cast<double>(std::max<std::size_t>(faces, 1)) / static_cast<double>(target));
-    if (lo_measured && hi_measured && hi.faces > 0) {
-      const double slope = (std::log(static_cast<double>(hi.faces)) - std::log(static_cast<double>(lo.faces))) /
-                           (std::log(hi.h) - std::log(lo.h));
+    if (bracketed) {
+      const double slope = hi.faces > 0 ? (std::log(static_cast<double>(hi.faces)) -
+                                           std::log(static_cast<double>(lo.faces))) / (std::log(hi.h) - std::log(lo.h))
+                                        : 0.0;
       if (slope < 0) {
         next = lo.h * std::exp((std::log(static_cast<double>(target)) - std::log(static_cast<double>(lo.faces))) /
                                slope);
       }
+      const double margin = 1e-3 * (hi.h - lo.h);
+      if (pass % 3 == 2 || !(next > lo.h + margin && next < hi.h - margin)) next = std::sqrt(lo.h * hi.h);
     }
-    const double margin = 1e-3 * (hi.h - lo.h);
-    if (pass % 3 == 2 || !(next > lo.h + margin && next < hi.h - margin)) next = std::sqrt(lo.h * hi.h);
-    h = next;
+    h = std::clamp(next, lo.h, hi.h);
   }
   return false;
 }
@@ -148,27 +202,40 @@ void average_attribute(std::vector<T>& values, const std::vector<Index>& cluster
   values.swap(out);
 }
 
-// Replaces `mesh` by its clustering under `keys` (one per vertex). `grid` gives the cell boxes for the quadric
+// Replaces `mesh` by its clustering under `keys` (one per vertex), keeping `faces` (the distinct_faces() of the
+// same keys). `referenced` flags the vertices some face uses. `grid` gives the cell boxes for the quadric
 // representative (ignored for locked singletons, whose position is kept).
-void build(IndexedMesh& mesh, const std::vector<std::uint64_t>& keys, const Grid* grid,
-           ClusterRepresentative representative, SimplifyResult& result) {
+void build(IndexedMesh& mesh, const std::vector<std::uint64_t>& keys, const std::vector<Index>& faces,
+           const std::vector<std::uint8_t>& referenced, const Grid* grid, ClusterRepresentative representative,
+           SimplifyResult& result) {
   const std::size_t nv = mesh.vertex_count(), nf = mesh.face_count();
 
-  // Dense cluster ids, numbered by first appearance in vertex order (open addressing on the cell key).
-  std::vector<std::uint8_t> referenced(nv, 0);
-  for (const Index i : mesh.indices) referenced[i] = 1;
+  // Dense cluster ids, numbered by first appearance in vertex order (open addressing on the cell key, sized for
+  // the cells the kept faces use, growing at half load).
   std::vector<Index> cluster(nv, kInvalidIndex);
   std::vector<std::uint64_t> cluster_key;
   {
-    std::vector<std::uint64_t> slot_key(table_size(nv), kEmptyKey);
+    std::vector<std::uint64_t> slot_key(table_size(faces.size()), kEmptyKey);
     std::vector<Index> slot_id(slot_key.size());
-    const std::size_t mask = slot_key.size() - 1;
+    std::size_t mask = slot_key.size() - 1;
     for (std::size_t v = 0; v < nv; ++v) {
       if (!referenced[v]) continue;
       const std::uint64_t k = keys[v];
       std::size_t i = hash(k) & mask;
       while (slot_key[i] != kEmptyKey && slot_key[i] != k) i = (i + 1) & mask;
       if (slot_key[i] == kEmptyKey) {
+        if (2 * (cluster_key.size() + 1) > slot_key.size()) {
+          slot_key.assign(2 * slot_key.size(), kEmptyKey);
+          slot_id.resize(slot_key.size());
+          mask = slot_key.size() - 1;
+          for (std::size_t c = 0; c < cluster_key.size(); ++c) {
+            std::size_t j = hash(cluster_key[c]) & mask;
+            while (slot_key[j] != kEmptyKey) j = (j + 1) & mask;
+            slot_key[j] = cluster_key[c], slot_id[j] = static_cast<Index>(c);
+          }
+          i = hash(k) & mask;
+          while (slot_key[i] != kEmptyKey) i = (i + 1) & mask;
+        }
         slot_key[i] = k;
         slot_id[i] = static_cast<Index>(cluster_key.size());
         cluster_key.push_back(k);
@@ -220,27 +287,13 @@ void build(IndexedMesh& mesh, const std::vector<std::uint64_t>& keys, const Grid
     }
   }
 
-  // Faces over three distinct clusters, the first of each duplicate set (either orientation), in input order.
+  // The kept faces (three distinct clusters, the first of each duplicate set), in input order.
   std::vector<Index> indices;
-  result.face_origin.clear();
-  {
-    TripleSet set;
-    std::size_t candidates = 0;
-    for (std::size_t f = 0; f < nf; ++f) {
-      const Index c0 = cluster[mesh.indices[3 * f]], c1 = cluster[mesh.indices[3 * f + 1]],
-                  c2 = cluster[mesh.indices[3 * f + 2]];
-      candidates += (c0 != c1 && c1 != c2 && c0 != c2) ? 1 : 0;
-    }
-    set.reset(candidates);
-    indices.reserve(3 * candidates);
-    for (std::size_t f = 0; f < nf; ++f) {
-      const Index c0 = cluster[mesh.indices[3 * f]], c1 = cluster[mesh.indices[3 * f + 1]],
-                  c2 = cluster[mesh.indices[3 * f + 2]];
-      if (c0 == c1 || c1 == c2 || c0 == c2 || !set.insert(sorted(c0, c1, c2))) continue;
-      indices.insert(indices.end(), {c0, c1, c2});
-      result.face_origin.push_back(static_cast<Index>(f));
-    }
+  indices.reserve(3 * faces.size());
+  for (const Index f : faces) {
+    for (int k = 0; k < 3; ++k) indices.push_back(cluster[mesh.indices[3 * f + k]]);
   }
+  result.face_origin = faces;
 
   // Output vertices: the clusters the faces use, in cluster order.
   std::vector<Index> remap(nc, kInvalidIndex);
@@ -290,10 +343,24 @@ void build(IndexedMesh& mesh, const std::vector<std::uint64_t>& keys, const Grid
 }
 
 // Every referenced vertex its own cluster: the input, minus degenerate and duplicate faces.
-void build_identity(IndexedMesh& mesh, SimplifyResult& result) {
+void build_identity(IndexedMesh& mesh, const std::vector<std::uint8_t>& referenced, SimplifyResult& result) {
   std::vector<std::uint64_t> keys(mesh.vertex_count());
   for (std::size_t v = 0; v < keys.size(); ++v) keys[v] = v;
-  build(mesh, keys, nullptr, ClusterRepresentative::graded, result);
+  DistinctTriangles distinct;
+  distinct_faces(mesh, keys, distinct);
+  build(mesh, keys, distinct.faces(), referenced, nullptr, ClusterRepresentative::graded, result);
+}
+
+// The surface area from a deterministic sample of at most ~4096 faces (the initial guess needs no more).
+double sampled_area(const IndexedMesh& mesh) {
+  const std::size_t nf = mesh.face_count();
+  const std::size_t stride = std::max<std::size_t>(1, nf / 4096);
+  double area = 0;
+  for (std::size_t f = 0; f < nf; f += stride) {
+    const auto t = mesh.triangle(f);
+    area += (mesh.positions[t[1]] - mesh.positions[t[0]]).cross(mesh.positions[t[2]] - mesh.positions[t[0]]).norm();
+  }
+  return 0.5 * area * static_cast<double>(stride);
 }
 
 }  // namespace
@@ -304,8 +371,12 @@ void cluster_vertices(IndexedMesh& mesh, const SimplifySettings& settings, const
   if (!settings.locked_vertices.empty()) {
     locked.assign(settings.locked_vertices.begin(), settings.locked_vertices.end());
   }
+  std::vector<std::uint8_t> referenced(mesh.vertex_count(), 0);
+  for (const Index i : mesh.indices) referenced[i] = 1;
   BoundingBox box;
-  for (const Index i : mesh.indices) box.add(mesh.positions[i]);
+  for (std::size_t v = 0; v < referenced.size(); ++v) {
+    if (referenced[v]) box.add(mesh.positions[v]);
+  }
   const std::size_t input_faces = mesh.face_count();
   const std::size_t target = stop.target_faces;
   const bool has_error = std::isfinite(stop.max_error_absolute);
@@ -316,7 +387,7 @@ void cluster_vertices(IndexedMesh& mesh, const SimplifySettings& settings, const
     result.collapses = result.input_vertices > result.output_vertices ? result.input_vertices - result.output_vertices : 0;
   };
   if (input_faces == 0 || box.is_empty()) {
-    build_identity(mesh, result);
+    build_identity(mesh, referenced, result);
     return finish(target > 0 ? stop.target_reason : StopReason::max_error, 0.0);
   }
   const double extent = std::max((box.max - box.min).maxCoeff(), 1e-300);
@@ -324,11 +395,11 @@ void cluster_vertices(IndexedMesh& mesh, const SimplifySettings& settings, const
   const double h_min = extent / static_cast<double>(kAxisMax - 2);
   const double h_error = has_error ? stop.max_error_absolute / std::sqrt(3.0) : std::numeric_limits<double>::infinity();
   if ((target > 0 && target >= input_faces) || h_error < h_min) {
-    build_identity(mesh, result);
+    build_identity(mesh, referenced, result);
     return finish(target > 0 && target >= input_faces ? stop.target_reason : StopReason::max_error, 0.0);
   }
 
-  Search search{mesh, locked, box, {}, {}, {}, 0};
+  Search search{mesh, locked, box, {}, {}, 0.0, 0.0, 0};
   Probe chosen;
   StopReason reason = stop.target_reason;
   bool cancelled = false;
@@ -350,17 +421,13 @@ void cluster_vertices(IndexedMesh& mesh, const SimplifySettings& settings, const
     }
     if (chosen.h == 0) {
       // Initial guess: about three output faces per h² of surface.
-      double area = 0;
-      for (std::size_t f = 0; f < input_faces; ++f) {
-        const auto t = mesh.triangle(f);
-        area += 0.5 * (mesh.positions[t[1]] - mesh.positions[t[0]]).cross(mesh.positions[t[2]] - mesh.positions[t[0]]).norm();
-      }
-      const double h0 = std::sqrt(3.0 * area / static_cast<double>(target));
+      const double h0 = std::sqrt(3.0 * sampled_area(mesh) / static_cast<double>(target));
       Probe best;
       bool found = search_cell_size(search, target, 0.0, h_min, h_hi, h0, kMaxPasses, best, settings.progress,
                                     cancelled);
-      // A count that jumps over the target window at every cell size: shift the grid by a fraction of a cell.
-      for (const double shift : {0.5, 0.25, 0.75}) {
+      // A count that jumps over the target window near the best size: shift the grid by fractions of a cell
+      // (a van der Corput sequence, so each shift falls between the earlier ones) and search again from there.
+      for (const double shift : {0.5, 0.25, 0.75, 0.125, 0.625, 0.375, 0.875}) {
         if (found || cancelled || distance_to(best.faces, target) <= kTolerance * static_cast<double>(target)) break;
         const double hi_shift = std::min(h_hi, extent / (1.0 - shift));
         found = search_cell_size(search, target, shift, h_min, hi_shift, best.h, kShiftPasses, best,
@@ -372,13 +439,12 @@ void cluster_vertices(IndexedMesh& mesh, const SimplifySettings& settings, const
     }
   }
   if (cancelled) {
-    build_identity(mesh, result);
+    build_identity(mesh, referenced, result);
     return finish(StopReason::cancelled, 0.0);
   }
+  search.measure(chosen.h, chosen.shift);  // no pass when the chosen grid was the last one measured
   const Grid grid(box, chosen.h, chosen.shift);
-  search.compute_keys(grid);
-  const std::vector<std::uint64_t> keys = std::move(search.keys);
-  build(mesh, keys, &grid, settings.cluster_representative, result);
+  build(mesh, search.keys, search.distinct.faces(), referenced, &grid, settings.cluster_representative, result);
   if (settings.progress) settings.progress(1.0);
   finish(reason, chosen.h);
 }
