@@ -32,7 +32,8 @@ struct Grid {
 
   [[nodiscard]] std::uint64_t axis(double x, double o) const {
     const double t = std::min((x - o) * inv, static_cast<double>(kAxisMax));
-    return t > 0 ? static_cast<std::uint64_t>(t) : 0;
+    // Through int64: one instruction on x86-64, where double -> uint64 is a branch and two conversions.
+    return t > 0 ? static_cast<std::uint64_t>(static_cast<std::int64_t>(t)) : 0;
   }
   [[nodiscard]] std::uint64_t key(const Vec3& p) const {
     return axis(p.x(), origin.x()) | axis(p.y(), origin.y()) << kAxisBits | axis(p.z(), origin.z()) << 2 * kAxisBits;
@@ -78,8 +79,8 @@ inline bool triangle_quadric(const Vec3& p0, const Vec3& p1, const Vec3& p2, Qua
   const Vec3 n = (p1 - p0).cross(p2 - p0);
   const double len = n.norm();
   if (!(len > 0)) return false;
-  const Vec3 unit = n / len;
-  q = Quadric::plane(unit, -unit.dot(p0), 0.5 * len, 0.5 * len);
+  // The plane of the unnormalised normal n scaled by area / |n|² = 0.5 / |n|: one division instead of three.
+  q = Quadric::plane(n, -n.dot(p0), 0.5 / len, 0.5 * len);
   return true;
 }
 
