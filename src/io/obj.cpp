@@ -148,6 +148,7 @@ struct PlainCorner {
 bool plain_triangle(const char*& p, const char* end, PlainCorner (&corners)[3]) {
   const char* at = p;
   for (PlainCorner& c : corners) {
+    c = PlainCorner{};
     const char* q = at;
     while (q != end && TextCursor::is_blank(*q)) ++q;
     if (q == at || !plain_index(q, end, c.v)) return false;
@@ -269,9 +270,18 @@ void ObjPiece::parse(TextCursor& in, const ReadOptions& options) {
       double xyz[3];
       const char* eol = in.position();
       if (!has_colors && plain_numbers(eol, in.end_of_text(), xyz, 3) == 3) {
-        positions.emplace_back(xyz[0], xyz[1], xyz[2]);
-        in.advance(static_cast<std::size_t>(eol - in.position()));
-        in.next_line();
+        // The run of such lines is read here rather than through the statement loop, one line after the other.
+        while (true) {
+          positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+          in.advance(static_cast<std::size_t>(eol - in.position()));
+          in.next_line();
+          const char* next = in.position();
+          if (in.remaining() < 2 || next[0] != 'v' || !TextCursor::is_blank(next[1])) break;
+          check_limit(positions.size(), "vertices");
+          eol = next + 1;
+          if (plain_numbers(eol, in.end_of_text(), xyz, 3) != 3) break;
+          in.advance(1);
+        }
         continue;
       }
       Vec3 p;
@@ -343,15 +353,29 @@ void ObjPiece::parse(TextCursor& in, const ReadOptions& options) {
       PlainCorner plain[3];
       const char* eol = in.position();
       if (plain_triangle(eol, in.end_of_text(), plain)) {
-        for (const PlainCorner& c : plain) {
-          indices.push_back(v_res.positive(c.v, positions.size(), in));
-          if (uv_corners.active || normal_corners.active || c.vt != 0 || c.vn != 0) {
-            const std::size_t corner = indices.size() - 1;
-            uv_corners.push(c.vt == 0 ? kInvalidIndex : vt_res.positive(c.vt, uv_values.size(), in), corner);
-            normal_corners.push(c.vn == 0 ? kInvalidIndex : vn_res.positive(c.vn, normal_values.size(), in), corner);
+        // The run of such lines is read here rather than through the statement loop, one line after the other.
+        while (true) {
+          for (const PlainCorner& c : plain) {
+            indices.push_back(v_res.positive(c.v, positions.size(), in));
+            if (uv_corners.active || normal_corners.active || c.vt != 0 || c.vn != 0) {
+              const std::size_t corner = indices.size() - 1;
+              uv_corners.push(c.vt == 0 ? kInvalidIndex : vt_res.positive(c.vt, uv_values.size(), in), corner);
+              normal_corners.push(c.vn == 0 ? kInvalidIndex : vn_res.positive(c.vn, normal_values.size(), in),
+                                  corner);
+            }
           }
+          if (has_polygons) face_offsets.push_back(static_cast<Index>(indices.size()));
+          if (has_materials) face_materials.push_back(current_material);
+          in.advance(static_cast<std::size_t>(eol - in.position()));
+          in.next_line();
+          const char* next = in.position();
+          if (in.remaining() < 2 || next[0] != 'f' || !TextCursor::is_blank(next[1])) break;
+          check_limit(indices.size(), "face corners");
+          eol = next + 1;
+          if (!plain_triangle(eol, in.end_of_text(), plain)) break;
+          in.advance(1);
         }
-        in.advance(static_cast<std::size_t>(eol - in.position()));
+        continue;
       }
       while (!in.at_eol('#')) {
         const auto v = integer(in, "a vertex index");

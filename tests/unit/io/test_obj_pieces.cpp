@@ -50,6 +50,11 @@ TEST(ObjLines, VectorCountsEqualALineByLineCount) {
   std::string lines;
   for (int i = 0; i < 6000; ++i) lines += "\nv ";
   texts.push_back(lines);
+  // Every statement in runs longer than a byte counter holds (255 blocks of 16 bytes), and newlines only.
+  std::string statements;
+  for (int i = 0; i < 3000; ++i) statements += "\nf \nvt\nvn\nv \n\n";
+  texts.push_back(statements);
+  texts.emplace_back(9000, '\n');
   for (const std::string& text : texts) {
     const ObjLineCounts want = count_one_line_at_a_time(text);
     const ObjLineCounts got = io_detail::count_obj_lines(text);
