@@ -12,6 +12,7 @@
 #include "meshlod/core/error.hpp"
 #include "meshlod/geometry/delaunay_2d.hpp"
 #include "terrain/detail/greedy_fixed_frame.hpp"
+#include "terrain/detail/pruned_scan.hpp"
 #include "terrain/detail/triangle_heap.hpp"
 #include "terrain/detail/triangle_raster.hpp"
 #include "terrain/detail/vertex_removal.hpp"
@@ -38,6 +39,10 @@ class GreedyBuilder {
       : field_(field), settings_(settings), frame_vertices_(frame) {
     scan_frame_.xmax = static_cast<std::int64_t>(field.width()) - 1;
     scan_frame_.ymax = static_cast<std::int64_t>(field.height()) - 1;
+    if (field.is_complete()) {
+      blocks_ = terrain_detail::HeightBlocks(field.heights().data(), static_cast<std::int64_t>(field.width()),
+                                             static_cast<std::int64_t>(field.height()));
+    }
   }
 
   GreedyResult run() {
@@ -152,10 +157,16 @@ class GreedyBuilder {
     const auto& a = vs[tri[0]];
     const auto& b = vs[tri[1]];
     const auto& c = vs[tri[2]];
-    terrain_detail::TriangleScan scan = terrain_detail::scan_triangle(
-        field_.heights().data(), field_.is_complete() ? nullptr : field_.valid_mask().data(),
-        static_cast<std::int64_t>(field_.width()), a.column, a.row, a.height, b.column, b.row, b.height, c.column,
-        c.row, c.height, std::numeric_limits<double>::infinity(), frame_vertices_ ? &scan_frame_ : nullptr);
+    const terrain_detail::ScanFrame* frame = frame_vertices_ ? &scan_frame_ : nullptr;
+    terrain_detail::TriangleScan scan =
+        field_.is_complete()
+            ? terrain_detail::scan_triangle_pruned(field_.heights().data(), blocks_, scratch_, a.column, a.row,
+                                                   a.height, b.column, b.row, b.height, c.column, c.row, c.height,
+                                                   frame)
+            : terrain_detail::scan_triangle(field_.heights().data(), field_.valid_mask().data(),
+                                            static_cast<std::int64_t>(field_.width()), a.column, a.row, a.height,
+                                            b.column, b.row, b.height, c.column, c.row, c.height,
+                                            std::numeric_limits<double>::infinity(), frame);
     // The frame is not scanned, so a no-data frame vertex (all of them are vertices) is checked here.
     if (frame_vertices_ != nullptr && !field_.is_complete()) {
       for (const auto* p : {&a, &b, &c}) {
@@ -201,6 +212,8 @@ class GreedyBuilder {
   GreedySettings settings_;
   const std::vector<std::array<std::uint32_t, 2>>* frame_vertices_;
   terrain_detail::ScanFrame scan_frame_;
+  terrain_detail::HeightBlocks blocks_;  // complete grids only: they take the pruned scan
+  terrain_detail::PrunedScanScratch scratch_;
   Delaunay2D dt_;
   std::vector<double> errors_;
   std::vector<Index> candidate_;

@@ -9,5 +9,6 @@ list(APPEND MESHLOD_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/border_polyline.cpp
   ${CMAKE_CURRENT_LIST_DIR}/tiled_terrain.cpp
   ${CMAKE_CURRENT_LIST_DIR}/row_error.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/pruned_scan.cpp
   ${CMAKE_CURRENT_LIST_DIR}/quantized_mesh.cpp
 )

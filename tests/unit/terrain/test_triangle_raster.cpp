@@ -1,6 +1,9 @@
 // The builders' exact rasteriser (src/terrain/detail): its vectorised row loops against the plain expression, and
-// whole-triangle scans against a brute-force search over the bounding box.
+// whole-triangle scans against a brute-force search over the bounding box, and the block-pruned scan against the
+// plain one.
 #include "terrain/detail/triangle_raster.hpp"
+
+#include <cmath>
 
 #include <cstdint>
 #include <limits>
@@ -8,6 +11,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "terrain/detail/pruned_scan.hpp"
 
 namespace meshlod::terrain_detail {
 namespace {
@@ -94,6 +99,47 @@ TEST(TriangleRaster, ScanFindsTheWorstSampleOfEveryTriangle) {
     EXPECT_NEAR(scan.error, worst, 1e-9);
     ASSERT_GE(scan.x, 0);
     EXPECT_NEAR(at_reported, worst, 1e-9) << "the reported sample is not the worst one inside the triangle";
+  }
+}
+
+TEST(TriangleRaster, PrunedScanGivesThePlainScansResult) {
+  // Smooth hills plus noise (most blocks of a large triangle lie far below its worst sample, so blocks are
+  // skipped), and a quantised copy of heights 0 and 1 with corners at height 0 (many samples tie for the largest
+  // error: the first in row-major order must win in both scans). Large triangles, with and without a frame.
+  const std::int64_t w = 203, h = 171;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> noise(-0.5, 0.5);
+  std::vector<double> hills(static_cast<std::size_t>(w * h)), steps(hills.size());
+  for (std::int64_t y = 0; y < h; ++y) {
+    for (std::int64_t x = 0; x < w; ++x) {
+      const auto i = static_cast<std::size_t>(y * w + x);
+      hills[i] = 80.0 * std::sin(0.045 * static_cast<double>(x)) * std::cos(0.03 * static_cast<double>(y)) + noise(rng);
+      steps[i] = hills[i] > 20.0 ? 1.0 : 0.0;
+    }
+  }
+  const ScanFrame frame{w - 1, h - 1};
+  std::uniform_int_distribution<std::int64_t> col(0, w - 1), row(0, h - 1);
+  for (const std::vector<double>* grid : {&hills, &steps}) {
+    const HeightBlocks blocks(grid->data(), w, h);
+    PrunedScanScratch scratch;
+    for (int trial = 0; trial < 400; ++trial) {
+      std::int64_t xs[3], ys[3];
+      double zs[3];
+      for (int i = 0; i < 3; ++i) {
+        xs[i] = col(rng);
+        ys[i] = row(rng);
+        zs[i] = grid == &steps ? 0.0 : (*grid)[static_cast<std::size_t>(ys[i] * w + xs[i])];
+      }
+      const ScanFrame* skip = trial % 3 == 0 ? &frame : nullptr;
+      const TriangleScan plain = scan_triangle(grid->data(), nullptr, w, xs[0], ys[0], zs[0], xs[1], ys[1], zs[1],
+                                               xs[2], ys[2], zs[2], std::numeric_limits<double>::infinity(), skip);
+      const TriangleScan pruned = scan_triangle_pruned(grid->data(), blocks, scratch, xs[0], ys[0], zs[0], xs[1],
+                                                       ys[1], zs[1], xs[2], ys[2], zs[2], skip);
+      SCOPED_TRACE(testing::Message() << (grid == &steps ? "steps" : "hills") << " trial " << trial);
+      EXPECT_EQ(pruned.error, plain.error);
+      EXPECT_EQ(pruned.x, plain.x);
+      EXPECT_EQ(pruned.y, plain.y);
+    }
   }
 }
 
