@@ -19,7 +19,6 @@ constexpr int kMaxPasses = 32;       // first search, grid shift 0
 constexpr int kShiftPasses = 8;      // each further grid shift
 constexpr double kJump = 1e-3;       // a measured bracket this narrow (relative) holds a jump of the count
 constexpr double kTolerance = 0.01;  // the promise: output within 1 % of the target
-constexpr double kGoal = 0.008;      // what the search aims for before it stops early (margin to 1 %)
 
 // The distinct cell triples of one grid's faces: open addressing with 4-byte slots (index + 1 into `triples_`, 0 =
 // empty), so the table stays small enough for the cache; grows at half load. Keeps, in input order, the first face
@@ -119,14 +118,14 @@ double distance_to(std::size_t faces, std::size_t target) {
 }
 
 // Searches the cell size for `target` faces on the grid shifted by `shift` cells, starting at h0, with h in
-// [h_lo, h_hi]. Updates `best`; returns true once within kGoal, false after `max_passes` or once the measured
+// [h_lo, h_hi]. Updates `best`; returns true once within kTolerance (the count is the output's, exactly), false after `max_passes` or once the measured
 // bracket is narrower than kJump (the count jumps over the target window there: another shift is worth more).
 bool search_cell_size(Search& search, std::size_t target, double shift, double h_lo, double h_hi, double h0,
                       int max_passes, Probe& best, const std::function<bool(double)>& progress, bool& cancelled) {
   Probe lo{h_lo, shift, search.mesh.face_count()};
   Probe hi{h_hi, shift, 0};
   bool lo_measured = false, hi_measured = false;
-  const double goal = kGoal * static_cast<double>(target);
+  const double goal = kTolerance * static_cast<double>(target);
   double h = std::clamp(h0, h_lo, h_hi);
   for (int pass = 0; pass < max_passes; ++pass) {
     if (progress && !progress(std::min(0.9, 0.02 * search.passes))) {
@@ -420,8 +419,8 @@ void cluster_vertices(IndexedMesh& mesh, const SimplifySettings& settings, const
       h_hi = h_error;
     }
     if (chosen.h == 0) {
-      // Initial guess: about three output faces per h² of surface.
-      const double h0 = std::sqrt(3.0 * sampled_area(mesh) / static_cast<double>(target));
+      // Initial guess: about 2.5 output faces per h² of surface (2.3-2.7 on the libcgal-demo meshes).
+      const double h0 = std::sqrt(2.5 * sampled_area(mesh) / static_cast<double>(target));
       Probe best;
       bool found = search_cell_size(search, target, 0.0, h_min, h_hi, h0, kMaxPasses, best, settings.progress,
                                     cancelled);
