@@ -115,7 +115,14 @@ TriangleScan scan_triangle_pruned(const double* heights, const HeightBlocks& blo
   for (const auto& block : scratch.blocks) {
     if (block.bound < best.error) continue;
     const std::int64_t by = block.index / blocks.columns(), bx = block.index % blocks.columns();
-    for (std::int64_t i = first_row(by); i <= last_row(by); ++i) {
+    const std::int64_t first = first_row(by), last = last_row(by);
+    const auto f = static_cast<std::size_t>(first);
+    const double block_max = block_max_error(heights + (ymin + first) * stride, stride, last - first + 1,
+                                             &scratch.lo[f], &scratch.hi[f], &scratch.base[f], bx * side, dzdx);
+    // Most blocks scanned hold nothing as large as the best error: only the others are scanned row by row, to
+    // find the row of their largest error.
+    if (block_max < best.error || (block_max == best.error && !(block_max > 0.0))) continue;
+    for (std::int64_t i = first; i <= last; ++i) {
       const std::int64_t lo = std::max(scratch.lo[static_cast<std::size_t>(i)], bx * side);
       const std::int64_t hi = std::min(scratch.hi[static_cast<std::size_t>(i)], bx * side + side - 1);
       if (lo > hi) continue;

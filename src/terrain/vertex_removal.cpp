@@ -93,6 +93,22 @@ std::size_t remove_redundant_vertices(const HeightField& field, const std::vecto
     if (!ok) continue;
     if (orient2d(point(poly[0]), point(poly[1]), point(poly[2])) <= 0) continue;
     fill.push_back({poly[0], poly[1], poly[2]});
+    // The removed vertex's own sample first: it was once the worst sample of its triangle and often stays above
+    // the tolerance under the fill, and checking it is one plane evaluation instead of scans. It lies in (or on)
+    // some fill triangle, whose scan would meet it with the same bits, so a rejection here is that scan's.
+    const Vec2 pv = point(v);
+    bool vertex_fits = true;
+    for (const auto& tri : fill) {
+      if (orient2d(point(tri[0]), point(tri[1]), pv) < 0 || orient2d(point(tri[1]), point(tri[2]), pv) < 0 ||
+          orient2d(point(tri[2]), point(tri[0]), pv) < 0) {
+        continue;
+      }
+      const GridVertex &a = vertices[tri[0]], &b = vertices[tri[1]], &c = vertices[tri[2]];
+      const TriangleRows rows(a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z);
+      if (sample_error(heights[p.y * w + p.x], rows.base(p.y), p.x, rows.dzdx()) > tolerance) vertex_fits = false;
+      break;
+    }
+    if (!vertex_fits) continue;
     for (const auto& tri : fill) {
       const GridVertex &a = vertices[tri[0]], &b = vertices[tri[1]], &c = vertices[tri[2]];
       const TriangleScan scan = scan_triangle(heights, valid, w, a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z, tolerance);

@@ -25,6 +25,13 @@ inline double sample_error(Height h, double base, std::int64_t x, double dzdx) {
 /// else the SSE2 loop. Not inline: the AVX2 code is compiled for that target alone and chosen at run time.
 double row_max_error_wide(const double* row, std::int64_t lo, std::int64_t hi, double base, double dzdx);
 
+/// The largest sample_error() over the pieces of `rows` consecutive rows of one 8-column block: row k (0-based)
+/// starts at heights + k * stride, spans columns max(lo[k], x0)..min(hi[k], x0 + 7) (empty when lo > hi there)
+/// and has plane offset base[k]. AVX2 (8 lanes per row, no reduction per row) when the processor has it, else
+/// row_max_error() per piece; both give the same bits. Columns outside a piece are never read.
+double block_max_error(const double* heights, std::int64_t stride, std::int64_t rows, const std::int64_t* lo,
+                       const std::int64_t* hi, const double* base, std::int64_t x0, double dzdx);
+
 /// Rows at least this long go to row_max_error_wide() (shorter ones do not repay the call).
 inline constexpr std::int64_t kWideRow = 32;
 

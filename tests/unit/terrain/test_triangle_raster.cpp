@@ -102,6 +102,35 @@ TEST(TriangleRaster, ScanFindsTheWorstSampleOfEveryTriangle) {
   }
 }
 
+TEST(TriangleRaster, BlockLoopGivesTheBitsOfTheRowLoops) {
+  // Pieces of every position and length in an 8-column block (empty ones too), a NaN sample in some rows (it
+  // never wins), the block at the end of the array (masked lanes past it are never read).
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> height(-500.0, 3000.0), slope(-40.0, 40.0);
+  const std::int64_t stride = 13, rows = 6;
+  std::vector<double> grid(static_cast<std::size_t>(stride * rows));
+  std::uniform_int_distribution<std::int64_t> column(-2, 9);
+  for (int trial = 0; trial < 500; ++trial) {
+    for (double& z : grid) z = height(rng);
+    if (trial % 4 == 0) grid[static_cast<std::size_t>(trial % static_cast<int>(grid.size()))] = std::nan("");
+    const std::int64_t x0 = stride - 8;
+    std::int64_t lo[rows], hi[rows];
+    double base[rows];
+    const double dzdx = slope(rng);
+    double expected = 0.0;
+    for (std::int64_t k = 0; k < rows; ++k) {
+      lo[k] = x0 + column(rng);
+      hi[k] = x0 + column(rng);
+      base[k] = height(rng);
+      const std::int64_t a = std::max(lo[k], x0), b = std::min(hi[k], x0 + 7);
+      for (std::int64_t x = a; x <= b; ++x) {
+        expected = std::max(expected, sample_error(grid[static_cast<std::size_t>(k * stride + x)], base[k], x, dzdx));
+      }
+    }
+    EXPECT_EQ(block_max_error(grid.data(), stride, rows, lo, hi, base, x0, dzdx), expected) << "trial " << trial;
+  }
+}
+
 TEST(TriangleRaster, PrunedScanGivesThePlainScansResult) {
   // Smooth hills plus noise (most blocks of a large triangle lie far below its worst sample, so blocks are
   // skipped), and a quantised copy of heights 0 and 1 with corners at height 0 (many samples tie for the largest
