@@ -217,9 +217,15 @@ void build(IndexedMesh& mesh, const std::vector<std::uint64_t>& keys, const std:
     std::vector<std::uint64_t> slot_key(table_size(faces.size()), kEmptyKey);
     std::vector<Index> slot_id(slot_key.size());
     std::size_t mask = slot_key.size() - 1;
+    std::uint64_t last_key = kEmptyKey;  // neighbours in vertex order often share a cell: skip their lookup
+    Index last_id = kInvalidIndex;
     for (std::size_t v = 0; v < nv; ++v) {
       if (!referenced[v]) continue;
       const std::uint64_t k = keys[v];
+      if (k == last_key) {
+        cluster[v] = last_id;
+        continue;
+      }
       std::size_t i = hash(k) & mask;
       while (slot_key[i] != kEmptyKey && slot_key[i] != k) i = (i + 1) & mask;
       if (slot_key[i] == kEmptyKey) {
@@ -239,7 +245,8 @@ void build(IndexedMesh& mesh, const std::vector<std::uint64_t>& keys, const std:
         slot_id[i] = static_cast<Index>(cluster_key.size());
         cluster_key.push_back(k);
       }
-      cluster[v] = slot_id[i];
+      cluster[v] = last_id = slot_id[i];
+      last_key = k;
     }
   }
   const std::size_t nc = cluster_key.size();
