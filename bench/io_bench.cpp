@@ -2,7 +2,7 @@
 //
 // Inputs are generated on first use into $MESHLOD_BENCH_DIR (default /tmp/meshlod_bench): an icosphere subdivided
 // $MESHLOD_BENCH_LEVEL times (default 9: 5.2 M triangles, 2.6 M vertices), written by meshlod's own writers as
-// binary little-endian PLY and as OBJ. Reported: bytes_per_second (file MB/s) and tris/s.
+// binary little-endian PLY, OBJ, OFF and binary STL. Reported: bytes_per_second (file MB/s) and tris/s.
 //
 //   cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DMESHLOD_BUILD_BENCH=ON
 //   cmake --build build-bench --target meshlod_bench_io && build-bench/bench/meshlod_bench_io
@@ -28,6 +28,8 @@ struct Inputs {
   fs::path dir;
   fs::path ply;
   fs::path obj;
+  fs::path off;
+  fs::path stl;
   meshlod::IndexedMesh mesh;
   double triangles = 0;
 };
@@ -44,8 +46,11 @@ const Inputs& inputs() {
     r.triangles = static_cast<double>(r.mesh.face_count());
     r.ply = r.dir / ("icosphere" + std::to_string(lvl) + ".ply");
     r.obj = r.dir / ("icosphere" + std::to_string(lvl) + ".obj");
-    if (!fs::exists(r.ply)) meshlod::write_mesh(r.mesh, r.ply);
-    if (!fs::exists(r.obj)) meshlod::write_mesh(r.mesh, r.obj);
+    r.off = r.dir / ("icosphere" + std::to_string(lvl) + ".off");
+    r.stl = r.dir / ("icosphere" + std::to_string(lvl) + ".stl");
+    for (const fs::path& file : {r.ply, r.obj, r.off, r.stl}) {
+      if (!fs::exists(file)) meshlod::write_mesh(r.mesh, file);
+    }
     return r;
   }();
   return in;
@@ -87,6 +92,10 @@ void BM_load_ply_meshlod(benchmark::State& state) { load_meshlod(state, inputs()
 void BM_load_ply_assimp(benchmark::State& state) { load_assimp(state, inputs().ply); }
 void BM_load_obj_meshlod(benchmark::State& state) { load_meshlod(state, inputs().obj); }
 void BM_load_obj_assimp(benchmark::State& state) { load_assimp(state, inputs().obj); }
+void BM_load_off_meshlod(benchmark::State& state) { load_meshlod(state, inputs().off); }
+void BM_load_off_assimp(benchmark::State& state) { load_assimp(state, inputs().off); }
+void BM_load_stl_meshlod(benchmark::State& state) { load_meshlod(state, inputs().stl); }
+void BM_load_stl_assimp(benchmark::State& state) { load_assimp(state, inputs().stl); }
 void BM_load_obj_meshlod_one_thread(benchmark::State& state) {
   const tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
   load_meshlod(state, inputs().obj);
@@ -117,6 +126,10 @@ BENCHMARK(BM_load_obj_meshlod_one_thread)
     ->MinTime(2.0)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
+BENCHMARK(BM_load_off_meshlod)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_load_off_assimp)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_load_stl_meshlod)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_load_stl_assimp)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_save_ply_binary_meshlod)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_save_ply_ascii_meshlod)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_save_obj_meshlod)->Unit(benchmark::kMillisecond)->Iterations(2);

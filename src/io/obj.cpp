@@ -75,7 +75,7 @@ struct LazyCornerIndices {
     if (!active) {
       if (value == kInvalidIndex) return;
       active = true;
-      indices.reserve(std::max(expected, corner + 1));
+      io_detail::reserve_in_huge_pages(indices, std::max(expected, corner + 1));
       indices.assign(corner, kInvalidIndex);
     }
     indices.push_back(value);
@@ -225,8 +225,7 @@ struct ObjPiece {
 
 template <typename T>
 void reserve_own(io_detail::PieceSlot<T>& slot, std::size_t count) {
-  slot.extra().reserve(count);
-  io_detail::advise_huge_pages(slot.extra());
+  io_detail::reserve_in_huge_pages(slot.extra(), count);
 }
 
 void ObjPiece::reserve(const io_detail::ObjLineCounts& counts) {
@@ -407,7 +406,7 @@ void ObjPiece::parse(TextCursor& in, const ReadOptions& options) {
       } else {
         if (n != 3 && !has_polygons) {
           has_polygons = true;
-          face_offsets.reserve(first_corner / 3 + 2);
+          io_detail::reserve_in_huge_pages(face_offsets, std::max(first_corner, uv_corners.expected) / 3 + 2);
           for (std::size_t k = 0; k <= first_corner; k += 3) face_offsets.push_back(static_cast<Index>(k));
         }
         if (has_polygons) face_offsets.push_back(static_cast<Index>(indices.size()));
@@ -614,13 +613,13 @@ IndexedMesh read_pieces(const std::vector<std::span<const char>>& texts, const s
   }
   ObjArrays arrays;
   if (several) {
-    arrays.positions.reserve(total.v);
-    io_detail::advise_huge_pages(arrays.positions);
+    io_detail::reserve_in_huge_pages(arrays.positions, total.v);
     arrays.positions.resize(total.v);
+    io_detail::reserve_in_huge_pages(arrays.uv_values, total.vt);
     arrays.uv_values.resize(total.vt);
+    io_detail::reserve_in_huge_pages(arrays.normal_values, total.vn);
     arrays.normal_values.resize(total.vn);
-    arrays.indices.reserve(3 * total.f);
-    io_detail::advise_huge_pages(arrays.indices);
+    io_detail::reserve_in_huge_pages(arrays.indices, 3 * total.f);
     arrays.indices.resize(3 * total.f);
   }
   std::vector<ObjPiece> pieces(texts.size());

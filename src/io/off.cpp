@@ -73,6 +73,7 @@ IndexedMesh read_off(std::span<const std::byte> data, const std::string& name, c
   in.next_line();
 
   IndexedMesh mesh;
+  io_detail::reserve_in_huge_pages(mesh.positions, static_cast<std::size_t>(nv));
   mesh.positions.resize(static_cast<std::size_t>(nv));
   if (h.normal) mesh.normals.resize(mesh.positions.size());
   if (h.color) mesh.colors.resize(mesh.positions.size(), Color::Ones());
@@ -128,7 +129,7 @@ IndexedMesh read_off(std::span<const std::byte> data, const std::string& name, c
 
   bool has_polygons = false;
   std::uint64_t short_faces = 0;
-  mesh.indices.reserve(static_cast<std::size_t>(nf) * 3);
+  io_detail::reserve_in_huge_pages(mesh.indices, static_cast<std::size_t>(nf) * 3);
   for (std::uint64_t f = 0; f < nf; ++f) {
     in.skip_space('#');
     const auto n = in.number<std::uint64_t>("a face's corner count");

@@ -25,6 +25,7 @@ class Welder {
   explicit Welder(std::size_t expected_vertices) {
     std::size_t capacity = 16;
     while (capacity < expected_vertices * 2) capacity *= 2;
+    io_detail::reserve_in_huge_pages(slots_, capacity);
     slots_.assign(capacity, kInvalidIndex);
     mask_ = capacity - 1;
   }
@@ -58,8 +59,11 @@ class Welder {
   }
 
   void grow(const IndexedMesh& mesh) {
-    slots_.assign(slots_.size() * 2, kInvalidIndex);
-    mask_ = slots_.size() - 1;
+    const std::size_t capacity = slots_.size() * 2;
+    slots_ = {};
+    io_detail::reserve_in_huge_pages(slots_, capacity);
+    slots_.assign(capacity, kInvalidIndex);
+    mask_ = capacity - 1;
     for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
       std::size_t h = hash(mesh.positions[i]) & mask_;
       while (slots_[h] != kInvalidIndex) h = (h + 1) & mask_;
@@ -115,11 +119,9 @@ IndexedMesh read_binary(std::span<const std::byte> data, const std::string& name
     io_detail::warn(options, name, fmt::format("{} bytes after the last triangle ignored", available - count * 50));
   }
   IndexedMesh mesh;
-  mesh.indices.reserve(static_cast<std::size_t>(count) * 3);
-  io_detail::advise_huge_pages(mesh.indices);
+  io_detail::reserve_in_huge_pages(mesh.indices, static_cast<std::size_t>(count) * 3);
   mesh.indices.assign(static_cast<std::size_t>(count) * 3, 0);
-  mesh.positions.reserve(static_cast<std::size_t>(count) / 2 + 3);
-  io_detail::advise_huge_pages(mesh.positions);
+  io_detail::reserve_in_huge_pages(mesh.positions, static_cast<std::size_t>(count) / 2 + 3);
   Welder welder(static_cast<std::size_t>(count) / 2 + 3);
   for (std::size_t t = 0; t < count; ++t) {
     const unsigned char* facet = bytes + 84 + 50 * t + 12;  // skip the normal

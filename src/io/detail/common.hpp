@@ -29,6 +29,12 @@ template <typename T>
 void advise_huge_pages(const std::vector<T>& v) {
   advise_huge_pages(static_cast<const void*>(v.data()), v.capacity() * sizeof(T));
 }
+/// Reserves `count` elements in `v` and advises huge pages for them (a vector that had a capacity keeps it).
+template <typename T>
+void reserve_in_huge_pages(std::vector<T>& v, std::size_t count) {
+  v.reserve(count);
+  advise_huge_pages(v);
+}
 
 /// Sends a warning to options.warn when set.
 void warn(const ReadOptions& options, const std::string& name, const std::string& message);

@@ -50,7 +50,7 @@ TEST(ObjLines, VectorCountsEqualALineByLineCount) {
   std::string lines;
   for (int i = 0; i < 6000; ++i) lines += "\nv ";
   texts.push_back(lines);
-  // Every statement in runs longer than a byte counter holds (255 blocks of 16 bytes), and newlines only.
+  // Every statement in long runs, and newlines only.
   std::string statements;
   for (int i = 0; i < 3000; ++i) statements += "\nf \nvt\nvn\nv \n\n";
   texts.push_back(statements);
