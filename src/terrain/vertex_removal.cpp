@@ -23,6 +23,7 @@ std::size_t remove_redundant_vertices(const HeightField& field, const std::vecto
 
   std::size_t removed = 0;
   std::vector<Index> ring, next_of, poly;
+  std::vector<std::pair<Index, Index>> links;  // the star's outer edges, reused from vertex to vertex
   std::vector<std::array<Index, 3>> fill;
   std::vector<double> fill_error;
   for (Index v : order) {
@@ -32,8 +33,7 @@ std::size_t remove_redundant_vertices(const HeightField& field, const std::vecto
     const auto& star = incident[v];
     if (star.size() < 3) continue;
     ring.clear();
-    std::vector<std::pair<Index, Index>> links;
-    links.reserve(star.size());
+    links.clear();
     for (Index t : star) {
       const auto& tri = triangles[t];
       const int i = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
