@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -22,7 +23,8 @@
 // vertex". So it keeps its own flat vertex → face lists (CSR-like slots in one pool, each slot with spare capacity;
 // a slot that overflows moves to the pool's end, and the pool is compacted when it would grow), the triangle
 // corners of the input (rewritten in place), and per pass one flat array of candidate collapses, counting-sorted
-// by cost and invalidated lazily by per-vertex version stamps (see run()). There is no per-collapse allocation.
+// by cost and invalidated lazily by a per-vertex "changed in this pass" flag (see run()). There is no per-collapse
+// allocation.
 //
 /* Collapse of `removed` (r) into `kept` (k), interior edge:
 
@@ -65,6 +67,10 @@ constexpr std::uint8_t kDead = 16;  // collapsed away
 constexpr std::uint8_t kSeam = 32;        // two edges whose faces differ at it: moves only along them
 constexpr std::uint8_t kSeamCorner = 64;  // any other vertex with such an edge: never moves
 constexpr std::uint8_t kSeamAny = kSeam | kSeamCorner;
+// Kept by a collapse of the current pass: its candidates of this pass are stale. Set by apply(), cleared at the
+// start of the next pass (generate_candidates()). It replaced two version stamps per candidate (20 → 12 bytes):
+// every candidate of a pass is made at its start, so "a version changed since" is "kept since the pass began".
+constexpr std::uint8_t kChanged = 128;
 
 // Reference-normal guard: a changed face must keep dot(n, reference) > kNormalMargin · |n| · |reference|.
 constexpr double kNormalMargin = 1e-3;
@@ -73,8 +79,6 @@ struct Candidate {
   float cost;  // mean squared distance (absolute length²); float is enough for ordering
   Index removed;
   Index kept;
-  std::uint32_t removed_version;
-  std::uint32_t kept_version;
 };
 
 // Candidates of a pass are ordered by a counting sort over the float bits of their cost: bucket = exponent and
@@ -128,6 +132,15 @@ class Engine {
   void write_back();
   void build_adjacency();
   void classify_and_build_quadrics();
+  // Per thread: a vertex's fan, and per neighbour w how many of its faces have w next (out) / previous (in) to it
+  // and the first fan index i with prv[i] == w (what a search of prv would return); the counts are reset after
+  // each vertex.
+  struct ClassifyScratch {
+    std::vector<Index> nxt, prv, face;
+    std::vector<std::uint32_t> out_count, in_count, first_in;
+  };
+  void classify_vertex(Index v, const std::vector<Vec3>& face_normal, const std::vector<double>& face_area,
+                       ClassifyScratch& scratch);
   void generate_candidates();
   void sort_candidates();
   [[nodiscard]] bool has_halfedge(Index from, Index to) const;
@@ -175,7 +188,6 @@ class Engine {
   struct alignas(64) VertexState {
     Quadric q;
     Vec3 p;
-    std::uint32_t version = 0;
     std::uint32_t mark = 0;
     std::uint8_t flags = 0;
   };
@@ -184,11 +196,16 @@ class Engine {
   std::vector<Slot> slot_;
   std::vector<Index> pool_;
   std::uint32_t stamp_ = 0;
-  std::vector<Candidate> candidates_;
-  std::vector<Candidate> slots_;          // parallel generation only
-  std::vector<std::uint8_t> slot_used_;   // parallel generation only
+  // A pass's candidates, per run of faces (generate_candidates()), with the refusals counted there.
+  struct Chunk {
+    std::vector<Candidate> candidates;
+    std::array<std::size_t, static_cast<std::size_t>(RejectReason::count_)> rejected{};
+  };
+  std::vector<Chunk> chunks_;
+  std::size_t candidate_count_ = 0;
+  std::vector<Index> changed_;  // the vertices flagged kChanged in this pass
   int candidates_passes_ = 0;
-  std::vector<Candidate> sorted_;  // candidates_ in cost order, so the collapse loop reads them sequentially
+  std::vector<Candidate> sorted_;  // the chunks' candidates in cost order: the collapse loop reads them in sequence
   std::vector<Index> bucket_start_;
   std::vector<Index> ring_;
 
@@ -222,6 +239,10 @@ std::uint32_t Engine::next_stamp() {
 constexpr std::size_t kPrefetchFaces = 8;    // faces ahead in the edge sweep
 constexpr std::size_t kPrefetchVertex = 16;  // candidates ahead: their vertex states and slots
 constexpr std::size_t kPrefetchFaceList = 8;  // candidates ahead: their face lists (slots fetched by then)
+
+// The edge sweep runs on several threads above kParallelFaces faces, in runs of kChunkFaces faces.
+constexpr std::size_t kParallelFaces = 16384;
+constexpr std::size_t kChunkFaces = 2048;
 
 void Engine::prefetch_vertex(Index v) const {
   if (v == kInvalidIndex) return;
@@ -351,87 +372,97 @@ void Engine::build_adjacency() {
 // and the reference normal. O(Σ valence): how often each neighbour appears as a next / previous vertex of v's
 // faces is counted in two scratch arrays indexed by vertex (reset after each vertex), which replaced counting by
 // search through the lists (armadillo: 59 → 34 M instructions here, of 222 M for the whole engine; cachegrind).
+// Every vertex is classified from its own face list and writes only its own state, so with several threads the
+// vertices are shared out in runs, each thread with its own scratch: the result does not depend on the split.
 void Engine::classify_and_build_quadrics() {
   const std::size_t nf = tri_.size() / 3;
   std::vector<Vec3> face_normal(nf, Vec3::Zero());  // unit
   std::vector<double> face_area(nf, 0.0);
-  for (std::size_t f = 0; f < nf; ++f) {
-    if (tri_[3 * f] == kInvalidIndex) continue;
-    const Vec3 n = triangle_normal(vx_[tri_[3 * f]].p, vx_[tri_[3 * f + 1]].p, vx_[tri_[3 * f + 2]].p);
-    const double len = n.norm();
-    face_area[f] = 0.5 * len;
-    if (len > 0) face_normal[f] = n / len;
-  }
+  const bool parallel = settings_.threads != 1 && face_count_ >= kParallelFaces;
+  tbb::task_arena arena(parallel ? (settings_.threads > 0 ? settings_.threads : tbb::task_arena::automatic) : 1);
+  const auto for_runs = [&](std::size_t n, const auto& body) {
+    if (!parallel) return body(std::size_t{0}, n);
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096),
+                        [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+    });
+  };
+  for_runs(nf, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t f = begin; f < end; ++f) {
+      if (tri_[3 * f] == kInvalidIndex) continue;
+      const Vec3 n = triangle_normal(vx_[tri_[3 * f]].p, vx_[tri_[3 * f + 1]].p, vx_[tri_[3 * f + 2]].p);
+      const double len = n.norm();
+      face_area[f] = 0.5 * len;
+      if (len > 0) face_normal[f] = n / len;
+    }
+  });
 
   reference_normal_.assign(vertex_count_, Vec3::Zero());
+  tbb::enumerable_thread_specific<ClassifyScratch> scratch;
+  for_runs(vertex_count_, [&](std::size_t begin, std::size_t end) {
+    ClassifyScratch& s = scratch.local();
+    for (std::size_t v = begin; v < end; ++v) classify_vertex(static_cast<Index>(v), face_normal, face_area, s);
+  });
+  if (attributes_.is_active()) {
+    // A face's attribute terms are the same at its three corners: computed once per face.
+    for (std::size_t f = 0; f < nf; ++f) {
+      const Index* t = &tri_[3 * f];
+      if (t[0] == kInvalidIndex) continue;
+      Quadric terms;
+      attributes_.add_face(t[0], t[1], t[2], vx_[t[0]].p, vx_[t[1]].p, vx_[t[2]].p, face_area[f], terms);
+      vx_[t[0]].q += terms, vx_[t[1]].q += terms, vx_[t[2]].q += terms;
+    }
+  }
+}
 
-  std::vector<Index> nxt, prv, face;
-  // Per neighbour w of the current vertex: how many of its faces have w next (out) / previous (in) to it, and the
-  // first face index i with prv[i] == w (what a search of prv would return).
-  std::vector<std::uint32_t> out_count(vertex_count_, 0), in_count(vertex_count_, 0), first_in(vertex_count_, 0);
-  for (Index v = 0; v < vertex_count_; ++v) {
-    const auto faces = faces_of(v);
-    const std::size_t d = faces.size();
-    if (d == 0) continue;
-    nxt.resize(d), prv.resize(d), face.resize(d);
-    Quadric q;
-    Vec3 ref = Vec3::Zero();
-    for (std::size_t i = 0; i < d; ++i) {
-      const Index f = faces[i];
-      const int c = tri_[3 * f] == v ? 0 : (tri_[3 * f + 1] == v ? 1 : 2);
-      nxt[i] = tri_[3 * f + (c + 1) % 3];
-      prv[i] = tri_[3 * f + (c + 2) % 3];
-      face[i] = f;
-      const Vec3& n = face_normal[f];
-      q += Quadric::plane(n, -n.dot(vx_[v].p), face_area[f], face_area[f]);
-      ref += (2.0 * face_area[f]) * n;  // the face's cross product
-    }
-    for (std::size_t i = 0; i < d; ++i) {
-      ++out_count[nxt[i]];
-      if (in_count[prv[i]]++ == 0) first_in[prv[i]] = static_cast<std::uint32_t>(i);
-    }
-    const auto in_index = [&](Index w) { return in_count[w] > 0 ? static_cast<std::size_t>(first_in[w]) : d; };
-    bool complex = false;
-    int boundary_out = 0, boundary_in = 0, seams = 0;
-    std::size_t start = 0;
-    for (std::size_t i = 0; i < d && !complex; ++i) {
-      // Edge v → nxt[i]: the same direction count (out) must be 1, the reverse (in) 0 or 1.
-      const std::uint32_t out_n = out_count[nxt[i]], in_n = in_count[nxt[i]];
-      if (out_n != 1 || in_n > 1) complex = true;
-      if (in_n == 1 && wedges_.is_active()) {
-        // A seam edge gets the boundary's perpendicular plane, about the mean normal of its two faces (the same
-        // plane at both ends); it makes v a seam vertex where the faces differ at v.
-        const Index g = face[in_index(nxt[i])];
-        const bool at_v = !wedges_.same_at(tri_, face[i], g, v);
-        if (at_v || !wedges_.same_at(tri_, face[i], g, nxt[i])) {
-          seams += at_v ? 1 : 0;
-          const Vec3 e = vx_[nxt[i]].p - vx_[v].p;
-          const Vec3 nb = e.cross(face_normal[face[i]] + face_normal[g]);
-          const double len = nb.norm();
-          if (len > 0) {
-            const Vec3 u = nb / len;
-            q += Quadric::plane(u, -u.dot(vx_[v].p), settings_.boundary_weight * e.squaredNorm(), 0.0);
-          }
-        }
-      }
-      if (in_n == 0) {
-        ++boundary_out;
+void Engine::classify_vertex(Index v, const std::vector<Vec3>& face_normal, const std::vector<double>& face_area,
+                             ClassifyScratch& s) {
+  const auto faces = faces_of(v);
+  const std::size_t d = faces.size();
+  if (d == 0) return;
+  if (s.out_count.empty()) {
+    s.out_count.assign(vertex_count_, 0), s.in_count.assign(vertex_count_, 0), s.first_in.assign(vertex_count_, 0);
+  }
+  std::vector<Index>& nxt = s.nxt;
+  std::vector<Index>& prv = s.prv;
+  std::vector<Index>& face = s.face;
+  std::vector<std::uint32_t>& out_count = s.out_count;
+  std::vector<std::uint32_t>& in_count = s.in_count;
+  std::vector<std::uint32_t>& first_in = s.first_in;
+  nxt.resize(d), prv.resize(d), face.resize(d);
+  Quadric q;
+  Vec3 ref = Vec3::Zero();
+  for (std::size_t i = 0; i < d; ++i) {
+    const Index f = faces[i];
+    const int c = tri_[3 * f] == v ? 0 : (tri_[3 * f + 1] == v ? 1 : 2);
+    nxt[i] = tri_[3 * f + (c + 1) % 3];
+    prv[i] = tri_[3 * f + (c + 2) % 3];
+    face[i] = f;
+    const Vec3& n = face_normal[f];
+    q += Quadric::plane(n, -n.dot(vx_[v].p), face_area[f], face_area[f]);
+    ref += (2.0 * face_area[f]) * n;  // the face's cross product
+  }
+  for (std::size_t i = 0; i < d; ++i) {
+    ++out_count[nxt[i]];
+    if (in_count[prv[i]]++ == 0) first_in[prv[i]] = static_cast<std::uint32_t>(i);
+  }
+  const auto in_index = [&](Index w) { return in_count[w] > 0 ? static_cast<std::size_t>(first_in[w]) : d; };
+  bool complex = false;
+  int boundary_out = 0, boundary_in = 0, seams = 0;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < d && !complex; ++i) {
+    // Edge v → nxt[i]: the same direction count (out) must be 1, the reverse (in) 0 or 1.
+    const std::uint32_t out_n = out_count[nxt[i]], in_n = in_count[nxt[i]];
+    if (out_n != 1 || in_n > 1) complex = true;
+    if (in_n == 1 && wedges_.is_active()) {
+      // A seam edge gets the boundary's perpendicular plane, about the mean normal of its two faces (the same
+      // plane at both ends); it makes v a seam vertex where the faces differ at v.
+      const Index g = face[in_index(nxt[i])];
+      const bool at_v = !wedges_.same_at(tri_, face[i], g, v);
+      if (at_v || !wedges_.same_at(tri_, face[i], g, nxt[i])) {
+        seams += at_v ? 1 : 0;
         const Vec3 e = vx_[nxt[i]].p - vx_[v].p;
-        const Vec3 nb = e.cross(face_normal[face[i]]);
-        const double len = nb.norm();
-        if (len > 0) {
-          const Vec3 u = nb / len;
-          q += Quadric::plane(u, -u.dot(vx_[v].p), settings_.boundary_weight * e.squaredNorm(), 0.0);
-        }
-      }
-      // Edge prv[i] → v.
-      const std::uint32_t in_p = in_count[prv[i]], out_p = out_count[prv[i]];
-      if (in_p != 1 || out_p > 1) complex = true;
-      if (out_p == 0) {
-        ++boundary_in;
-        start = i;  // the open fan starts at the face whose incoming edge is a boundary
-        const Vec3 e = vx_[v].p - vx_[prv[i]].p;
-        const Vec3 nb = e.cross(face_normal[face[i]]);
+        const Vec3 nb = e.cross(face_normal[face[i]] + face_normal[g]);
         const double len = nb.norm();
         if (len > 0) {
           const Vec3 u = nb / len;
@@ -439,42 +470,57 @@ void Engine::classify_and_build_quadrics() {
         }
       }
     }
-    if (!complex && boundary_out != boundary_in) complex = true;
-    if (!complex && boundary_out > 1) complex = true;  // several open fans
-    if (!complex) {
-      // Walk the fan across v → nxt edges; it must visit every face once.
-      std::size_t visited = 1, i = start;
-      while (visited <= d) {
-        const std::size_t next = in_index(nxt[i]);
-        if (next == d) break;  // reached the boundary
-        i = next;
-        if (i == start) break;
-        ++visited;
+    if (in_n == 0) {
+      ++boundary_out;
+      const Vec3 e = vx_[nxt[i]].p - vx_[v].p;
+      const Vec3 nb = e.cross(face_normal[face[i]]);
+      const double len = nb.norm();
+      if (len > 0) {
+        const Vec3 u = nb / len;
+        q += Quadric::plane(u, -u.dot(vx_[v].p), settings_.boundary_weight * e.squaredNorm(), 0.0);
       }
-      if (visited != d) complex = true;
     }
-    for (std::size_t i = 0; i < d; ++i) out_count[nxt[i]] = in_count[prv[i]] = 0;
-    if (complex) {
-      vx_[v].flags |= kComplex;
-    } else if (boundary_out == 1) {
-      vx_[v].flags |= kBoundary;
-      if (settings_.preserve_boundary) vx_[v].flags |= kBorderLocked;
+    // Edge prv[i] → v.
+    const std::uint32_t in_p = in_count[prv[i]], out_p = out_count[prv[i]];
+    if (in_p != 1 || out_p > 1) complex = true;
+    if (out_p == 0) {
+      ++boundary_in;
+      start = i;  // the open fan starts at the face whose incoming edge is a boundary
+      const Vec3 e = vx_[v].p - vx_[prv[i]].p;
+      const Vec3 nb = e.cross(face_normal[face[i]]);
+      const double len = nb.norm();
+      if (len > 0) {
+        const Vec3 u = nb / len;
+        q += Quadric::plane(u, -u.dot(vx_[v].p), settings_.boundary_weight * e.squaredNorm(), 0.0);
+      }
     }
-    if (!complex && seams > 0) vx_[v].flags |= (seams == 2 && boundary_out == 0) ? kSeam : kSeamCorner;
-    if (!settings_.locked_vertices.empty() && settings_.locked_vertices[vertex_old_[v]]) vx_[v].flags |= kLocked;
-    vx_[v].q = q;
-    const double len = ref.norm();
-    reference_normal_[v] = len > 0 ? Vec3(ref / len) : Vec3::Zero();
   }
-  if (!attributes_.is_active()) return;
-  // A face's attribute terms are the same at its three corners: computed once per face.
-  for (std::size_t f = 0; f < nf; ++f) {
-    const Index* t = &tri_[3 * f];
-    if (t[0] == kInvalidIndex) continue;
-    Quadric terms;
-    attributes_.add_face(t[0], t[1], t[2], vx_[t[0]].p, vx_[t[1]].p, vx_[t[2]].p, face_area[f], terms);
-    vx_[t[0]].q += terms, vx_[t[1]].q += terms, vx_[t[2]].q += terms;
+  if (!complex && boundary_out != boundary_in) complex = true;
+  if (!complex && boundary_out > 1) complex = true;  // several open fans
+  if (!complex) {
+    // Walk the fan across v → nxt edges; it must visit every face once.
+    std::size_t visited = 1, i = start;
+    while (visited <= d) {
+      const std::size_t next = in_index(nxt[i]);
+      if (next == d) break;  // reached the boundary
+      i = next;
+      if (i == start) break;
+      ++visited;
+    }
+    if (visited != d) complex = true;
   }
+  for (std::size_t i = 0; i < d; ++i) out_count[nxt[i]] = in_count[prv[i]] = 0;
+  if (complex) {
+    vx_[v].flags |= kComplex;
+  } else if (boundary_out == 1) {
+    vx_[v].flags |= kBoundary;
+    if (settings_.preserve_boundary) vx_[v].flags |= kBorderLocked;
+  }
+  if (!complex && seams > 0) vx_[v].flags |= (seams == 2 && boundary_out == 0) ? kSeam : kSeamCorner;
+  if (!settings_.locked_vertices.empty() && settings_.locked_vertices[vertex_old_[v]]) vx_[v].flags |= kLocked;
+  vx_[v].q = q;
+  const double len = ref.norm();
+  reference_normal_[v] = len > 0 ? Vec3(ref / len) : Vec3::Zero();
 }
 
 Vec3 Engine::optimal_position(const Quadric& q, const Vec3& pa, const Vec3& pb) const {
@@ -710,67 +756,78 @@ bool Engine::has_halfedge(Index from, Index to) const {
 
 // One candidate per edge, streaming over the faces (coherent memory access, unlike following collapses around):
 // a half-edge a → b stands for its edge when a < b, or when it is a boundary edge (it has no reverse).
+// The faces are cut into fixed runs of kChunkFaces, each writing its candidates to its own list; read in chunk
+// order the lists are the face-order list whatever the thread count (the sort reads them so, no copy is made).
 void Engine::generate_candidates() {
-  candidates_.clear();
+  for (const Index v : changed_) vx_[v].flags &= static_cast<std::uint8_t>(~kChanged);
+  changed_.clear();
   const std::size_t nf = tri_.size() / 3;
-  // The candidate of half-edge j of face f: 0 = not this edge's representative, 1 = candidate in `out`,
-  // 2 + RejectReason = refused by vertex kind. Read-only on the engine: safe to run in parallel.
-  const auto evaluate = [this](std::size_t f, int j, Candidate& out) -> std::uint8_t {
-    const Index* t = &tri_[3 * f];
-    const Index a = t[j], b = t[j == 2 ? 0 : j + 1];
-    if (a > b && !((vx_[a].flags & vx_[b].flags & kBoundary) && !has_halfedge(b, a))) return 0;
-    Choice c;
-    RejectReason why;
-    if (!choose(a, b, c, why)) return static_cast<std::uint8_t>(2 + static_cast<int>(why));
-    out = {static_cast<float>(c.cost), c.removed, c.kept, vx_[c.removed].version, vx_[c.kept].version};
-    return 1;
-  };
+  const bool parallel = settings_.threads != 1 && face_count_ >= kParallelFaces;
+  const std::size_t chunk_faces = parallel ? kChunkFaces : std::max<std::size_t>(nf, 1);
+  const std::size_t chunk_count = (nf + chunk_faces - 1) / chunk_faces;
+  if (chunks_.size() < chunk_count) chunks_.resize(chunk_count);
+  for (std::size_t i = chunk_count; i < chunks_.size(); ++i) chunks_[i].candidates.clear();
   // Refusals by vertex kind are permanent: counted in the first pass only.
   const bool count_refusals = candidates_passes_++ == 0;
-  const auto take = [&](std::uint8_t code, const Candidate& c) {
-    if (code == 1) {
-      candidates_.push_back(c);
-    } else if (code >= 2 && count_refusals) {
-      ++result_.rejected[code - 2u];
-    }
-  };
-  constexpr std::size_t kParallelFaces = 16384;
-  if (settings_.threads == 1 || face_count_ < kParallelFaces) {
-    for (std::size_t f = 0; f < nf; ++f) {
-      if (f + kPrefetchFaces < nf) {
+  // Read-only on the engine: safe to run in parallel.
+  const auto sweep = [this, nf, chunk_faces, count_refusals](std::size_t chunk) {
+    std::vector<Candidate>& out = chunks_[chunk].candidates;
+    auto& rejected = chunks_[chunk].rejected;
+    out.clear();
+    rejected.fill(0);
+    const std::size_t end = std::min(nf, (chunk + 1) * chunk_faces);
+    // A closed mesh has 3/2 edges per face: reserved once, so the list does not grow by doubling to up to twice
+    // that (on a3 the largest allocation of the run).
+    const std::size_t faces = end - chunk * chunk_faces;
+    if (out.capacity() == 0) out.reserve(faces * 3 / 2 + faces / 32 + 16);
+    for (std::size_t f = chunk * chunk_faces; f < end; ++f) {
+      if (f + kPrefetchFaces < end) {
         for (int j = 0; j < 3; ++j) prefetch_vertex(tri_[3 * (f + kPrefetchFaces) + j]);
       }
-      if (tri_[3 * f] == kInvalidIndex) continue;
+      const Index* t = &tri_[3 * f];
+      if (t[0] == kInvalidIndex) continue;
       for (int j = 0; j < 3; ++j) {
-        Candidate c{};
-        take(evaluate(f, j, c), c);
-      }
-    }
-    return;
-  }
-  // Parallel: one slot per half-edge, then a serial compaction in face order, so the candidate list (and so the
-  // output) is the same for every thread count.
-  slots_.resize(3 * nf);
-  slot_used_.resize(3 * nf);
-  tbb::task_arena arena(settings_.threads > 0 ? settings_.threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 2048), [&](const tbb::blocked_range<std::size_t>& range) {
-      for (std::size_t f = range.begin(); f < range.end(); ++f) {
-        for (int j = 0; j < 3; ++j) {
-          slot_used_[3 * f + j] = tri_[3 * f] != kInvalidIndex ? evaluate(f, j, slots_[3 * f + j]) : 0;
+        const Index a = t[j], b = t[j == 2 ? 0 : j + 1];
+        if (a > b && !((vx_[a].flags & vx_[b].flags & kBoundary) && !has_halfedge(b, a))) continue;
+        Choice c;
+        RejectReason why;
+        if (choose(a, b, c, why)) {
+          out.push_back({static_cast<float>(c.cost), c.removed, c.kept});
+        } else if (count_refusals) {
+          ++rejected[static_cast<std::size_t>(why)];
         }
       }
+    }
+  };
+  if (!parallel) {
+    for (std::size_t i = 0; i < chunk_count; ++i) sweep(i);
+  } else {
+    tbb::task_arena arena(settings_.threads > 0 ? settings_.threads : tbb::task_arena::automatic);
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunk_count, 1),
+                        [&](const tbb::blocked_range<std::size_t>& range) {
+                          for (std::size_t i = range.begin(); i < range.end(); ++i) sweep(i);
+                        });
     });
-  });
-  for (std::size_t h = 0; h < 3 * nf; ++h) take(slot_used_[h], slots_[h]);
+  }
+  candidate_count_ = 0;
+  for (std::size_t i = 0; i < chunk_count; ++i) {
+    candidate_count_ += chunks_[i].candidates.size();
+    if (!count_refusals) continue;
+    for (std::size_t r = 0; r < result_.rejected.size(); ++r) result_.rejected[r] += chunks_[i].rejected[r];
+  }
 }
 
 void Engine::sort_candidates() {
   bucket_start_.assign(kBuckets + 1, 0);
-  for (const Candidate& c : candidates_) ++bucket_start_[bucket_of(c.cost) + 1];
+  for (const Chunk& chunk : chunks_) {
+    for (const Candidate& c : chunk.candidates) ++bucket_start_[bucket_of(c.cost) + 1];
+  }
   for (std::size_t b = 0; b < kBuckets; ++b) bucket_start_[b + 1] += bucket_start_[b];
-  sorted_.resize(candidates_.size());
-  for (const Candidate& c : candidates_) sorted_[bucket_start_[bucket_of(c.cost)]++] = c;
+  sorted_.resize(candidate_count_);
+  for (const Chunk& chunk : chunks_) {
+    for (const Candidate& c : chunk.candidates) sorted_[bucket_start_[bucket_of(c.cost)]++] = c;
+  }
 }
 
 // Link condition (Dey et al.) with a virtual vertex joined to all boundary vertices:
@@ -933,7 +990,8 @@ void Engine::apply(const Choice& c, const std::array<Index, 2>& removed_faces, i
     attributes_.merge(k, r);
     if (c.optimal) attributes_.set_optimal(k, c.position, vx_[k].q.weight);
   }
-  ++vx_[k].version;
+  if (!(vx_[k].flags & kChanged)) changed_.push_back(k);
+  vx_[k].flags |= kChanged;
   face_count_ -= static_cast<std::size_t>(removed_count);
 }
 
@@ -967,7 +1025,7 @@ void Engine::run() {
       break;
     }
     generate_candidates();
-    if (candidates_.empty()) break;
+    if (candidate_count_ == 0) break;
     sort_candidates();
     // Pass limit (meshoptimizer's heuristic): 1.5 × the cost at half the collapses still needed. Past it, costs
     // are about to be changed by this pass's collapses; they are re-evaluated in the next pass. With
@@ -992,8 +1050,7 @@ void Engine::run() {
         (static_cast<double>(top.cost) > max_cost ? over_bound : cut) = true;
         break;
       }
-      if ((vx_[top.removed].flags | vx_[top.kept].flags) & kDead) continue;
-      if (vx_[top.removed].version != top.removed_version || vx_[top.kept].version != top.kept_version) continue;
+      if ((vx_[top.removed].flags | vx_[top.kept].flags) & (kDead | kChanged)) continue;  // stale
 
       Choice c;
       RejectReason why;
