@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -203,8 +204,8 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  std::printf("%-22s %6s %-22s %9s %9s %9s %8s %11s %11s %7s %6s %6s %5s %8s %8s\n", "mesh", "ratio", "method",
-              "cpu_ms", "wall_ms", "Mtri/s", "faces", "mean_rel", "hausd_rel", "flipped", "nm_edg", "degen", "genus",
+  std::printf("%-22s %6s %-22s %9s %9s %9s %8s %11s %11s %11s %7s %6s %6s %5s %8s %8s\n", "mesh", "ratio", "method",
+              "cpu_ms", "wall_ms", "Mtri/s", "faces", "mean_rel", "rms_rel", "hausd_rel", "flipped", "nm_edg", "degen", "genus",
               "heap_MB", "rss_MB");
   for (const std::string& path : files) {
     const IndexedMesh input = meshlod::read_mesh(path);
@@ -217,18 +218,19 @@ int main(int argc, char** argv) {
         const char* name;
         std::function<Run()> run;
       };
-      const auto meshlod_run = [&](meshlod::SimplifyMethod method) {
-        return [&, method] {
+      const auto meshlod_run = [&](meshlod::SimplifyMethod method, bool preserve_volume = false) {
+        return [&, method, preserve_volume] {
           Run r;
           r.output = input;
           const Timer t0;
-          meshlod::simplify(r.output, {.method = method, .target_faces = target});
+          meshlod::simplify(r.output, {.method = method, .target_faces = target, .preserve_volume = preserve_volume});
           r.stop(t0);
           return r;
         };
       };
       const std::vector<Method> methods = {
           {"meshlod-qem", meshlod_run(meshlod::SimplifySettings{}.method)},
+          {"meshlod-qem-volume", meshlod_run(meshlod::SimplifyMethod::qem, true)},
           {"meshlod-halfedge", meshlod_run(meshlod::SimplifyMethod::halfedge)},
           {"meshopt_simplify",
            [&] {
@@ -334,10 +336,12 @@ int main(int argc, char** argv) {
         const meshlod::CompareResult cmp =
             meshlod::compare(input, r.output, {.samples = samples, .seed = 1, .threads = 1});
         const meshlod::MeshInfo info = meshlod::mesh_info(r.output, &input);
-        std::printf("%-22s %6.3f %-22s %9.2f %9.2f %9.3f %8zu %11.3e %11.3e %7zu %6zu %6zu %5lld %8.1f %8.1f\n",
+        // RMS over both directions' samples (the same number each way).
+        const double rms = std::sqrt(0.5 * (cmp.a_to_b.rms * cmp.a_to_b.rms + cmp.b_to_a.rms * cmp.b_to_a.rms));
+        std::printf("%-22s %6.3f %-22s %9.2f %9.2f %9.3f %8zu %11.3e %11.3e %11.3e %7zu %6zu %6zu %5lld %8.1f %8.1f\n",
                     name.c_str(), ratio, m.name, r.ms, r.wall_ms, static_cast<double>(in_faces) / (r.ms * 1e3),
                     r.output.face_count(), 0.5 * (cmp.a_to_b.mean + cmp.b_to_a.mean) / cmp.diagonal,
-                    cmp.hausdorff / cmp.diagonal, info.flipped_faces.value_or(0), info.nonmanifold_edges,
+                    rms / cmp.diagonal, cmp.hausdorff / cmp.diagonal, info.flipped_faces.value_or(0), info.nonmanifold_edges,
                     info.degenerate_faces, info.genus.value_or(-1), static_cast<double>(r.heap_bytes) / 1048576.0,
                     rss_mb);
         std::fflush(stdout);

@@ -123,6 +123,9 @@ Action add_simplify_command(CLI::App& app) {
   command->add_option("--boundary-weight", options->settings.boundary_weight,
                       "Weight of the boundary-preserving quadrics (0: borders erode freely)")
       ->check(CLI::NonNegativeNumber);
+  command->add_flag("--preserve-volume", options->settings.preserve_volume,
+                    "qem: place each new vertex so that the faces around the collapsed edge keep their volume "
+                    "(Lindstrom-Turk's constraint): lower mean error, slower");
   command->add_option("--normal-weight", options->settings.normal_weight,
                       "qem, halfedge: weight of the per-vertex normals in the error metric (0: geometry only)")
       ->check(CLI::NonNegativeNumber);

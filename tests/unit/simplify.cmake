@@ -2,6 +2,7 @@
 meshlod_add_test(test_simplify
   ${CMAKE_CURRENT_LIST_DIR}/simplify/test_simplify.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simplify/test_quadric.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/simplify/test_volume_placement.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simplify/test_vertex_clustering.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simplify/test_decimation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simplify/test_pair_contraction.cpp

@@ -125,6 +125,10 @@ struct SimplifySettings {
   /// Weight of the perpendicular-plane quadrics added along boundary edges, relative to the face quadrics
   /// (a boundary edge of length l gets weight boundary_weight × l²). 0 lets borders erode freely.
   double boundary_weight = 10.0;
+  /// qem: place each collapsed edge's vertex where the faces around the edge keep their enclosed volume
+  /// (Lindstrom–Turk's volume constraint), as near the quadric's optimum as that allows; the cost stays the quadric
+  /// error there. Lowers the mean distance to the input (docs/BENCHMARKS.md).
+  bool preserve_volume = false;
   /// Vertices that must keep their position and stay in the output. Empty, or one entry per input vertex.
   std::vector<bool> locked_vertices{};
 

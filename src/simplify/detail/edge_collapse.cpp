@@ -16,6 +16,7 @@
 #include "meshlod/metrics/point_triangle_distance.hpp"
 #include "meshlod/simplify/quadric.hpp"
 #include "simplify/detail/attribute_quadrics.hpp"
+#include "simplify/detail/volume_placement.hpp"
 #include "simplify/detail/wedges.hpp"
 
 // Data layout. The engine does not use core's Connectivity: a collapse rewrites the faces around the removed
@@ -147,6 +148,7 @@ class Engine {
 
   [[nodiscard]] bool choose(Index a, Index b, Choice& choice, RejectReason& why) const;
   [[nodiscard]] Vec3 optimal_position(const Quadric& q, const Vec3& pa, const Vec3& pb) const;
+  [[nodiscard]] Vec3 volume_preserving_position(const Quadric& q, Index a, Index b, const Vec3& start) const;
   [[nodiscard]] bool check_link(Index r, Index k, std::array<Index, 2>& removed_faces, int& removed_count);
   [[nodiscard]] bool check_faces(Index moving, Index replacement, const Vec3& p, Index skip_vertex,
                                  RejectReason& why) const;
@@ -533,6 +535,23 @@ Vec3 Engine::optimal_position(const Quadric& q, const Vec3& pa, const Vec3& pb) 
   return q.segment_minimizer(pa, pb);
 }
 
+// Lindstrom–Turk's volume constraint from the faces around edge a–b (volume_placement.hpp), applied to the
+// quadric's optimum `start`; `start` itself where the moved point would leave the edge's neighbourhood.
+Vec3 Engine::volume_preserving_position(const Quadric& q, Index a, Index b, const Vec3& start) const {
+  VolumeConstraint volume;
+  for (const Index f : faces_of(a)) {
+    const Index* t = &tri_[3 * f];
+    volume.add_face(vx_[t[0]].p, vx_[t[1]].p, vx_[t[2]].p);
+  }
+  for (const Index f : faces_of(b)) {
+    const Index* t = &tri_[3 * f];
+    if (t[0] != a && t[1] != a && t[2] != a) volume.add_face(vx_[t[0]].p, vx_[t[1]].p, vx_[t[2]].p);
+  }
+  const Vec3 p = detail::volume_preserving_position(q, start, volume);
+  const Vec3 mid = 0.5 * (vx_[a].p + vx_[b].p);
+  return (p - mid).squaredNorm() <= 4.0 * (vx_[b].p - vx_[a].p).squaredNorm() ? p : start;
+}
+
 bool Engine::choose(Index a, Index b, Choice& c, RejectReason& why) const {
   const std::uint8_t fa = vx_[a].flags, fb = vx_[b].flags;
   // a may go into b if a is free, and b is not complex unless a is interior.
@@ -575,14 +594,11 @@ bool Engine::choose(Index a, Index b, Choice& c, RejectReason& why) const {
       c.cost = keep_b ? cost_keep_b : cost_keep_a;
       return true;
     }
-    if (attributes_.is_active()) {
-      const Quadric reduced = attributes_.reduced(q, a, b);  // the attributes at their optimum for any position
-      c.position = optimal_position(reduced, vx_[a].p, vx_[b].p);
-      c.cost = reduced.mean_squared_distance(c.position);
-    } else {
-      c.position = optimal_position(q, vx_[a].p, vx_[b].p);
-      c.cost = q.mean_squared_distance(c.position);
-    }
+    // With attributes: the reduced quadric, i.e. the attributes at their optimum for any position.
+    const Quadric placed = attributes_.is_active() ? attributes_.reduced(q, a, b) : q;
+    c.position = optimal_position(placed, vx_[a].p, vx_[b].p);
+    if (settings_.preserve_volume) c.position = volume_preserving_position(placed, a, b, c.position);
+    c.cost = placed.mean_squared_distance(c.position);
     c.optimal = true;
     // Keep the boundary vertex (its kind survives), else the one nearer the new position (its birth index
     // describes the output vertex best).
