@@ -8,7 +8,7 @@ namespace meshlod::terrain_detail {
 
 namespace {
 
-// Below this many samples in its bounding box a triangle is scanned row by row: sorting its few blocks would
+// Below this many samples in its bounding box a triangle is scanned row by row: bounding its few blocks would
 // cost more than it saves.
 constexpr std::int64_t kPruneFromSamples = 4 * HeightBlocks::kSide * HeightBlocks::kSide;
 
@@ -45,12 +45,15 @@ TriangleScan scan_triangle_pruned(const double* heights, const HeightBlocks& blo
                                   double z1, std::int64_t x2, std::int64_t y2, double z2,
                                   const ScanFrame* skip_frame) {
   const std::int64_t stride = blocks.width();
-  TriangleRows rows(x0, y0, z0, x1, y1, z1, x2, y2, z2);
-  if (rows.degenerate() ||
-      (rows.xmax() - rows.xmin() + 1) * (rows.ymax() - rows.ymin() + 1) < kPruneFromSamples) {
+  // Decided from the corners alone: the many small triangles of a fine level pay nothing for the pruning.
+  const std::int64_t box = (std::max({x0, x1, x2}) - std::min({x0, x1, x2}) + 1) *
+                           (std::max({y0, y1, y2}) - std::min({y0, y1, y2}) + 1);
+  if (box < kPruneFromSamples) {
     return scan_triangle(heights, nullptr, stride, x0, y0, z0, x1, y1, z1, x2, y2, z2,
                          std::numeric_limits<double>::infinity(), skip_frame);
   }
+  TriangleRows rows(x0, y0, z0, x1, y1, z1, x2, y2, z2);
+  if (rows.degenerate()) return {};
   constexpr std::int64_t side = HeightBlocks::kSide;
   const double dzdx = rows.dzdx(), dzdy = rows.dzdy();
   const std::int64_t ymin = rows.ymin(), n = rows.ymax() - ymin + 1;
