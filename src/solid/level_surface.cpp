@@ -145,6 +145,7 @@ LevelSurface build_level_surface(const SolidOctree& octree, int level, bool with
   out.cell_side = std::ldexp(1.0, octree.depth() - level);
   const std::vector<std::uint64_t>& cells = octree.grey_cells(level);
   const SurfaceField field(octree.surface());
+  out.coverage = cell_coverage(octree, level);
   // Points are named by their coordinates on the grid of the finest refinement, `finest`.
   const int finest = std::min(level + kRefinementLevels, kMaxFinest);
   const int shift = finest - level;
@@ -204,6 +205,46 @@ LevelSurface build_level_surface(const SolidOctree& octree, int level, bool with
     return inside;
   };
 
+  // Where the field vanishes on the sign-changing edge from point a (finest coordinates) along `axis`, `side` grid
+  // units long: the parameter along it and the field sample there.
+  const auto locate_crossing = [&](const Coords& a, int axis, double side) {
+    Coords b = a;
+    b[axis] += static_cast<std::int64_t>(std::llround(side / point_unit));
+    const Index ia = point_index(a), ib = point_index(b);
+    const Vec3 pa = grid_point(a);
+    const auto point_at = [&](double t) {
+      Vec3 p = pa;
+      p[axis] += t * side;
+      return p;
+    };
+    // Signed distances, negative inside; the corner with the inside flag is the negative end.
+    double ta = 0, tb = 1;
+    double fa = is_inside[ia] ? -value[ia] : value[ia], fb = is_inside[ib] ? -value[ib] : value[ib];
+    double t = fa == fb ? 0.5 : fa / (fa - fb);
+    FieldSample s = field.sample(octree.to_mesh_units(point_at(t)));
+    // Regula falsi (Illinois) on the field along the edge: exact after one step where one face is nearest to both
+    // ends, a few steps near edges and corners of the input. Stopped where the field's sign disagrees with the
+    // corners' (a corner the octree forced, on a defective input): the interpolated point is kept then.
+    const bool consistent = (fa <= 0) != (fb <= 0);
+    const double tolerance = 1e-10 * side * octree.cell_size();  // mesh units
+    for (int iteration = 0; consistent && iteration < kRefinementSteps && s.distance > tolerance;
+         ++iteration) {
+      const double f = s.inside ? -s.distance / octree.cell_size() : s.distance / octree.cell_size();
+      if ((f <= 0) == (fa <= 0)) {
+        ta = t;
+        fa = f;
+        fb *= 0.5;
+      } else {
+        tb = t;
+        fb = f;
+        fa *= 0.5;
+      }
+      t = fa == fb ? 0.5 * (ta + tb) : std::clamp(ta + (tb - ta) * fa / (fa - fb), ta, tb);
+      s = field.sample(octree.to_mesh_units(point_at(t)));
+    }
+    return std::pair{t, s};
+  };
+
   // Cells that hold loops, (depth, key): the depth-k grey cells with a sign change, and the cells of refinements.
   // A grey cell without one would lose the input inside it (a part thinner than the cell between corners of one
   // sign) and with it the bound dist(P -> P_k); it is refined: its points of the next depth that lie only in such
@@ -237,17 +278,52 @@ LevelSurface build_level_surface(const SolidOctree& octree, int level, bool with
     });
   };
   {
-    std::vector<std::uint64_t> with_loops;
-    for (std::uint64_t cell : cells) {
-      const unsigned inside = inside_bits(level, SolidOctree::coords(cell));
-      if (inside == 0 || inside == 255) {
-        refine.push_back(cell);
-      } else {
-        active.emplace_back(level, cell);
-        with_loops.push_back(cell);
-      }
+    std::vector<bool> has_loops(cells.size());
+    for (std::size_t n = 0; n < cells.size(); ++n) {
+      const unsigned inside = inside_bits(level, SolidOctree::coords(cells[n]));
+      has_loops[n] = inside != 0 && inside != 255;
+      if (has_loops[n]) active.emplace_back(level, cells[n]);
     }
-    if (level < finest) keep_lost(level, refine, with_loops);
+    // A cell without a sign change is left alone only when the surface of a neighbour with loops is within the
+    // bound of all input in the cell: every crossing of that neighbour (where marching cubes puts its vertices;
+    // its patches lie in their convex hull) within a cell diagonal of the corners of that input. Otherwise it is
+    // refined. The crossings of the neighbour's edges do not depend on the refinement: refined cells have no
+    // sign change, so those edges are none of theirs.
+    const auto near_input = [&](std::size_t cell, const Vec3& q) {  // q in cells of depth k
+      const CellCoverage& input = out.coverage;
+      for (Index k = input.input_offsets[cell]; k < input.input_offsets[cell + 1]; ++k) {
+        if (!within_diagonal((input.input_corners[k] - q).squaredNorm())) return false;
+      }
+      return true;
+    };
+    const auto crossings_near_input = [&](std::size_t cell, const Coords& at) {
+      const unsigned inside = inside_bits(level, at);
+      for (int e = 0; e < 12; ++e) {
+        const int axis = e / 4, lower = cube_edge_lower_corner(e);
+        if (((inside >> lower) & 1) == ((inside >> (lower | (1 << axis))) & 1)) continue;
+        const Coords a{at[0] + (lower & 1), at[1] + ((lower >> 1) & 1), at[2] + (lower >> 2)};
+        const double t =
+            std::clamp(locate_crossing({a[0] << shift, a[1] << shift, a[2] << shift}, axis, out.cell_side).first,
+                       kCrossingCornerGap, 1 - kCrossingCornerGap);
+        Vec3 q(static_cast<double>(a[0]), static_cast<double>(a[1]), static_cast<double>(a[2]));
+        q[axis] += t;
+        if (!near_input(cell, q)) return false;
+      }
+      return true;
+    };
+    for (std::size_t n = 0; n < cells.size(); ++n) {
+      if (has_loops[n]) continue;
+      const Coords c = SolidOctree::coords(cells[n]);
+      bool covered = out.coverage.input_offsets[n] == out.coverage.input_offsets[n + 1];
+      for (int bit = 0; bit < 27 && !covered; ++bit) {
+        const Coords at{c[0] + bit % 3 - 1, c[1] + (bit / 3) % 3 - 1, c[2] + bit / 9 - 1};
+        if (bit == 13 || std::min({at[0], at[1], at[2]}) < 0) continue;  // 13: the cell itself
+        const std::uint64_t key = corner_key(at);
+        const Index m = find_sorted(cells, key);
+        covered = m < cells.size() && cells[m] == key && has_loops[m] && crossings_near_input(n, at);
+      }
+      if (!covered && level < finest) refine.push_back(cells[n]);
+    }
   }
   for (int d = level; d < finest && !refine.empty(); ++d) {
     const int s_next = finest - d - 1;
@@ -386,41 +462,9 @@ LevelSurface build_level_surface(const SolidOctree& octree, int level, bool with
     const int axis = static_cast<int>(edge & 3);
     const double side = out.edge_sides[n];
     const Coords a = SolidOctree::coords(edge >> 2);
-    Coords b = a;
-    b[axis] += static_cast<std::int64_t>(std::llround(side / point_unit));
-    const Index ia = point_index(a), ib = point_index(b);
-    const Vec3 pa = grid_point(a);
-    const auto point_at = [&](double t) {
-      Vec3 p = pa;
-      p[axis] += t * side;
-      return p;
-    };
-    // Signed distances, negative inside; the corner with the inside flag is the negative end.
-    double ta = 0, tb = 1;
-    double fa = is_inside[ia] ? -value[ia] : value[ia], fb = is_inside[ib] ? -value[ib] : value[ib];
-    double t = fa == fb ? 0.5 : fa / (fa - fb);
-    FieldSample s = field.sample(octree.to_mesh_units(point_at(t)));
-    // Regula falsi (Illinois) on the field along the edge: exact after one step where one face is nearest to both
-    // ends, a few steps near edges and corners of the input. Stopped where the field's sign disagrees with the
-    // corners' (a corner the octree forced, on a defective input): the interpolated point is kept then.
-    const bool consistent = (fa <= 0) != (fb <= 0);
-    const double tolerance = 1e-10 * side * octree.cell_size();  // mesh units
-    for (int iteration = 0; consistent && iteration < kRefinementSteps && s.distance > tolerance;
-         ++iteration) {
-      const double f = s.inside ? -s.distance / octree.cell_size() : s.distance / octree.cell_size();
-      if ((f <= 0) == (fa <= 0)) {
-        ta = t;
-        fa = f;
-        fb *= 0.5;
-      } else {
-        tb = t;
-        fb = f;
-        fa *= 0.5;
-      }
-      t = fa == fb ? 0.5 * (ta + tb) : std::clamp(ta + (tb - ta) * fa / (fa - fb), ta, tb);
-      s = field.sample(octree.to_mesh_units(point_at(t)));
-    }
-    out.crossings[n] = point_at(t);
+    const auto [t, s] = locate_crossing(a, axis, side);
+    out.crossings[n] = grid_point(a);
+    out.crossings[n][axis] += t * side;
     if (with_hermite_data) {
       out.surface_points[n] = octree.to_grid_units(s.point);
       out.surface_normals[n] = s.normal;

@@ -5,9 +5,6 @@
 namespace meshlod::solid::detail {
 namespace {
 
-/// Crossings kept this far (a fraction of the cell side) from the grid corners, so no triangle degenerates.
-constexpr double kCornerGap = 0.01;
-
 bool share_cell_face(int edge_a, int edge_b) {
   const auto fa = faces_of_cube_edge(edge_a), fb = faces_of_cube_edge(edge_b);
   return fa[0] == fb[0] || fa[0] == fb[1] || fa[1] == fb[0] || fa[1] == fb[1];
@@ -34,7 +31,7 @@ IndexedMesh marching_cubes_mesh(const LevelSurface& surface) {
     Vec3 p = surface.crossings[n];
     const double side = surface.edge_sides[n];
     const double lower = std::floor(p[axis] / side + 1e-9) * side;
-    p[axis] = std::clamp(p[axis], lower + kCornerGap * side, lower + (1 - kCornerGap) * side);
+    p[axis] = std::clamp(p[axis], lower + kCrossingCornerGap * side, lower + (1 - kCrossingCornerGap) * side);
     mesh.positions.push_back(p);
   }
   for (std::size_t l = 0; l < surface.loop_count(); ++l) {

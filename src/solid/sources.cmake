@@ -1,5 +1,6 @@
 # Sources of the solid module (octree approximation of polyhedral solids).
 list(APPEND MESHLOD_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/cell_coverage.cpp
   ${CMAKE_CURRENT_LIST_DIR}/feasible_simplification.cpp
   ${CMAKE_CURRENT_LIST_DIR}/level_surface.cpp
   ${CMAKE_CURRENT_LIST_DIR}/marching_cubes.cpp

@@ -7,10 +7,11 @@
 //             corner touched only by grey cells, the side of the input surface it lies on (closest point and
 //             angle-weighted pseudo-normal, Bærentzen–Aanæs 2005): free, so only the shape depends on it
 //   refine <- a grey cell with one sign at all eight corners would lose the input inside it (a part thinner than
-//             a cell): when no neighbour across a face has loops, or the input passes within a quarter side of its
-//             centre, it is split into eight whose new corners sample the input, except those on the boundary of
-//             the refined cells, which keep their one sign (so the surface found inside closes up on its own); down
-//             to three depths below k. It all stays inside grey cells of depth k.
+//             a cell): unless every crossing of one of its 26 neighbours lies within the cell diagonal of all the
+//             input in it (the corners of the input clipped to the cell: marching cubes' patch in that neighbour
+//             is then within the bound of it), it is split into eight whose new corners sample the input, except
+//             those on the boundary of the refined cells, which keep their one sign (so the surface found inside
+//             closes up on its own); down to three depths below k. It all stays inside grey cells of depth k.
 //   loops  <- per grey cell (or refined cell), the boundary of its inside corners on its six faces: a face with
 //             two diagonal inside corners joins them when the input connects them on the face (a grid of samples,
 //             4-connected) and cuts each off otherwise; both cells of a face decide alike, so the loops close up
@@ -61,8 +62,8 @@ struct SolidLevel {
 
 /// Reconstructs P_k from O_k. Every vertex and face lies in the closed grey cells of depth `level`, so
 /// dist(P_k -> P) <= error_bound always. The other direction holds where P_k crosses every grey cell; a grey cell
-/// with one sign at its eight corners is refined (see above), but a part thinner than an eighth of a cell, or one
-/// grazing a cell beside one with loops, may still be lost there.
+/// with one sign at its eight corners is refined unless a neighbour's crossings are within the bound of its input
+/// (see above), but a part thinner than an eighth of a cell may still be lost there.
 /// Throws InvalidInput when level is outside [1, octree.depth()] or threads < 0.
 /// O(grey cells of depth k · log) time and memory, times up to 8³ sub-cells (and their field samples) for each grey
 /// cell refined because its corners share one sign.

@@ -4,8 +4,13 @@
 #include <vector>
 
 #include "meshlod/solid/solid_octree.hpp"
+#include "solid/detail/cell_coverage.hpp"
 
 namespace meshlod::solid::detail {
+
+/// Marching cubes' vertices are the crossings kept this far (a fraction of the edge) from the grid corners, so no
+/// triangle degenerates.
+constexpr double kCrossingCornerGap = 0.01;
 
 /// Sign-changing grid edges and the loops of the grey cells of one depth. Lengths in grid units.
 struct LevelSurface {
@@ -26,6 +31,8 @@ struct LevelSurface {
   std::vector<Index> loop_offsets{0};
   std::vector<Vec3> loop_cell_lo;
   std::vector<double> loop_cell_side;
+  /// Per grey cell of depth k: the corners of the input clipped to it (cell_coverage.hpp).
+  CellCoverage coverage;
 
   [[nodiscard]] std::size_t loop_count() const { return loop_offsets.size() - 1; }
 };

@@ -103,6 +103,27 @@ TEST_P(ReconstructSolid, IsAFeasibleClosedManifoldWithinTheBound) {
   }
 }
 
+// Flat ellipsoids beside a box: at level 4 some grey cells without a sign change hold a rim of an ellipsoid more
+// than a quarter of a side from their centre, beside a cell with loops whose surface lies farther than a cell
+// diagonal from that rim. Left unrefined (the earlier quarter-side rule), dist(P -> P_4) was 1.14x (marching
+// cubes) and 1.22x / 1.005x (planar) the bound; they are refined now unless a neighbour's crossings are within the
+// bound of all input in the cell.
+TEST_P(ReconstructSolid, ThinEllipsoidsBesideABoxStayWithinTheBound) {
+  for (const auto& [shape, flat] : {std::pair{10, Vec3(1.0, 0.156, 0.05)}, std::pair{17, Vec3(1.0, 0.256, 0.033)}}) {
+    IndexedMesh ellipsoid = generate::icosphere(2);
+    for (Vec3& p : ellipsoid.positions) p = p.cwiseProduct(flat);
+    const IndexedMesh mesh =
+        combined(rotated(ellipsoid, 0.3 * shape), box(Vec3(1.2, -0.5, -0.5), Vec3(2.2, 0.5, 0.5)));
+    const SolidOctree octree(mesh, {.depth = 5});
+    for (int level = 2; level <= 4; ++level) {
+      SCOPED_TRACE("ellipsoid " + std::to_string(shape) + " level " + std::to_string(level));
+      const SolidLevel p = reconstruct_solid(octree, level, {.method = GetParam()});
+      EXPECT_LE(compare(mesh, p.mesh, {.samples = 20000}).hausdorff, p.error_bound);
+      EXPECT_TRUE(mesh_info(p.mesh).manifold);
+    }
+  }
+}
+
 // A plate thinner than a cell, on the diagonal plane x = y of the grid: on every cell face it crosses, the two grid
 // corners on its mid-plane are inside and the other two outside, and the plate joins them. Cutting those corners off
 // (as a fixed ambiguity rule does) would break it into one rod per grid line (3, 7, 15, 31 of them at levels 2-5);
