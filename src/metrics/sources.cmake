@@ -4,4 +4,5 @@ list(APPEND MESHLOD_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/compare.cpp
   ${CMAKE_CURRENT_LIST_DIR}/mesh_info.cpp
   ${CMAKE_CURRENT_LIST_DIR}/attribute_error.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/self_intersections.cpp
 )

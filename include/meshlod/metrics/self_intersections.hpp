@@ -1,0 +1,31 @@
+#pragma once
+// Self-intersections of a triangle mesh: pairs of triangles that share no vertex and yet meet.
+//
+//   tree  <- a bounding-box hierarchy over the triangles (median splits of the centroids, 4 per leaf)
+//   for each triangle t (in parallel): every triangle u > t whose box meets t's, sharing no vertex index with t:
+//     meets(t, u) <- some edge of either crosses the other (orientations of the edge's ends against the plane and
+//                    of the plane's corners around the edge; coplanar pairs in the plane of the dominant axis)
+// Two faces of a closed 2-manifold that share no vertex meet only where the surface passes through itself, so the
+// count is 0 for an embedded surface. Pairs sharing a vertex or an edge are not tested (a fold there is a flipped
+// face, which mesh_info() and the simplifiers' flip checks see).
+#include <cstddef>
+#include <utility>
+#include <vector>
+
+#include "meshlod/core/indexed_mesh.hpp"
+
+namespace meshlod {
+
+/// Result of find_self_intersections().
+struct SelfIntersections {
+  std::size_t pairs = 0;                          ///< pairs of vertex-disjoint triangles that meet
+  std::vector<std::pair<Index, Index>> examples;  ///< up to `max_examples` of them (triangle indices, first < second)
+};
+
+/// The vertex-disjoint triangle pairs of `mesh` (polygons triangulated as core's triangulate() does) that meet,
+/// touching included. Orientations are evaluated in doubles with Shewchuk's static error bound: one within
+/// rounding of zero is taken as zero, so near-touching pairs count as meeting (the count errs on the side of
+/// reporting). O(T log T) for a surface whose triangles are not stacked on each other; threads from TBB.
+[[nodiscard]] SelfIntersections find_self_intersections(const IndexedMesh& mesh, std::size_t max_examples = 16);
+
+}  // namespace meshlod
