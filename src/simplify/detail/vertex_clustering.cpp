@@ -25,6 +25,12 @@ constexpr double kTolerance = 0.01;  // the promise: output within 1 % of the ta
 // of every triple (either orientation), which is the output's face list.
 class DistinctTriangles {
  public:
+  /// Room for n triples without growing (the search's passes land near the target).
+  void reserve(std::size_t n) {
+    slots_.assign(table_size(n), 0);
+    triples_.reserve(n);
+    faces_.reserve(n);
+  }
   void clear() {
     if (slots_.empty()) slots_.assign(1024, 0);
     std::fill(slots_.begin(), slots_.end(), 0u);
@@ -426,6 +432,7 @@ void cluster_vertices(IndexedMesh& mesh, const SimplifySettings& settings, const
       h_hi = h_error;
     }
     if (chosen.h == 0) {
+      search.distinct.reserve(target + target / 8);
       // Initial guess: about 2.5 output faces per h² of surface (2.3-2.7 on the libcgal-demo meshes).
       const double h0 = std::sqrt(2.5 * sampled_area(mesh) / static_cast<double>(target));
       Probe best;
