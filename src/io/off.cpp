@@ -8,9 +8,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <string_view>
+#include <system_error>
 
 #include "io/detail/common.hpp"
+#include "io/detail/decimal_parse.hpp"
 #include "io/detail/text_cursor.hpp"
 
 namespace meshlod {
@@ -37,6 +41,54 @@ bool parse_keyword(std::string_view word, OffHeader& h) {
   h.homogeneous = take("4");
   h.dimension = take("n");
   return prefix.empty();
+}
+
+// ---- fast paths for the common line forms --------------------------------------------------------------------
+// A vertex line "x y z" and a triangle line "3 a b c" (blanks between, then the line's end) are read here without
+// the general parser's per-token checks. A line in any other form (a sign '+', a comment, a face colour, a
+// polygon, an index out of range, a non-finite number, ...) makes these return false with nothing consumed, and the
+// general parser reads it: so the result, and every error, is the general parser's.
+
+/// Blanks from `q`; false when there is none.
+bool skip_blanks(const char*& q, const char* end) {
+  const char* start = q;
+  while (q != end && TextCursor::is_blank(*q)) ++q;
+  return q != start;
+}
+
+/// Blanks, then the line's end: leaves `p` at the '\n'.
+bool at_line_end(const char* q, const char* end, const char*& p) {
+  skip_blanks(q, end);
+  if (q == end || *q != '\n') return false;
+  p = q;
+  return true;
+}
+
+/// Three finite numbers, the first at `p`.
+bool plain_vertex(const char*& p, const char* end, Vec3& out) {
+  const char* q = p;
+  for (int k = 0; k < 3; ++k) {
+    if (k > 0 && !skip_blanks(q, end)) return false;
+    const auto [stop, ec] = io_detail::parse_decimal(q, end, out[k]);
+    if (ec != std::errc{} || !std::isfinite(out[k])) return false;
+    q = stop;
+  }
+  return at_line_end(q, end, p);
+}
+
+/// "3", then three indices of at most 8 digits, each below `vertices`.
+bool plain_triangle(const char*& p, const char* end, std::uint64_t vertices, Index (&out)[3]) {
+  if (end - p < 2 || p[0] != '3' || !TextCursor::is_blank(p[1])) return false;
+  const char* q = p + 1;
+  for (Index& index : out) {
+    if (!skip_blanks(q, end)) return false;
+    std::uint64_t value = 0;
+    const int n = io_detail::digit_run(q, end, value);
+    q += n;
+    if (n == 0 || value >= vertices || (q != end && !TextCursor::is_space(*q))) return false;
+    index = static_cast<Index>(value);
+  }
+  return at_line_end(q, end, p);
 }
 
 }  // namespace
@@ -79,9 +131,15 @@ IndexedMesh read_off(std::span<const std::byte> data, const std::string& name, c
   if (h.color) mesh.colors.resize(mesh.positions.size(), Color::Ones());
   if (h.texture) mesh.uvs.resize(mesh.positions.size());
   const bool line_tail = h.color || h.texture;
+  const bool plain_vertices = !h.homogeneous && !h.normal && !line_tail;
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
     in.skip_space('#');
     Vec3& p = mesh.positions[v];
+    const char* eol = in.position();
+    if (plain_vertices && plain_vertex(eol, in.end_of_text(), p)) {
+      in.advance(static_cast<std::size_t>(eol - in.position()));
+      continue;
+    }
     p.x() = in.coordinate("vertex x coordinate");
     p.y() = in.coordinate("vertex y coordinate");
     p.z() = in.coordinate("vertex z coordinate");
@@ -132,6 +190,15 @@ IndexedMesh read_off(std::span<const std::byte> data, const std::string& name, c
   io_detail::reserve_in_huge_pages(mesh.indices, static_cast<std::size_t>(nf) * 3);
   for (std::uint64_t f = 0; f < nf; ++f) {
     in.skip_space('#');
+    Index triangle[3];
+    const char* eol = in.position();
+    if (mesh.indices.size() + 3 <= options.max_elements && plain_triangle(eol, in.end_of_text(), nv, triangle)) {
+      mesh.indices.insert(mesh.indices.end(), triangle, triangle + 3);
+      in.advance(static_cast<std::size_t>(eol - in.position()));
+      in.next_line();
+      if (has_polygons) mesh.face_offsets.push_back(static_cast<Index>(mesh.indices.size()));
+      continue;
+    }
     const auto n = in.number<std::uint64_t>("a face's corner count");
     if (n > (in.remaining() + 1) / 2) {
       in.fail(fmt::format("face with {} corners is truncated: only {} bytes remain", n, in.remaining()));

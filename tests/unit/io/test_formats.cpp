@@ -1,6 +1,7 @@
 // Every header variant and syntax form each reader accepts.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "io_test_util.hpp"
@@ -233,6 +234,43 @@ TEST(OffReader, HeaderVariants) {
   m = parse("OFF\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n2 0 0\n4 0 1 2 3\n3 1 4 2\n", FileFormat::off,
             {.keep_polygons = true});
   EXPECT_EQ(m.face_offsets, (std::vector<Index>{0, 4, 7}));
+}
+
+TEST(OffReader, LinesAtTheEdgesOfTheFastPathsReadAsTheGeneralParserReads) {
+  // Plain "x y z" and "3 a b c" lines take a fast path; each neighbouring form must read as the general parser
+  // reads it (values here, errors below, with their lines).
+  const IndexedMesh m = parse(
+      "OFF\n4 3 0\n"
+      "0.5 -1.25 3\r\n"                // fast, CRLF
+      "+1 2e1 -0\n"                    // a sign
+      "1 2 3 # c\n"                    // a comment
+      "1e300 0.1 7\n"                  // a long exponent
+      "3 0 1 2\n"                      // fast
+      "3 003 1 000000002 255 0 0\n"    // leading zeros, a 9-digit index, a face colour
+      "3 1 2 3",                       // no final newline
+      FileFormat::off);
+  EXPECT_EQ(m.positions, (std::vector<Vec3>{{0.5, -1.25, 3}, {1, 20, 0}, {1, 2, 3}, {1e300, 0.1, 7}}));
+  EXPECT_TRUE(std::signbit(m.positions[1].z()));
+  EXPECT_EQ(m.indices, (std::vector<Index>{0, 1, 2, 3, 1, 2, 1, 2, 3}));
+
+  const auto error_of = [](const std::string& text, const ReadOptions& options) -> std::string {
+    try {
+      parse(text, FileFormat::off, options);
+    } catch (const IoError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string triangle = "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n";
+  EXPECT_NE(error_of(triangle + "3 0 1 2\n3 0 1 3\n", {}).find("mem.off:7: vertex index 3 is out of range"),
+            std::string::npos);
+  EXPECT_NE(error_of("OFF\n3 1 0\n0 0 0\n1 0 inf\n0 1 0\n3 0 1 2\n", {}).find("mem.off:4: non-finite"),
+            std::string::npos);
+  EXPECT_NE(error_of("OFF\n3 1 0\n0 0 0\n1 0\n0\n0 1 0\n3 0 1 2\n", {})
+                .find("mem.off:4: expected vertex z coordinate, found the end of the line"),
+            std::string::npos);
+  EXPECT_NE(error_of(triangle + "3 0 1 2\n3 0 2 1\n", {.max_elements = 5}).find("mem.off:7: too many face corners"),
+            std::string::npos);
 }
 
 // ---- STL -------------------------------------------------------------------------------------------------------
