@@ -109,28 +109,36 @@ Action add_maps_command(CLI::App& app) {
     // Faces listed with random windings are re-oriented first; only a non-orientable surface is refused.
     const std::size_t reoriented = mesh.is_triangle_mesh() ? maps::orient_for_hierarchy(mesh) : 0;
     if (!options->features.empty()) read_features(options->features, options->settings);
-    // Without --max-normal-cone, an adaptive remesh that misses the bound is retried with narrower cones (a larger
-    // base where the surface bends); the first to meet it is kept, else the one nearest to it.
-    const std::vector<double> cones = is_uniform || cone_option->count() > 0
-                                          ? std::vector<double>{options->settings.max_normal_cone_degrees}
-                                          : std::vector<double>{75, 60, 45};
+    // Without --max-normal-cone, an adaptive remesh that misses the bound is retried keeping every original
+    // triangle in a star of the base (HierarchySettings::keep_triangles_in_stars), then also with narrower cones
+    // (a larger base where the surface bends); the first to meet it is kept, else the one nearest to it.
+    struct Attempt {
+      double cone;
+      bool keeps_triangles_in_stars;
+    };
+    const std::vector<Attempt> attempts =
+        is_uniform || cone_option->count() > 0
+            ? std::vector<Attempt>{{options->settings.max_normal_cone_degrees, false}}
+            : std::vector<Attempt>{{75, false}, {75, true}, {60, true}, {45, true}, {30, true}};
     maps::Hierarchy h;
     maps::RemeshResult r;
-    double cone = cones.front();
-    for (const double attempt : cones) {
+    Attempt kept = attempts.front();
+    for (const Attempt& attempt : attempts) {
       maps::HierarchySettings settings = options->settings;
-      settings.max_normal_cone_degrees = attempt;
+      settings.max_normal_cone_degrees = attempt.cone;
+      settings.keep_triangles_in_stars = attempt.keeps_triangles_in_stars;
       maps::Hierarchy hierarchy = maps::build_hierarchy(mesh, settings);
       maps::RemeshResult remesh =
           is_uniform ? maps::uniform_remesh(mesh, hierarchy, options->uniform_levels)
                      : maps::adaptive_remesh(mesh, hierarchy, {.tolerance = options->tolerance, .max_level = options->max_level});
-      if (attempt == cones.front() || remesh.estimated_error < r.estimated_error) {
+      if (&attempt == &attempts.front() || remesh.estimated_error < r.estimated_error) {
         h = std::move(hierarchy);
         r = std::move(remesh);
-        cone = attempt;
+        kept = attempt;
       }
       if (r.is_bound_met) break;
     }
+    const double cone = kept.cone;
     const double time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     write_mesh(r.mesh, options->output, options->write);
     if (!options->base_output.empty()) write_mesh(h.base, options->base_output, options->write);
@@ -152,6 +160,7 @@ Action add_maps_command(CLI::App& app) {
       j["input_faces"] = mesh.face_count();
       j["reoriented_faces"] = reoriented;
       j["max_normal_cone"] = cone;
+      j["triangles_in_stars"] = kept.keeps_triangles_in_stars;
       j["levels"] = h.levels;
       j["base_vertices"] = h.base.vertex_count();
       j["base_faces"] = h.base.face_count();

@@ -17,6 +17,9 @@ namespace meshlod::maps {
 
 namespace {
 
+// Rounds of the flip repair (each moves the free vertices of the folded triangles, see repair_folds()).
+constexpr int kRepairRounds = 16;
+
 using detail::Face;
 using detail::LevelMesh;
 
@@ -202,8 +205,17 @@ std::size_t repair_folds(const IndexedMesh& mesh, const Connectivity& topology,
                          const std::unordered_set<std::uint64_t>& constrained, Hierarchy& h) {
   const detail::BaseCharts charts(h);
   std::vector<Index> vertices;
+  std::vector<Index> charts_of_u;
   std::size_t folded = find_folds(mesh, charts, &vertices);
-  for (int round = 0; round < 8 && folded > 0; ++round) {
+  for (int round = 0; round < kRepairRounds && folded > 0; ++round) {
+    // A fold that the 1-rings of its own vertices do not undo is smoothed over a region one ring wider every
+    // kRepairRounds / 4 rounds.
+    for (int grow = 0; grow < round / (kRepairRounds / 4); ++grow) {
+      const std::size_t n = vertices.size();
+      for (std::size_t i = 0; i < n; ++i) {
+        for (const Index w : topology.one_ring(vertices[i])) vertices.push_back(w);
+      }
+    }
     std::sort(vertices.begin(), vertices.end());
     vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
     for (const Index u : vertices) {
@@ -213,16 +225,21 @@ std::size_t repair_folds(const IndexedMesh& mesh, const Connectivity& topology,
         return constrained.count(LevelMesh::key(u, w)) != 0;
       });
       if (!is_free) continue;
-      for (const Index x : h.base.triangle(h.parameter[u].face)) {
+      // The charts of u's base triangle's corners first (the least distorted), then every extended chart holding
+      // u: where the base is hardly coarser than the input, a ring often reaches past every star.
+      const auto corners = h.base.triangle(h.parameter[u].face);
+      charts_of_u.assign(corners.begin(), corners.end());
+      charts.add_wide_candidates(h.parameter[u], charts_of_u);
+      for (const Index x : charts_of_u) {
         Vec2 sum = Vec2::Zero(), p;
         bool holds_ring = true;
         for (const Index w : ring) {
-          holds_ring = holds_ring && charts.original_point(x, w, p);
+          holds_ring = holds_ring && charts.extended_point(x, h.parameter[w], p);
           sum += p;
         }
         if (!holds_ring) continue;
         DomainPoint moved;
-        if (charts.locate_in_star(x, sum / static_cast<double>(ring.size()), moved) < -1e-12) continue;
+        if (charts.locate_in_extended(x, sum / static_cast<double>(ring.size()), moved) < -1e-12) continue;
         moved.barycentric = moved.barycentric.cwiseMax(0.0);
         moved.barycentric /= moved.barycentric.sum();
         h.parameter[u] = moved;
@@ -245,7 +262,7 @@ Hierarchy build_hierarchy(const IndexedMesh& mesh, const HierarchySettings& sett
 
   Hierarchy result;
   const std::unordered_set<std::uint64_t> constrained = constrained_edges(mesh, topology, settings, result.feature_edges);
-  LevelMesh level(mesh, constrained, settings.max_normal_cone_degrees);
+  LevelMesh level(mesh, constrained, settings.max_normal_cone_degrees, settings.keep_triangles_in_stars);
   const std::size_t n = mesh.vertex_count();
   std::vector<std::uint8_t> fixed(n, 0);
   for (const Index v : settings.feature_vertices) fixed[v] = 1;

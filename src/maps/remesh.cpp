@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -13,6 +14,7 @@
 #include "meshlod/core/error.hpp"
 #include "meshlod/maps/surface_locator.hpp"
 #include "meshlod/metrics/point_triangle_distance.hpp"
+#include "meshlod/metrics/triangle_bvh.hpp"
 
 namespace meshlod::maps {
 
@@ -108,7 +110,7 @@ class AdaptiveRemesher {
   AdaptiveRemesher(const IndexedMesh& original, const Hierarchy& h, const SurfaceLocator& locator,
                    const AdaptiveRemeshSettings& settings, RemeshResult& result)
       : original_(original), hierarchy_(h), locator_(locator), settings_(settings), result_(result),
-        vertices_(h, locator, result) {}
+        vertices_(h, locator, result), surface_(original) {}
 
   void run() {
     for (Index f = 0; f < hierarchy_.base.face_count(); ++f) {
@@ -148,6 +150,12 @@ class AdaptiveRemesher {
     const SurfacePoint mid = locator_.locate({face, centroid});
     double e = point_triangle_distance(mid.position, a, b, d);
     for (const Index v : points) e = std::max(e, point_triangle_distance(original_.positions[v], a, b, d));
+    // The other side: the flat triangle over the surface. Near a boundary or a hole the region Π⁻¹ maps into t
+    // can be a thin crescent along the flat triangle's edge, close to it everywhere while the triangle's middle
+    // spans empty space (elephant-with-holes, b9_mesh: 3 % of B with every original vertex within 1 %).
+    for (const Vec3& q : std::array<Vec3, 4>{(a + b + d) / 3, (a + b) / 2, (b + d) / 2, (d + a) / 2}) {
+      e = std::max(e, surface_.closest_point(q, std::numeric_limits<double>::infinity(), mid.face).distance);
+    }
     return e;
   }
 
@@ -313,6 +321,7 @@ class AdaptiveRemesher {
   const AdaptiveRemeshSettings& settings_;
   RemeshResult& result_;
   DomainVertices vertices_;
+  const TriangleBvh surface_;  ///< the original surface, for the distance of the flat triangles to it
   std::vector<Node> nodes_;
   std::unordered_set<EdgeKey, ArrayHash<8>> split_edges_;
   std::unordered_map<EdgeKey, std::vector<Index>, ArrayHash<8>> holders_;  ///< edge -> nodes holding it or a half

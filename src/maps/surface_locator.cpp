@@ -22,15 +22,14 @@ SurfaceLocator::SurfaceLocator(const IndexedMesh& original, const Hierarchy& hie
   stars_.resize(hierarchy.base.vertex_count());
   extensions_.resize(hierarchy.base.vertex_count());
   // Each original triangle joins the star of every base vertex all three of its vertices map around, and the
-  // extension of every base vertex whose extended chart (but not its star) holds them.
+  // extension of every base vertex whose first ring past the star (but not its star) holds them. One that is
+  // positive in no star goes instead into every extended chart (all rings) that holds it: slivers of CAD meshes
+  // and triangles left behind where the base is hardly coarser than the input reach several base triangles away.
   std::vector<Index> candidates;
-  for (Index f = 0; f < original.face_count(); ++f) {
-    const auto t = original.triangle(f);
-    candidates.clear();
-    for (const Index v : t) charts_->add_extended_candidates(hierarchy.parameter[v], candidates);
+  std::vector<std::pair<Index, std::array<Vec2, 3>>> placed;
+  auto place = [&](const std::array<Index, 3>& t, int rings, bool& is_held, bool& is_positive) {
     std::sort(candidates.begin(), candidates.end());
     candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
-    bool is_held = false, is_positive = false;
     for (const Index x : candidates) {
       std::array<Vec2, 3> p;
       int in_star = 0;
@@ -39,7 +38,7 @@ SurfaceLocator::SurfaceLocator(const IndexedMesh& original, const Hierarchy& hie
         if (charts_->original_point(x, t[k], p[k])) {
           ++in_star;
         } else {
-          is_extended = charts_->extended_point(x, hierarchy.parameter[t[k]], p[k]);
+          is_extended = charts_->extended_point(x, hierarchy.parameter[t[k]], p[k], rings);
         }
       }
       if (!is_extended) continue;
@@ -47,14 +46,51 @@ SurfaceLocator::SurfaceLocator(const IndexedMesh& original, const Hierarchy& hie
       // A triangle flipped or collapsed in the chart cannot hold a point.
       if (!(orient2d_fast(p[0], p[1], p[2]) > 0)) continue;
       is_positive = is_positive || in_star == 3;
-      Star& star = in_star == 3 ? stars_[x] : extensions_[x];
+      placed.emplace_back(in_star == 3 ? x : x + hierarchy.base.vertex_count(), p);
+    }
+  };
+  for (Index f = 0; f < original.face_count(); ++f) {
+    const auto t = original.triangle(f);
+    candidates.clear();
+    placed.clear();
+    for (const Index v : t) charts_->add_extended_candidates(hierarchy.parameter[v], candidates);
+    bool is_held = false, is_positive = false;
+    place(t, 1, is_held, is_positive);
+    folded_triangles_ += is_held && !is_positive;
+    if (!is_positive) {
+      candidates.clear();
+      placed.clear();
+      for (const Index v : t) charts_->add_wide_candidates(hierarchy.parameter[v], candidates);
+      bool wide_held = false, wide_positive = false;
+      place(t, detail::kOuterRings, wide_held, wide_positive);
+    }
+    for (const auto& [slot, p] : placed) {
+      Star& star = slot < hierarchy.base.vertex_count() ? stars_[slot] : extensions_[slot - hierarchy.base.vertex_count()];
       star.faces.push_back(f);
       star.corners.insert(star.corners.end(), p.begin(), p.end());
     }
-    folded_triangles_ += is_held && !is_positive;
   }
   for (Star& star : stars_) build_grid(star);
   for (Star& star : extensions_) build_grid(star);
+  // A point is looked up in the extensions whose triangles overlap its base triangle (bounding boxes in the chart).
+  covering_.resize(hierarchy.base.face_count());
+  for (Index x = 0; x < hierarchy.base.vertex_count(); ++x) {
+    const Star& extension = extensions_[x];
+    if (extension.faces.empty()) continue;
+    for (std::size_t i = 0; i < charts_->extended_face_count(x); ++i) {
+      std::array<Vec2, 3> c;
+      const Index face = charts_->extended_face(x, i, c);
+      const Vec2 lo = c[0].cwiseMin(c[1]).cwiseMin(c[2]), hi = c[0].cwiseMax(c[1]).cwiseMax(c[2]);
+      for (std::size_t k = 0; k < extension.faces.size(); ++k) {
+        const Vec2* e = &extension.corners[3 * k];
+        const Vec2 elo = e[0].cwiseMin(e[1]).cwiseMin(e[2]), ehi = e[0].cwiseMax(e[1]).cwiseMax(e[2]);
+        if ((elo.array() <= hi.array()).all() && (lo.array() <= ehi.array()).all()) {
+          covering_[face].push_back(x);
+          break;
+        }
+      }
+    }
+  }
 }
 
 void SurfaceLocator::build_grid(Star& star) const {
@@ -183,8 +219,6 @@ void SurfaceLocator::locate_nearest(const DomainPoint& p, const std::vector<Inde
 
 SurfacePoint SurfaceLocator::locate(const DomainPoint& p) const {
   const auto t = hierarchy_.base.triangle(p.face);
-  std::array<int, 3> order{0, 1, 2};
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return p.barycentric[a] > p.barycentric[b]; });
   SurfacePoint best;
   double best_score = -std::numeric_limits<double>::infinity();
   auto try_chart = [&](const Star& star, const Vec2& q) {
@@ -196,6 +230,8 @@ SurfacePoint SurfaceLocator::locate(const DomainPoint& p) const {
     }
     return best_score >= kInsideTolerance;
   };
+  std::array<int, 3> order{0, 1, 2};
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return p.barycentric[a] > p.barycentric[b]; });
   bool found = false;
   for (std::size_t i = 0; i < 3 && !found; ++i) {
     const Index x = t[static_cast<std::size_t>(order[i])];
@@ -218,6 +254,7 @@ SurfacePoint SurfaceLocator::locate(const DomainPoint& p) const {
     // The triangles leaving the stars, in the extended charts.
     others.clear();
     charts_->add_extended_candidates(p, others);
+    others.insert(others.end(), covering_[p.face].begin(), covering_[p.face].end());
     std::sort(others.begin(), others.end());
     others.erase(std::unique(others.begin(), others.end()), others.end());
     for (const Index x : others) {

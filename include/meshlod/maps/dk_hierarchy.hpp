@@ -48,6 +48,11 @@ struct HierarchySettings {
   /// a tiny base folds Π and misses the remesh's bound (docs/MAPS.md). In (0, 180]; 90 or more leaves only the
   /// no-fold test on the new triangles (the base of a featureless genus-0 mesh is then a tetrahedron).
   double max_normal_cone_degrees = 75;
+  /// Refuse a removal after which an original triangle at a moved vertex has its three vertices in the star of no
+  /// vertex of the coarser level. Such a triangle's image spans several base triangles; Π⁻¹ can only lay it out
+  /// straight in a chart unfolded across them, where it covers the wrong part of the domain, and the remesh jumps
+  /// there (CAD slivers, triangles along holes). Off by default: the base grows (the 3-holed torus: 110 -> 122).
+  bool keep_triangles_in_stars = false;
 };
 
 /// A point of the base domain: a base triangle and barycentric coordinates of its three corners (each in [0, 1],

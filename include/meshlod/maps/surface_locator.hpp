@@ -78,6 +78,7 @@ class SurfaceLocator {
   std::unique_ptr<detail::BaseCharts> charts_;
   std::vector<Star> stars_;
   std::vector<Star> extensions_;  ///< per base vertex: the triangles leaving its star, in its extended chart
+  std::vector<std::vector<Index>> covering_;  ///< per base triangle: base vertices whose extension may cover it
   std::size_t folded_triangles_ = 0;
 };
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 
 #include "meshlod/core/connectivity.hpp"
 #include "meshlod/geometry/conformal_flattening.hpp"
@@ -86,33 +87,64 @@ BaseCharts::BaseCharts(const Hierarchy& hierarchy) : hierarchy_(hierarchy) {
     if (const Index o = topology.opposite(h); o != kInvalidIndex) across_[h / 3][h % 3] = topology.source(Connectivity::prev(o));
   }
   outer_.resize(base.vertex_count());
+  face_charts_.resize(base.face_count());
+  std::vector<Index> placed, frontier, next;
   for (Index x = 0; x < base.vertex_count(); ++x) {
-    for (const Index g : star_faces_[x]) {
-      // The rim edge a -> b of star face (x, a, b) and the face (b, a, apex) across it.
-      const auto t = base.triangle(g);
-      const int k = t[0] == x ? 0 : t[1] == x ? 1 : 2;
-      const Index h = 3 * g + static_cast<Index>((k + 1) % 3);
-      const Index o = topology.opposite(h);
-      if (o == kInvalidIndex) continue;
-      const Index face = Connectivity::face(o), apex = topology.source(Connectivity::prev(o));
-      if (apex == x || std::any_of(outer_[x].begin(), outer_[x].end(), [&](const Outer& e) { return e.face == face; })) {
-        continue;
+    // Breadth first from the star: each base triangle across an edge of the last ring, unfolded flat across that
+    // edge with its own shape (a hinge map), once per chart.
+    placed = star_faces_[x];
+    frontier = star_faces_[x];
+    for (const Index g : star_faces_[x]) face_charts_[g].push_back(x);
+    for (int ring = 1; ring <= kOuterRings; ++ring) {
+      next.clear();
+      for (const Index g : frontier) {
+        const auto t = base.triangle(g);
+        const std::array<Vec2, 3> from = extended_corners(x, g);
+        for (int k = 0; k < 3; ++k) {
+          const Index o = topology.opposite(3 * g + static_cast<Index>(k));
+          if (o == kInvalidIndex) continue;
+          const Index face = Connectivity::face(o);
+          if (std::find(placed.begin(), placed.end(), face) != placed.end()) continue;
+          // The edge a -> b of g and the face (b, a, apex) across it.
+          const Index a = topology.source(3 * g + static_cast<Index>(k)), b = topology.target(3 * g + static_cast<Index>(k));
+          const Index apex = topology.source(Connectivity::prev(o));
+          const int ka = t[0] == a ? 0 : t[1] == a ? 1 : 2, kb = t[0] == b ? 0 : t[1] == b ? 1 : 2;
+          const Vec2 pa = from[static_cast<std::size_t>(ka)], pb = from[static_cast<std::size_t>(kb)];
+          Vec2 position;
+          if (const Vec2* p = ring == 1 ? base_point(x, apex) : nullptr) {
+            position = *p;  // the apex is on X's ring: its chart position keeps the star and the first ring joined
+          } else {
+            const Vec2 edge = pb - pa;
+            const Vec3 e3 = base.positions[b] - base.positions[a], d3 = base.positions[apex] - base.positions[a];
+            const double length2 = e3.squaredNorm();
+            if (!(length2 > 0) || !(edge.squaredNorm() > 0)) continue;
+            const double along = d3.dot(e3) / length2;
+            const double across = (d3 - along * e3).norm() / std::sqrt(length2);
+            position = pa + along * edge + across * Vec2(edge.y(), -edge.x());
+          }
+          const auto u = base.triangle(face);
+          Outer outer{face, ring, {}};
+          for (int j = 0; j < 3; ++j) {
+            outer.corners[static_cast<std::size_t>(j)] = u[static_cast<std::size_t>(j)] == a ? pa : u[static_cast<std::size_t>(j)] == b ? pb : position;
+          }
+          outer_[x].push_back(outer);
+          placed.push_back(face);
+          next.push_back(face);
+          face_charts_[face].push_back(x);
+        }
       }
-      if (const Vec2* p = base_point(x, apex)) {
-        outer_[x].push_back({face, apex, *p});
-        continue;
-      }
-      // Unfold: the apex goes to the far side of the rim edge, the triangle keeping its 3D shape.
-      const Index a = topology.source(h), b = topology.target(h);
-      const Vec2 pa = *base_point(x, a), edge = *base_point(x, b) - pa;
-      const Vec3 e3 = base.positions[b] - base.positions[a], d3 = base.positions[apex] - base.positions[a];
-      const double length2 = e3.squaredNorm();
-      if (!(length2 > 0) || !(edge.squaredNorm() > 0)) continue;
-      const double along = d3.dot(e3) / length2;
-      const double across = (d3 - along * e3).norm() / std::sqrt(length2);
-      outer_[x].push_back({face, apex, pa + along * edge + across * Vec2(edge.y(), -edge.x())});
+      std::swap(frontier, next);
     }
   }
+}
+
+std::array<Vec2, 3> BaseCharts::extended_corners(Index x, Index face) const {
+  const auto t = hierarchy_.base.triangle(face);
+  if (t[0] == x || t[1] == x || t[2] == x) return {*base_point(x, t[0]), *base_point(x, t[1]), *base_point(x, t[2])};
+  for (const Outer& outer : outer_[x]) {
+    if (outer.face == face) return outer.corners;
+  }
+  throw std::logic_error("maps: a base triangle outside the extended chart");
 }
 
 const Vec2* BaseCharts::base_point(Index x, Index b) const {
@@ -173,22 +205,25 @@ void BaseCharts::add_candidates(const DomainPoint& d, std::vector<Index>& out) c
   }
 }
 
-bool BaseCharts::extended_point(Index x, const DomainPoint& d, Vec2& out) const {
+bool BaseCharts::extended_point(Index x, const DomainPoint& d, Vec2& out, int rings) const {
   if (domain_point_in(x, d, out)) return true;
   if (d.face == kInvalidIndex) return false;
   const auto t = hierarchy_.base.triangle(d.face);
   for (const Outer& outer : outer_[x]) {
+    if (outer.ring > rings) break;
     const auto corners = hierarchy_.base.triangle(outer.face);
     // d's triangle, or a point of d's triangle on an edge or corner of this one.
+    std::array<int, 3> slot{};
     bool is_held = true;
     for (int k = 0; k < 3 && is_held; ++k) {
-      is_held = outer.face == d.face || d.barycentric[k] == 0 ||
-                std::find(corners.begin(), corners.end(), t[k]) != corners.end();
+      const auto it = std::find(corners.begin(), corners.end(), t[static_cast<std::size_t>(k)]);
+      slot[static_cast<std::size_t>(k)] = static_cast<int>(it - corners.begin());
+      is_held = outer.face == d.face || d.barycentric[k] == 0 || it != corners.end();
     }
     if (!is_held) continue;
     out = Vec2::Zero();
     for (int k = 0; k < 3; ++k) {
-      if (d.barycentric[k] != 0) out += d.barycentric[k] * (t[k] == outer.apex ? outer.position : *base_point(x, t[k]));
+      if (d.barycentric[k] != 0) out += d.barycentric[k] * outer.corners[static_cast<std::size_t>(slot[static_cast<std::size_t>(k)])];
     }
     return true;
   }
@@ -201,6 +236,37 @@ void BaseCharts::add_extended_candidates(const DomainPoint& d, std::vector<Index
   for (const Index x : across_[d.face]) {
     if (x != kInvalidIndex) out.push_back(x);
   }
+}
+
+void BaseCharts::add_wide_candidates(const DomainPoint& d, std::vector<Index>& out) const {
+  if (d.face == kInvalidIndex) return;
+  out.insert(out.end(), face_charts_[d.face].begin(), face_charts_[d.face].end());
+  if (d.barycentric.minCoeff() > 0) return;
+  // On a base edge or vertex: the triangles around it that hold it too.
+  const auto t = hierarchy_.base.triangle(d.face);
+  for (int k = 0; k < 3; ++k) {
+    if (d.barycentric[k] == 0) continue;
+    for (const Index g : star_faces_[t[static_cast<std::size_t>(k)]]) {
+      const auto u = hierarchy_.base.triangle(g);
+      bool holds = true;
+      for (int j = 0; j < 3 && holds; ++j) {
+        holds = d.barycentric[j] == 0 || std::find(u.begin(), u.end(), t[static_cast<std::size_t>(j)]) != u.end();
+      }
+      if (holds) out.insert(out.end(), face_charts_[g].begin(), face_charts_[g].end());
+    }
+  }
+}
+
+std::size_t BaseCharts::extended_face_count(Index x) const { return star_faces_[x].size() + outer_[x].size(); }
+
+Index BaseCharts::extended_face(Index x, std::size_t i, std::array<Vec2, 3>& corners) const {
+  if (i < star_faces_[x].size()) {
+    corners = extended_corners(x, star_faces_[x][i]);
+    return star_faces_[x][i];
+  }
+  const Outer& outer = outer_[x][i - star_faces_[x].size()];
+  corners = outer.corners;
+  return outer.face;
 }
 
 Vec2 BaseCharts::domain_point(Index x, const DomainPoint& p) const {
@@ -218,6 +284,21 @@ double BaseCharts::locate_in_star(Index x, const Vec2& q, DomainPoint& out) cons
     if (w.minCoeff() > best) {
       best = w.minCoeff();
       out.face = f;
+      out.barycentric = w;
+    }
+  }
+  return best;
+}
+
+double BaseCharts::locate_in_extended(Index x, const Vec2& q, DomainPoint& out) const {
+  double best = -std::numeric_limits<double>::infinity();
+  std::array<Vec2, 3> c;
+  for (std::size_t i = 0; i < extended_face_count(x); ++i) {
+    const Index face = extended_face(x, i, c);
+    const Vec3 w = barycentric_2d(q, c[0], c[1], c[2]);
+    if (w.minCoeff() > best) {
+      best = w.minCoeff();
+      out.face = face;
       out.barycentric = w;
     }
   }

@@ -13,11 +13,16 @@
 /// spread when the conformal layout is not star-shaped). Every base triangle around X
 /// maps linearly into it, and so does every original vertex mapped into those triangles.
 ///
-/// The extended chart of X adds the base triangles across the rim of X's star, each unfolded flat across its rim
-/// edge with its own shape (a hinge map). Where base triangles are not much larger than the original triangles
-/// (the normal-cone rule keeps them small where the surface bends), an original triangle can reach beyond the
-/// star of every base vertex; the extended chart still holds it.
+/// The extended chart of X adds kOuterRings rings of base triangles around X's star, breadth first, each unfolded
+/// flat across the edge it shares with the ring before (a hinge map, keeping its 3D shape). Where base triangles
+/// are not much larger than the original triangles (the normal-cone rule keeps them small where the surface
+/// bends, CAD meshes have slivers across several of them), an original triangle can reach beyond the star of
+/// every base vertex; an extended chart still holds it.
 namespace meshlod::maps::detail {
+
+/// Rings of base triangles an extended chart adds around its star. joint.off's slivers span three base triangles
+/// past a star's rim (docs/MAPS.md); each ring costs a few dozen triangles per chart.
+inline constexpr int kOuterRings = 3;
 
 class BaseCharts {
  public:
@@ -32,12 +37,18 @@ class BaseCharts {
   bool domain_point_in(Index x, const DomainPoint& d, Vec2& out) const;
   /// Appends the base vertices whose charts may hold d (unsorted, with repeats).
   void add_candidates(const DomainPoint& d, std::vector<Index>& out) const;
-  /// Chart position of domain point d in X's extended chart; false if d lies neither in X's star nor in a base
-  /// triangle across its rim.
-  bool extended_point(Index x, const DomainPoint& d, Vec2& out) const;
-  /// Appends the base vertices whose extended charts may hold d: those of add_candidates() and the far corners
-  /// of the base triangles across d's triangle's edges.
+  /// Chart position of domain point d in X's extended chart up to `rings` rings past the star; false if d lies
+  /// neither in X's star nor in those rings.
+  bool extended_point(Index x, const DomainPoint& d, Vec2& out, int rings = kOuterRings) const;
+  /// Appends the base vertices whose first ring past the star may hold d: those of add_candidates() and the far
+  /// corners of the base triangles across d's triangle's edges.
   void add_extended_candidates(const DomainPoint& d, std::vector<Index>& out) const;
+  /// Appends every base vertex whose extended chart (all rings) holds d (unsorted, with repeats).
+  void add_wide_candidates(const DomainPoint& d, std::vector<Index>& out) const;
+  /// The base triangles of X's extended chart: count, and the i-th with its corners' chart positions (in the
+  /// order of the base triangle's corners).
+  [[nodiscard]] std::size_t extended_face_count(Index x) const;
+  Index extended_face(Index x, std::size_t i, std::array<Vec2, 3>& corners) const;
   /// The base vertices whose charts may hold all of `vertices` (original vertices), sorted, into `out`.
   void candidate_charts(std::span<const Index> vertices, std::vector<Index>& out) const;
   /// Chart position of a domain point whose triangle has X as a corner.
@@ -45,6 +56,8 @@ class BaseCharts {
   /// The base triangle around X holding chart point q, with q's barycentrics in it; the smallest barycentric
   /// tells how far inside (negative: outside X's star).
   double locate_in_star(Index x, const Vec2& q, DomainPoint& out) const;
+  /// The same over X's extended chart (star and outer rings, the first in breadth-first order on a tie).
+  double locate_in_extended(Index x, const Vec2& q, DomainPoint& out) const;
 
  private:
   const Hierarchy& hierarchy_;
@@ -52,13 +65,16 @@ class BaseCharts {
   std::vector<std::vector<std::pair<Index, Vec2>>> charts_;
   std::vector<std::uint8_t> is_open_;
   std::vector<std::vector<Index>> star_faces_;               ///< per base vertex: the base triangles around it
-  /// A base triangle across the rim of a star and the chart position of its corner off the rim.
+  /// A base triangle past the rim of a star, its ring (1: across the rim) and its corners' chart positions.
   struct Outer {
     Index face;
-    Index apex;
-    Vec2 position;
+    int ring;
+    std::array<Vec2, 3> corners;
   };
-  std::vector<std::vector<Outer>> outer_;             ///< per base vertex: the triangles across its star's rim
+  [[nodiscard]] std::array<Vec2, 3> extended_corners(Index x, Index face) const;
+
+  std::vector<std::vector<Outer>> outer_;             ///< per base vertex: the triangles past its star, by ring
+  std::vector<std::vector<Index>> face_charts_;       ///< per base triangle: the base vertices whose extended chart holds it
   std::vector<std::array<Index, 3>> across_;          ///< per base triangle: the far corner across each edge
 };
 

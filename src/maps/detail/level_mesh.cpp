@@ -30,11 +30,12 @@ Vec3 barycentric_2d(const Vec2& q, const Vec2& a, const Vec2& b, const Vec2& c) 
 }  // namespace
 
 LevelMesh::LevelMesh(const IndexedMesh& mesh, std::unordered_set<std::uint64_t> constrained_edges,
-                     double max_normal_cone_degrees)
+                     double max_normal_cone_degrees, bool keep_triangles_in_stars)
     : positions_(mesh.positions),
       constrained_(std::move(constrained_edges)),
       // cos(90°) rounds to 6e-17, not 0: test the degrees so that 90 and more leave only the no-fold test.
-      min_normal_cosine_(max_normal_cone_degrees >= 90 ? 0.0 : std::cos(max_normal_cone_degrees * std::numbers::pi / 180)) {
+      min_normal_cosine_(max_normal_cone_degrees >= 90 ? 0.0 : std::cos(max_normal_cone_degrees * std::numbers::pi / 180)),
+      keep_triangles_in_stars_(keep_triangles_in_stars) {
   const std::size_t face_count = mesh.face_count();
   faces_.reserve(2 * face_count);
   face_alive_.assign(face_count, 1);
@@ -45,6 +46,46 @@ LevelMesh::LevelMesh(const IndexedMesh& mesh, std::unordered_set<std::uint64_t> 
     faces_.push_back(mesh.triangle(f));
     for (const Index v : faces_.back()) vertex_faces_[v].push_back(static_cast<Index>(f));
   }
+  original_face_offsets_.assign(mesh.vertex_count() + 1, 0);
+  for (Index v = 0; v < mesh.vertex_count(); ++v) {
+    original_face_offsets_[v + 1] = original_face_offsets_[v] + static_cast<Index>(vertex_faces_[v].size());
+  }
+  original_faces_.reserve(3 * face_count);
+  for (Index v = 0; v < mesh.vertex_count(); ++v) {
+    original_faces_.insert(original_faces_.end(), vertex_faces_[v].begin(), vertex_faces_[v].end());
+  }
+}
+
+bool LevelMesh::keeps_triangles_in_stars(Index v, const Replacement& replacement) const {
+  // Where original vertex u lies after the removal: a coarser-level face, or (nullptr) u is a vertex of it.
+  auto face_of = [&](Index u) -> const Face* {
+    for (const auto& [p, point] : replacement.moved) {
+      if (p == u) return &replacement.faces[point.face];
+    }
+    return parameter_[u].face == kInvalidIndex ? nullptr : &faces_[parameter_[u].face];
+  };
+  // Whether u lies in the star of level vertex x after the removal.
+  auto in_star = [&](Index u, const Face* face, Index x) {
+    if (face != nullptr) return std::find(face->begin(), face->end(), x) != face->end();
+    if (u == x) return true;
+    if (x == v) return false;
+    return edge_exists(u, x) || std::any_of(replacement.faces.begin(), replacement.faces.end(), [&](const Face& f) {
+             return std::find(f.begin(), f.end(), u) != f.end() && std::find(f.begin(), f.end(), x) != f.end();
+           });
+  };
+  std::array<const Face*, 3> faces{};
+  for (const auto& [p, point] : replacement.moved) {
+    for (Index i = original_face_offsets_[p]; i < original_face_offsets_[p + 1]; ++i) {
+      const Face& t = faces_[original_faces_[i]];
+      for (std::size_t k = 0; k < 3; ++k) faces[k] = face_of(t[k]);
+      bool is_held = false;
+      for (const Index x : replacement.faces[point.face]) {
+        is_held = is_held || (in_star(t[0], faces[0], x) && in_star(t[1], faces[1], x) && in_star(t[2], faces[2], x));
+      }
+      if (!is_held) return false;
+    }
+  }
+  return true;
 }
 
 std::size_t LevelMesh::valence(Index v) const {
@@ -306,6 +347,7 @@ bool LevelMesh::try_remove(Index v, std::vector<Index>& neighbours) {
   for (std::size_t s = 0; s < sides.size(); ++s) {
     if (!retriangulate_side(v, r, sides[s], s == 0, replacement)) return false;
   }
+  if (keep_triangles_in_stars_ && !keeps_triangles_in_stars(v, replacement)) return false;
 
   for (const Index f : r.faces) {
     face_alive_[f] = 0;

@@ -27,9 +27,9 @@ class LevelMesh {
  public:
   /// Takes the finest level. Preconditions: `mesh` is a consistently oriented manifold triangle mesh without
   /// repeated-vertex faces, and `constrained_edges` holds its boundary edges and its feature edges.
-  /// `max_normal_cone_degrees`: see HierarchySettings.
+  /// `max_normal_cone_degrees`, `keep_triangles_in_stars`: see HierarchySettings.
   LevelMesh(const IndexedMesh& mesh, std::unordered_set<std::uint64_t> constrained_edges,
-            double max_normal_cone_degrees = 75);
+            double max_normal_cone_degrees = 75, bool keep_triangles_in_stars = false);
 
   [[nodiscard]] bool is_alive(Index v) const { return !vertex_faces_[v].empty(); }
   [[nodiscard]] std::size_t valence(Index v) const;
@@ -44,7 +44,9 @@ class LevelMesh {
   [[nodiscard]] const std::unordered_set<std::uint64_t>& constrained_edges() const { return constrained_; }
 
   /// Removes v if that keeps the mesh a valid manifold with the same topology and a one-to-one
-  /// parameterization (see the file comment); on success `neighbours` receives v's former neighbours.
+  /// parameterization (see the file comment), and, with keep_triangles_in_stars, every original triangle at a
+  /// moved vertex within the star of one vertex of the coarser level. On success `neighbours` receives v's former
+  /// neighbours.
   /// Returns false (and changes nothing) otherwise.
   bool try_remove(Index v, std::vector<Index>& neighbours);
 
@@ -83,17 +85,23 @@ class LevelMesh {
   /// Moves point p to `along` (0 at a, 1 at b) on the edge (a, b) of the new face of out.faces[first_face..] that
   /// holds it; false if none does.
   bool place_on_path(Index a, Index b, double along, std::size_t first_face, Replacement& out, Index p) const;
+  /// Whether every original triangle at a vertex the replacement moves still has its three vertices in the star
+  /// of one vertex of the coarser level (see try_remove()).
+  bool keeps_triangles_in_stars(Index v, const Replacement& replacement) const;
   /// Retriangulates one side of v's ring into `out`; false if that side cannot be removed.
   bool retriangulate_side(Index v, const Ring& ring, const Side& side, bool takes_centre, Replacement& out) const;
 
   const std::vector<Vec3>& positions_;
-  std::vector<Face> faces_;
+  std::vector<Face> faces_;  ///< the original triangles first (faces are never reused)
+  std::vector<Index> original_face_offsets_;  ///< CSR: original vertex -> its original triangles
+  std::vector<Index> original_faces_;
   std::vector<std::uint8_t> face_alive_;
   std::vector<std::vector<Index>> vertex_faces_;
   std::vector<std::vector<Index>> face_points_;  ///< removed original vertices whose Π lies in the face
   std::vector<DomainPoint> parameter_;
   std::unordered_set<std::uint64_t> constrained_;
   double min_normal_cosine_ = 0;  ///< cos(max_normal_cone_degrees), 0 when the cone is 90° or wider
+  bool keep_triangles_in_stars_ = false;
 };
 
 }  // namespace meshlod::maps::detail

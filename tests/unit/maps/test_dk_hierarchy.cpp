@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "maps_test_meshes.hpp"
+#include "meshlod/core/connectivity.hpp"
 #include "meshlod/core/error.hpp"
 #include "meshlod/core/generators.hpp"
 #include "meshlod/metrics/mesh_info.hpp"
@@ -62,6 +63,52 @@ TEST_P(HierarchyOnSuite, BaseDomainKeepsTopologyAndPiIsABijection) {
 
 INSTANTIATE_TEST_SUITE_P(Suite, HierarchyOnSuite, ::testing::Range(0, static_cast<int>(test::maps_suite().size())),
                          [](const auto& param_info) { return test::maps_suite()[static_cast<std::size_t>(param_info.param)].name; });
+
+// Original triangles whose three vertices lie in the closed star of no base vertex.
+std::size_t triangles_in_no_star(const IndexedMesh& mesh, const Hierarchy& h) {
+  const Connectivity base(h.base);
+  // The base vertices whose closed star holds original vertex v.
+  auto stars_of = [&](Index v) {
+    const DomainPoint& p = h.parameter[v];
+    const auto t = h.base.triangle(p.face);
+    std::set<Index> out;
+    for (int k = 0; k < 3; ++k) {
+      if (p.barycentric[k] == 1) {
+        out.insert(t[k]);
+        for (const Index w : base.one_ring(t[k])) out.insert(w);
+        return out;
+      }
+    }
+    out.insert(t.begin(), t.end());
+    for (int k = 0; k < 3; ++k) {
+      if (p.barycentric[k] != 0) continue;
+      // On the edge opposite corner k: the apex across it too.
+      const Index o = base.opposite(3 * p.face + static_cast<Index>((k + 1) % 3));
+      if (o != kInvalidIndex) out.insert(base.source(Connectivity::prev(o)));
+    }
+    return out;
+  };
+  std::size_t outside = 0;
+  for (Index f = 0; f < mesh.face_count(); ++f) {
+    const auto t = mesh.triangle(f);
+    const std::set<Index> a = stars_of(t[0]), b = stars_of(t[1]), c = stars_of(t[2]);
+    outside += std::none_of(a.begin(), a.end(), [&](Index x) { return b.count(x) != 0 && c.count(x) != 0; });
+  }
+  return outside;
+}
+
+TEST(Hierarchy, KeepTrianglesInStarsOnASliverTorus) {
+  // 8 segments around: each triangle spans 45° of the ring, longer than the plain hierarchy's base triangles are
+  // wide where the ring bends, so its vertices end up around no common base vertex (the failure mode of
+  // libcgal-demo's joint.off and b9_mesh).
+  const IndexedMesh mesh = generate::torus(8, 64);
+  const Hierarchy plain = build_hierarchy(mesh);
+  EXPECT_GT(triangles_in_no_star(mesh, plain), 0u);
+  const Hierarchy kept = build_hierarchy(mesh, {.keep_triangles_in_stars = true});
+  EXPECT_EQ(triangles_in_no_star(mesh, kept), 0u);
+  EXPECT_EQ(mesh_info(kept.base).genus, 1);
+  EXPECT_LT(kept.base.face_count(), mesh.face_count() / 2);
+}
 
 TEST(Hierarchy, NoOriginalTriangleIsFlippedInTheParameterDomain) {
   // Every original triangle keeps its orientation in each base-vertex chart that holds its three vertices

@@ -85,6 +85,22 @@ TEST(AdaptiveRemesh, MeetsTheBoundCrackFree) {
   }
 }
 
+TEST(AdaptiveRemesh, SliverTorusMeetsTheBoundBothWays) {
+  // Triangles spanning 45° of the ring (see Hierarchy.KeepTrianglesInStarsOnASliverTorus): with every original
+  // triangle in a base star, Π⁻¹ is continuous enough for E(t) to fall below the bound, and E(t) measures the
+  // flat triangles' distance to the surface as well as the surface's to them.
+  const IndexedMesh mesh = generate::torus(8, 64);
+  const Hierarchy h = build_hierarchy(mesh, {.keep_triangles_in_stars = true});
+  const RemeshResult r = adaptive_remesh(mesh, h, {.tolerance = 0.01});
+  EXPECT_TRUE(r.is_bound_met);
+  EXPECT_EQ(r.approximate_points, 0u);
+  EXPECT_LT(r.mesh.face_count(), mesh.face_count());
+  expect_watertight_like(r.mesh, mesh);
+  const CompareResult c = compare(mesh, r.mesh, {.samples = 20000, .per_vertex_error = true});
+  for (Index v = 0; v < mesh.vertex_count(); ++v) EXPECT_LE(c.a_vertex_distance[v], r.bound * (1 + 1e-6)) << v;
+  EXPECT_LE(c.b_to_a.max, r.bound * 1.1);
+}
+
 TEST(AdaptiveRemesh, TighterToleranceRefinesMore) {
   const test::MapsMesh subject = test::maps_suite()[2];
   const Hierarchy h = build_hierarchy(subject.mesh);
