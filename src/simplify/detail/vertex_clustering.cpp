@@ -16,7 +16,7 @@ namespace {
 // A locked vertex v gets the key kLockedBit | v instead of its cell's (cell keys leave the top bit free).
 constexpr std::uint64_t kLockedBit = std::uint64_t{1} << 63;
 constexpr int kMaxPasses = 32;       // first search, grid shift 0
-constexpr int kShiftPasses = 8;      // each further grid shift
+constexpr int kShiftPasses = 4;      // each further grid shift (a fresh shift finds more than a longer search)
 constexpr double kJump = 1e-3;       // a measured bracket this narrow (relative) holds a jump of the count
 constexpr double kTolerance = 0.01;  // the promise: output within 1 % of the target
 
@@ -440,7 +440,8 @@ void cluster_vertices(IndexedMesh& mesh, const SimplifySettings& settings, const
                                     cancelled);
       // A count that jumps over the target window near the best size: shift the grid by fractions of a cell
       // (a van der Corput sequence, so each shift falls between the earlier ones) and search again from there.
-      for (const double shift : {0.5, 0.25, 0.75, 0.125, 0.625, 0.375, 0.875}) {
+      for (const double shift : {0.5, 0.25, 0.75, 0.125, 0.625, 0.375, 0.875, 0.0625, 0.5625, 0.3125, 0.8125,
+                                 0.1875, 0.6875, 0.4375}) {
         if (found || cancelled || distance_to(best.faces, target) <= kTolerance * static_cast<double>(target)) break;
         const double hi_shift = std::min(h_hi, extent / (1.0 - shift));
         found = search_cell_size(search, target, shift, h_min, hi_shift, best.h, kShiftPasses, best,

@@ -30,7 +30,7 @@ namespace meshlod::detail {
 /// Fills every field of `result` except input_*, time_ms (the caller's). `collapses` counts the input vertices
 /// merged into another one (input_vertices − output_vertices). The observer's per-collapse callbacks are not
 /// called (clustering merges whole cells at once); locked vertices stay, each as a cell of its own;
-/// preserve_boundary and threads are ignored. Deterministic. O(V + F) per search pass, at most 32 + 7·8 passes.
+/// preserve_boundary and threads are ignored. Deterministic. O(V + F) per search pass, at most 32 + 14·4 passes.
 void cluster_vertices(IndexedMesh& mesh, const SimplifySettings& settings, const StopRule& stop,
                       SimplifyResult& result);
 

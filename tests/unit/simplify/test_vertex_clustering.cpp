@@ -108,7 +108,7 @@ TEST(Cluster, TargetFacesWithinOnePercent) {
 }
 
 // An axis-aligned cube's counts are quantised (whole rows of cells cross its flat faces at once): no grid, shifted
-// or not, gives 246 faces. The search ends within its budget (32 + 7 × 8 passes, one progress call each, plus the
+// or not, gives 246 faces. The search ends within its budget (32 + 14 × 4 passes, one progress call each, plus the
 // final call) and says that it stopped short instead of claiming the target.
 TEST(Cluster, UnreachableTargetEndsWithinThePassBudgetAndSaysSo) {
   const IndexedMesh input = generate::cube(64);
@@ -123,7 +123,7 @@ TEST(Cluster, UnreachableTargetEndsWithinThePassBudgetAndSaysSo) {
   const SimplifyResult r = simplify(mesh, s);
   EXPECT_EQ(r.stop_reason, StopReason::no_legal_collapse);
   EXPECT_GT(std::abs(static_cast<double>(r.output_faces) - 246.0), 0.01 * 246.0);
-  EXPECT_LE(calls, 32 + 7 * 8 + 1);
+  EXPECT_LE(calls, 32 + 14 * 4 + 1);
   expect_valid(input, mesh, r);
 }
 
