@@ -130,7 +130,7 @@ class AdaptiveRemesher {
     // Refinement for the error stops at a budget of triangles (closure still completes, so the remesh stays
     // crack-free): where Π⁻¹ falls back to a nearest triangle, E(t) need not shrink with t, and splitting on
     // would fill a region down to max_level (4^12 triangles per base triangle; joint.off at 45° ran for minutes).
-    const std::size_t budget = std::max<std::size_t>(64 * original_.face_count(), std::size_t{1} << 16);
+    const std::size_t budget = std::max<std::size_t>(16 * original_.face_count(), std::size_t{1} << 16);
     for (std::size_t i = 0; i < nodes_.size(); ++i) enqueue(i);
     while (!work_.empty()) {
       const std::size_t i = work_.back();

@@ -36,7 +36,7 @@ struct RemeshResult {
   /// Largest E(t) over the output triangles (absolute units): the vertex-to-remesh bound the remesh guarantees.
   double estimated_error = 0;
   bool is_bound_met = true;      ///< adaptive: every triangle has E(t) ≤ bound (false when max_level or the
-                                 ///< triangle budget, 64 × the input's faces, stopped it)
+                                 ///< triangle budget, max(16 × the input's faces, 2^16), stopped it)
   double seconds = 0;
 };
 

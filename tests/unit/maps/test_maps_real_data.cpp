@@ -41,7 +41,7 @@ TEST(MapsRealData, FandiskAgainstThePaper) {
 // libcgal-demo's joint.off at a 45° cone: a base of nearly the input's size, with slivers whose vertices map up to
 // three base triangles past a star's rim. Π⁻¹ left gaps there (points placed on a nearest triangle, where E(t)
 // does not shrink with t) until the extended charts reached three rings; refinement used to fill those regions
-// down to level 12 for minutes; it stops at its budget of max(64 · input faces, 2^16) domain triangles, crack-free.
+// down to level 12 for minutes; it stops at its budget of max(16 · input faces, 2^16) domain triangles, crack-free.
 TEST(MapsRealData, JointRefinementStopsAtItsBudgetAndStaysCrackFree) {
   const char* cache = std::getenv("MESHLOD_DATA_CACHE");
   if (cache == nullptr) GTEST_SKIP() << "MESHLOD_DATA_CACHE not set";
@@ -50,7 +50,7 @@ TEST(MapsRealData, JointRefinementStopsAtItsBudgetAndStaysCrackFree) {
   const IndexedMesh joint = read_mesh(file);
   const Hierarchy h = build_hierarchy(joint, {.max_normal_cone_degrees = 45});
   const RemeshResult r = adaptive_remesh(joint, h, {.tolerance = 0.01, .max_level = 12});
-  const std::size_t budget = std::max<std::size_t>(64 * joint.face_count(), std::size_t{1} << 16);
+  const std::size_t budget = std::max<std::size_t>(16 * joint.face_count(), std::size_t{1} << 16);
   // Leaves are at most the nodes; closure after the budget adds a bounded layer.
   EXPECT_LT(r.mesh.face_count(), 2 * budget);
   EXPECT_EQ(r.approximate_points, 0u);
