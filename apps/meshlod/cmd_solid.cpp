@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "meshlod/metrics/compare.hpp"
 #include "meshlod/metrics/mesh_info.hpp"
+#include "meshlod/metrics/self_intersections.hpp"
 #include "meshlod/solid/reconstruct_solid.hpp"
 
 namespace meshlod::cli {
@@ -89,6 +90,7 @@ Action add_solid_command(CLI::App& app) {
       const std::string path = levels.size() == 1 ? options->output : level_path(options->output, k);
       write_mesh(p.mesh, path, options->write);
       const MeshInfo info = mesh_info(p.mesh);
+      const std::size_t self_intersections = find_self_intersections(p.mesh, 0).pairs;
       const CompareResult distance = compare(input, p.mesh, {.samples = options->samples, .threads = options->threads});
       Json level;
       level["level"] = k;
@@ -104,15 +106,16 @@ Action add_solid_command(CLI::App& app) {
       level["components"] = info.components;
       level["manifold"] = info.manifold;
       level["closed"] = info.closed;
+      level["self_intersections"] = self_intersections;
       level["seconds"] = p.seconds;
       j["levels"].push_back(level);
       print_line(options->common,
                  fmt::format("  level {}: {} octree nodes, {} faces, max error {:.6g} (bound {:.6g}), genus {}, "
-                             "{} components, {}, {:.3f} s -> {}",
+                             "{} components, {}, {} self-intersecting face pairs, {:.3f} s -> {}",
                              k, p.octree_nodes, p.mesh.face_count(), distance.hausdorff, p.error_bound,
                              info.genus ? std::to_string(*info.genus) : std::string("-"), info.components,
-                             info.manifold && info.closed ? "closed manifold" : "NOT a closed manifold", p.seconds,
-                             path));
+                             info.manifold && info.closed ? "closed manifold" : "NOT a closed manifold",
+                             self_intersections, p.seconds, path));
     }
     if (options->common.json) print_json(j);
     return static_cast<int>(kSuccess);

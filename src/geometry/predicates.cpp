@@ -15,6 +15,7 @@ namespace {
 constexpr double kEpsilon = 0x1p-53;  // half an ulp of 1
 constexpr double kOrientBound = (3.0 + 16.0 * kEpsilon) * kEpsilon;
 constexpr double kInCircleBound = (10.0 + 96.0 * kEpsilon) * kEpsilon;
+constexpr double kOrient3dBound = (7.0 + 56.0 * kEpsilon) * kEpsilon;
 
 inline void two_sum(double a, double b, double& x, double& y) {
   x = a + b;
@@ -235,6 +236,40 @@ double incircle_exact(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d
   expansion_sum(ta, tb, tab);
   expansion_sum(tab, tc, total);
   return total.sign_value();
+}
+
+double orient3d_exact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const Expansion<2> adx = difference(a.x(), d.x()), ady = difference(a.y(), d.y()), adz = difference(a.z(), d.z());
+  const Expansion<2> bdx = difference(b.x(), d.x()), bdy = difference(b.y(), d.y()), bdz = difference(b.z(), d.z());
+  const Expansion<2> cdx = difference(c.x(), d.x()), cdy = difference(c.y(), d.y()), cdz = difference(c.z(), d.z());
+  // det = adx * (bdy*cdz - bdz*cdy) + bdx * (cdy*adz - cdz*ady) + cdx * (ady*bdz - adz*bdy)
+  Expansion<64> ta, tb, tc;
+  Expansion<128> tab;
+  Expansion<192> total;
+  expansion_product(adx, det2(bdy, bdz, cdy, cdz), ta);
+  expansion_product(bdx, det2(cdy, cdz, ady, adz), tb);
+  expansion_product(cdx, det2(ady, adz, bdy, bdz), tc);
+  expansion_sum(ta, tb, tab);
+  expansion_sum(tab, tc, total);
+  return total.sign_value();
+}
+
+double orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const double adx = a.x() - d.x(), ady = a.y() - d.y(), adz = a.z() - d.z();
+  const double bdx = b.x() - d.x(), bdy = b.y() - d.y(), bdz = b.z() - d.z();
+  const double cdx = c.x() - d.x(), cdy = c.y() - d.y(), cdz = c.z() - d.z();
+  const double bdycdz = bdy * cdz, bdzcdy = bdz * cdy;
+  const double cdyadz = cdy * adz, cdzady = cdz * ady;
+  const double adybdz = ady * bdz, adzbdy = adz * bdy;
+  const double det = adx * (bdycdz - bdzcdy) + bdx * (cdyadz - cdzady) + cdx * (adybdz - adzbdy);
+  const double permanent = (std::abs(bdycdz) + std::abs(bdzcdy)) * std::abs(adx) +
+                           (std::abs(cdyadz) + std::abs(cdzady)) * std::abs(bdx) +
+                           (std::abs(adybdz) + std::abs(adzbdy)) * std::abs(cdx);
+  const double bound = kOrient3dBound * permanent;
+  if (det > bound || -det > bound) return det;
+  const double exact = orient3d_exact(a, b, c, d);
+  if (exact == 0.0) return 0.0;
+  return std::copysign(std::max(std::abs(det), std::abs(exact)), exact);
 }
 
 double orient2d(const Vec2& a, const Vec2& b, const Vec2& c) {

@@ -11,22 +11,10 @@
 namespace meshlod {
 namespace {
 
-/// Sign of det[a − d; b − d; c − d] (> 0 when d lies below the plane of a, b, c seen counter-clockwise), 0 when
-/// the double value is within Shewchuk's static error bound of zero (orient3d's errboundA).
-int orientation(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  const Vec3 ad = a - d, bd = b - d, cd = c - d;
-  const double bc_x = bd[1] * cd[2] - bd[2] * cd[1], bc_y = bd[2] * cd[0] - bd[0] * cd[2];
-  const double bc_z = bd[0] * cd[1] - bd[1] * cd[0];
-  const double det = ad[0] * bc_x + ad[1] * bc_y + ad[2] * bc_z;
-  const double permanent = std::abs(ad[0]) * (std::abs(bd[1] * cd[2]) + std::abs(bd[2] * cd[1])) +
-                           std::abs(ad[1]) * (std::abs(bd[2] * cd[0]) + std::abs(bd[0] * cd[2])) +
-                           std::abs(ad[2]) * (std::abs(bd[0] * cd[1]) + std::abs(bd[1] * cd[0]));
-  constexpr double kBound = 7.771561172376103e-16;  // (7 + 56 ε) ε, ε = 2^-53
-  if (std::abs(det) <= kBound * permanent) return 0;
-  return det > 0 ? 1 : -1;
-}
-
 int sign(double x) { return (x > 0) - (x < 0); }
+
+/// Exact sign of det[a − d; b − d; c − d].
+int orientation(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) { return sign(orient3d(a, b, c, d)); }
 
 /// Whether segments pq and rs of the plane meet (touching and collinear overlap included).
 bool segments_meet(const Vec2& p, const Vec2& q, const Vec2& r, const Vec2& s) {

@@ -3,8 +3,8 @@
 //
 //   tree  <- a bounding-box hierarchy over the triangles (median splits of the centroids, 4 per leaf)
 //   for each triangle t (in parallel): every triangle u > t whose box meets t's, sharing no vertex index with t:
-//     meets(t, u) <- some edge of either crosses the other (orientations of the edge's ends against the plane and
-//                    of the plane's corners around the edge; coplanar pairs in the plane of the dominant axis)
+//     meets(t, u) <- some edge of either crosses the other (exact orientations of the edge's ends against the plane
+//                    and of the plane's corners around the edge; coplanar pairs in the plane of the dominant axis)
 // Two faces of a closed 2-manifold that share no vertex meet only where the surface passes through itself, so the
 // count is 0 for an embedded surface. Pairs sharing a vertex or an edge are not tested (a fold there is a flipped
 // face, which mesh_info() and the simplifiers' flip checks see).
@@ -23,9 +23,8 @@ struct SelfIntersections {
 };
 
 /// The vertex-disjoint triangle pairs of `mesh` (polygons triangulated as core's triangulate() does) that meet,
-/// touching included. Orientations are evaluated in doubles with Shewchuk's static error bound: one within
-/// rounding of zero is taken as zero, so near-touching pairs count as meeting (the count errs on the side of
-/// reporting). O(T log T) for a surface whose triangles are not stacked on each other; threads from TBB.
+/// touching included. Exact for the given doubles (orient3d and orient2d with exact signs). O(T log T) for a
+/// surface whose triangles are not stacked on each other; threads from TBB.
 [[nodiscard]] SelfIntersections find_self_intersections(const IndexedMesh& mesh, std::size_t max_examples = 16);
 
 }  // namespace meshlod

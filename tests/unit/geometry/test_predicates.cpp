@@ -256,3 +256,51 @@ TEST(Predicates, ExactZeroForCollinearAndCocircularGrids) {
 
 }  // namespace
 }  // namespace meshlod
+
+namespace meshlod {
+namespace {
+
+/// det[a − d; b − d; c − d] of integer points with __int128.
+int orient3d_exact_int(const std::array<std::int64_t, 3>& a, const std::array<std::int64_t, 3>& b,
+                       const std::array<std::int64_t, 3>& c, const std::array<std::int64_t, 3>& d) {
+  i128 ad[3], bd[3], cd[3];
+  for (int k = 0; k < 3; ++k) {
+    ad[k] = a[k] - d[k];
+    bd[k] = b[k] - d[k];
+    cd[k] = c[k] - d[k];
+  }
+  const i128 det = ad[0] * (bd[1] * cd[2] - bd[2] * cd[1]) + ad[1] * (bd[2] * cd[0] - bd[0] * cd[2]) +
+                   ad[2] * (bd[0] * cd[1] - bd[1] * cd[0]);
+  return sign(det);
+}
+
+// Points d = b + c − a (coplanar) moved by −1, 0 or +1 along z, coordinates near 2^25: the products overflow the
+// double mantissa, so the filter cannot decide and the expansions give the sign.
+TEST(Predicates, Orient3dNearCoplanarMatchesExactIntegers) {
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<std::int64_t> coordinate(-(std::int64_t{1} << 25), std::int64_t{1} << 25);
+  int naive_wrong = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::array<std::int64_t, 3> a, b, c, d;
+    for (int k = 0; k < 3; ++k) {
+      a[k] = coordinate(rng);
+      b[k] = coordinate(rng);
+      c[k] = coordinate(rng);
+      d[k] = b[k] + c[k] - a[k];
+    }
+    d[2] += trial % 3 - 1;
+    const auto v = [](const std::array<std::int64_t, 3>& p) {
+      return Vec3(static_cast<double>(p[0]), static_cast<double>(p[1]), static_cast<double>(p[2]));
+    };
+    const int expected = orient3d_exact_int(a, b, c, d);
+    ASSERT_EQ(sign(orient3d(v(a), v(b), v(c), v(d))), expected) << trial;
+    ASSERT_EQ(sign(orient3d(v(b), v(a), v(c), v(d))), -expected) << trial;
+    ASSERT_EQ(sign(orient3d_exact(v(a), v(b), v(c), v(d))), expected) << trial;
+    const Vec3 ad = v(a) - v(d), bd = v(b) - v(d), cd = v(c) - v(d);
+    naive_wrong += sign(ad.dot(bd.cross(cd))) != expected;
+  }
+  EXPECT_GT(naive_wrong, 0) << "the test should exercise cases the plain evaluation gets wrong";
+}
+
+}  // namespace
+}  // namespace meshlod
