@@ -8,7 +8,9 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <bit>
+#include <cstdint>
 #include <cstring>
 
 #include "io/detail/common.hpp"
@@ -75,11 +77,70 @@ class Welder {
   std::size_t mask_ = 0;
 };
 
-float load_le_float(const unsigned char* p) {
-  std::uint32_t bits = static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 |
-                       static_cast<std::uint32_t>(p[2]) << 16 | static_cast<std::uint32_t>(p[3]) << 24;
-  return std::bit_cast<float>(bits);
-}
+/// Welds binary STL corners by the bits of their float coordinates, as Welder does by their doubles (a float
+/// converts to a distinct double, so the same corners weld, in the same order). Each slot holds the bits beside the
+/// vertex index: a lookup reads one slot, where Welder reads a slot and then the position it names.
+class FloatWelder {
+ public:
+  explicit FloatWelder(std::size_t expected_vertices) {
+    std::size_t capacity = 16;
+    while (capacity < expected_vertices * 2) capacity *= 2;
+    io_detail::reserve_in_huge_pages(slots_, capacity);
+    slots_.assign(capacity, Slot{});
+    mask_ = capacity - 1;
+  }
+
+  /// `bits` are a finite corner's x, y, z.
+  Index add(IndexedMesh& mesh, std::array<std::uint32_t, 3> bits) {
+    for (std::uint32_t& b : bits) b = b == 0x80000000u ? 0 : b;  // -0 welds with +0
+    std::size_t h = hash(bits) & mask_;
+    while (true) {
+      const Slot& slot = slots_[h];
+      if (slot.index == kInvalidIndex) break;
+      if (slot.bits == bits) return slot.index;
+      h = (h + 1) & mask_;
+    }
+    const auto index = static_cast<Index>(mesh.positions.size());
+    mesh.positions.emplace_back(static_cast<double>(std::bit_cast<float>(bits[0])),
+                                static_cast<double>(std::bit_cast<float>(bits[1])),
+                                static_cast<double>(std::bit_cast<float>(bits[2])));
+    slots_[h] = Slot{bits, index};
+    if (mesh.positions.size() * 2 > slots_.size()) grow();
+    return index;
+  }
+
+ private:
+  struct Slot {
+    std::array<std::uint32_t, 3> bits{};
+    Index index = kInvalidIndex;
+  };
+
+  static std::size_t hash(const std::array<std::uint32_t, 3>& bits) {
+    std::uint64_t h = (std::uint64_t{bits[0]} << 32 | bits[1]) * 0x9e3779b97f4a7c15ull;
+    h ^= (h >> 29) + bits[2] * 0xff51afd7ed558ccdull;
+    h ^= h >> 33;
+    h *= 0xc4ceb9fe1a85ec53ull;
+    h ^= h >> 33;
+    return static_cast<std::size_t>(h);
+  }
+
+  void grow() {
+    std::vector<Slot> old = std::move(slots_);
+    slots_ = {};
+    io_detail::reserve_in_huge_pages(slots_, old.size() * 2);
+    slots_.assign(old.size() * 2, Slot{});
+    mask_ = slots_.size() - 1;
+    for (const Slot& slot : old) {
+      if (slot.index == kInvalidIndex) continue;
+      std::size_t h = hash(slot.bits) & mask_;
+      while (slots_[h].index != kInvalidIndex) h = (h + 1) & mask_;
+      slots_[h] = slot;
+    }
+  }
+
+  std::vector<Slot> slots_;
+  std::size_t mask_ = 0;
+};
 
 std::uint32_t load_le_u32(const unsigned char* p) {
   return static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 |
@@ -122,16 +183,19 @@ IndexedMesh read_binary(std::span<const std::byte> data, const std::string& name
   io_detail::reserve_in_huge_pages(mesh.indices, static_cast<std::size_t>(count) * 3);
   mesh.indices.assign(static_cast<std::size_t>(count) * 3, 0);
   io_detail::reserve_in_huge_pages(mesh.positions, static_cast<std::size_t>(count) / 2 + 3);
-  Welder welder(static_cast<std::size_t>(count) / 2 + 3);
+  FloatWelder welder(static_cast<std::size_t>(count) / 2 + 3);
   for (std::size_t t = 0; t < count; ++t) {
     const unsigned char* facet = bytes + 84 + 50 * t + 12;  // skip the normal
     for (int k = 0; k < 3; ++k) {
-      const Vec3 p(load_le_float(facet + 12 * k), load_le_float(facet + 12 * k + 4), load_le_float(facet + 12 * k + 8));
-      if (!p.allFinite()) {
+      const unsigned char* at = facet + 12 * k;
+      const std::array<std::uint32_t, 3> bits{load_le_u32(at), load_le_u32(at + 4), load_le_u32(at + 8)};
+      constexpr std::uint32_t kExponent = 0x7f800000u;  // all ones: infinite or NaN
+      if ((bits[0] & kExponent) == kExponent || (bits[1] & kExponent) == kExponent ||
+          (bits[2] & kExponent) == kExponent) {
         throw IoError(name, FileLocation{{}, 84 + 50 * t + 12 + 12 * static_cast<std::size_t>(k)},
                       fmt::format("triangle {} has a non-finite vertex coordinate", t));
       }
-      mesh.indices[3 * t + static_cast<std::size_t>(k)] = welder.add(mesh, p);
+      mesh.indices[3 * t + static_cast<std::size_t>(k)] = welder.add(mesh, bits);
     }
   }
   return mesh;

@@ -1,6 +1,7 @@
 // Every header variant and syntax form each reader accepts.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -281,6 +282,29 @@ TEST(StlReader, BinaryThatStartsWithSolidIsReadAsBinary) {
   const IndexedMesh m = parse(bytes, FileFormat::stl);
   EXPECT_EQ(m.face_count(), 12u);
   EXPECT_EQ(m.vertex_count(), 8u);  // welded
+}
+
+TEST(StlReader, BinaryIsWeldedByExactPositionWithMinusZeroAsZero) {
+  // Corners as float triples, three per triangle; a binary STL of them (normals 0, attribute bytes 0).
+  std::vector<std::array<float, 3>> corners = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, -0.0f}};
+  const float above_one = std::nextafter(1.0f, 2.0f);  // a distinct float next to 1: a vertex of its own
+  corners.insert(corners.end(), {{above_one, 0, 0}, {1, 1, 0}, {0, 1, 0}});
+  // A soup of 300 triangles of fresh corners: more vertices than the table was sized for (half the triangles).
+  for (int k = 0; k < 900; ++k) corners.push_back({static_cast<float>(k), 2, 3});
+  const auto triangles = static_cast<std::uint32_t>(corners.size() / 3);
+  std::string bytes(84 + 50 * std::size_t{triangles}, '\0');
+  std::memcpy(bytes.data() + 80, &triangles, 4);  // little-endian machine, as write_stl assumes
+  for (std::size_t c = 0; c < corners.size(); ++c) {
+    std::memcpy(bytes.data() + 84 + 50 * (c / 3) + 12 + 12 * (c % 3), corners[c].data(), 12);
+  }
+  const IndexedMesh m = parse(bytes, FileFormat::stl);
+  ASSERT_EQ(m.face_count(), triangles);
+  EXPECT_EQ(m.vertex_count(), 5u + 900u);
+  EXPECT_EQ(m.triangle(1), (std::array<Index, 3>{1, 3, 2}));
+  EXPECT_EQ(m.triangle(2), (std::array<Index, 3>{4, 3, 2}));
+  EXPECT_EQ(m.positions[4], Vec3(static_cast<double>(above_one), 0, 0));
+  EXPECT_FALSE(std::signbit(m.positions[2].z()));  // the first corner seen is kept
+  EXPECT_EQ(m.triangle(3), (std::array<Index, 3>{5, 6, 7}));
 }
 
 TEST(StlReader, AsciiIsWeldedByExactPositionAndMultipleSolidsAreRead) {
