@@ -20,7 +20,7 @@ limit=${TIMEOUT:-600}
 threads=${THREADS:-1}
 samples=${SAMPLES:-200000}
 mkdir -p "$work"
-results="$work/results.tsv"  # file method level faces bound a_to_b b_to_a closed manifold oriented genus input_genus
+results="$work/results.tsv"  # columns: see the awk below
 : >"$results"
 refused="$work/refused.tsv"  # file exit message closed manifold oriented (of the input, by meshlod info)
 : >"$refused"
@@ -48,13 +48,15 @@ for file in "$data"/*.off; do
       path=$(jq -r ".levels[] | select(.level == $level) | .output" <<<"$report")
       bound=$(jq -r ".levels[] | select(.level == $level) | .error_bound" <<<"$report")
       faces=$(jq -r ".levels[] | select(.level == $level) | .faces" <<<"$report")
+      crossing=$(jq -r ".levels[] | select(.level == $level) | .self_intersections" <<<"$report")
       distance=$(run compare "$file" "$path" --json --threads "$threads" --samples "$samples" 2>/dev/null) || distance='{}'
       topology=$(run info "$path" --json --keep-polygons 2>/dev/null) || topology='{}'
       a_to_b=$(jq -r '.a_to_b.max // "nan"' <<<"$distance")
       b_to_a=$(jq -r '.b_to_a.max // "nan"' <<<"$distance")
-      printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$method" "$level" "$faces" "$bound" "$a_to_b" "$b_to_a" \
-        "$(jq -r '[.closed, .manifold, .oriented, (.genus // "-"), .nonmanifold_edges, .nonmanifold_vertices,
-                   .boundary_edges] | map(tostring) | join("\t")' <<<"$topology")" "$input_genus" >>"$results"
+      printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$method" "$level" "$faces" "$bound" "$a_to_b" \
+        "$b_to_a" "$(jq -r '[.closed, .manifold, .oriented, (.genus // "-"), .nonmanifold_edges,
+                   .nonmanifold_vertices, .boundary_edges] | map(tostring) | join("\t")' <<<"$topology")" \
+        "$input_genus" "$crossing" >>"$results"
       rm -f "$path"
     done
   done
@@ -62,6 +64,7 @@ done
 
 # Failures with their reasons. Columns: 1 file 2 method 3 level 4 faces 5 bound 6 P->P_k 7 P_k->P 8 closed
 # 9 manifold 10 oriented 11 genus 12 non-manifold edges 13 non-manifold vertices 14 boundary edges 15 input genus
+# 16 self-intersecting face pairs
 awk -F'\t' '{
   reasons = ""
   if (!($6 <= $5)) reasons = reasons sprintf(" P->P_k %.4g = %.3f x bound;", $6, $6 / $5)
@@ -69,17 +72,21 @@ awk -F'\t' '{
   if ($8 != "true") reasons = reasons sprintf(" not closed (%s boundary edges);", $14)
   if ($9 != "true") reasons = reasons sprintf(" not manifold (%s edges, %s vertices);", $12, $13)
   if ($10 != "true") reasons = reasons " not oriented;"
+  if ($16 != "0") reasons = reasons sprintf(" %s self-intersecting face pairs;", $16)
   if (reasons != "") printf "FAIL %s %s level %s:%s\n", $1, $2, $3, reasons
 }' "$results"
 
 echo
-echo "method level runs within_bound closed_manifold genus_above_input"
+echo "method level runs within_bound closed_manifold genus_above_input self_intersecting"
 awk -F'\t' '{
   key = $2 " " $3; runs[key]++
   if ($6 <= $5 && $7 <= $5) bound[key]++
   if ($8 == "true" && $9 == "true" && $10 == "true") manifold[key]++
   if ($11 != "-" && $15 != "-" && $11 + 0 > $15 + 0) handles[key]++
-} END { for (k in runs) printf "%s %d %d %d %d\n", k, runs[k], bound[k], manifold[k], handles[k] }' "$results" | sort
+  if ($16 != "0") crossing[key]++
+} END {
+  for (k in runs) printf "%s %d %d %d %d %d\n", k, runs[k], bound[k], manifold[k], handles[k], crossing[k]
+}' "$results" | sort
 echo
 echo "refused: $(wc -l <"$refused") files (input closed/manifold/oriented by meshlod info):"
 awk -F'\t' '{ printf "  %s exit %s closed=%s manifold=%s oriented=%s: %s\n", $1, $2, $4, $5, $6, $3 }' "$refused"
