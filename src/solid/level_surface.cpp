@@ -402,20 +402,53 @@ LevelSurface build_level_surface(const SolidOctree& octree, int level, bool with
   // edge is an edge of no refined cell, so edges of different depths never share a key).
   std::vector<std::uint64_t> loop_edge_keys;
   std::vector<int> loop_edge_depth;
-  for (const auto& [d, cell] : active) {
-    const Coords c = SolidOctree::coords(cell);
-    const double side = std::ldexp(1.0, octree.depth() - d);
-    const unsigned inside = inside_bits(d, c);
-    unsigned joined = 0;
+  // The ambiguous faces of the cells with loops, each decided once (two cells share it, and decide alike) and in
+  // parallel: (lower corner key, depth · 3 + axis) -> whether it joins its inside corners.
+  struct AmbiguousFace {
+    std::pair<std::uint64_t, int> key;
+    bool corner_00_inside = false;
+  };
+  std::vector<AmbiguousFace> ambiguous_list;
+  const auto for_each_ambiguous_face = [&](int d, const Coords& c, unsigned inside, auto&& visit) {
     const unsigned ambiguous = ambiguous_faces(inside);
     for (int face = 0; face < 6; ++face) {
       if (((ambiguous >> face) & 1) == 0) continue;
       const int axis = face / 2;
       Coords lower = c;
       lower[axis] += face % 2;
-      const bool corner_00_inside = ((inside >> ((face % 2) << axis)) & 1) != 0;
-      if (joins_inside_corners(field, octree, lower, axis, side, corner_00_inside)) joined |= 1u << face;
+      visit(face, std::pair{corner_key(lower), d * 3 + axis}, ((inside >> ((face % 2) << axis)) & 1) != 0);
     }
+  };
+  for (const auto& [d, cell] : active) {
+    const Coords c = SolidOctree::coords(cell);
+    for_each_ambiguous_face(d, c, inside_bits(d, c), [&](int, std::pair<std::uint64_t, int> key, bool corner_00) {
+      ambiguous_list.push_back({key, corner_00});
+    });
+  }
+  std::sort(ambiguous_list.begin(), ambiguous_list.end(),
+            [](const AmbiguousFace& x, const AmbiguousFace& y) { return x.key < y.key; });
+  ambiguous_list.erase(std::unique(ambiguous_list.begin(), ambiguous_list.end(),
+                                   [](const AmbiguousFace& x, const AmbiguousFace& y) { return x.key == y.key; }),
+                       ambiguous_list.end());
+  std::vector<std::uint8_t> joins(ambiguous_list.size());
+  tbb::parallel_for(std::size_t{0}, ambiguous_list.size(), [&](std::size_t n) {
+    const auto& [key, code] = ambiguous_list[n].key;
+    const int d = code / 3;
+    joins[n] = joins_inside_corners(field, octree, SolidOctree::coords(key), code % 3,
+                                    std::ldexp(1.0, octree.depth() - d), ambiguous_list[n].corner_00_inside);
+  });
+  for (const auto& [d, cell] : active) {
+    const Coords c = SolidOctree::coords(cell);
+    const double side = std::ldexp(1.0, octree.depth() - d);
+    const unsigned inside = inside_bits(d, c);
+    unsigned joined = 0;
+    for_each_ambiguous_face(d, c, inside, [&](int face, std::pair<std::uint64_t, int> key, bool) {
+      const auto it = std::lower_bound(ambiguous_list.begin(), ambiguous_list.end(), key,
+                                       [](const AmbiguousFace& x, const std::pair<std::uint64_t, int>& k) {
+                                         return x.key < k;
+                                       });
+      if (joins[static_cast<std::size_t>(it - ambiguous_list.begin())] != 0) joined |= 1u << face;
+    });
     const std::array<int, 12> next = loop_successors(inside, joined);
     std::array<bool, 12> used{};
     for (int start = 0; start < 12; ++start) {
