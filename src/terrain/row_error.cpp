@@ -87,12 +87,24 @@ double block_max_error(const double* heights, std::int64_t stride, std::int64_t 
   static const bool avx2 = has_avx2();
   if (avx2) return block_max_error_avx2(heights, stride, rows, lo, hi, base, x0, dzdx);
 #endif
+  return block_max_error_by_rows(heights, stride, rows, lo, hi, base, x0, dzdx);
+}
+
+double block_max_error_by_rows(const double* heights, std::int64_t stride, std::int64_t rows, const std::int64_t* lo,
+                               const std::int64_t* hi, const double* base, std::int64_t x0, double dzdx) {
   double m = 0.0;
   for (std::int64_t k = 0; k < rows; ++k) {
     const std::int64_t a = std::max(lo[k], x0), b = std::min(hi[k], x0 + 7);
     if (a <= b) m = std::max(m, row_max_error(heights + k * stride, a, b, base[k], dzdx));
   }
   return m;
+}
+
+Avx2RowLoops avx2_row_loops() {
+#if defined(MESHLOD_ROW_ERROR_AVX2)
+  if (has_avx2()) return {row_max_error_avx2, block_max_error_avx2};
+#endif
+  return {nullptr, nullptr};
 }
 
 }  // namespace meshlod::terrain_detail

@@ -32,6 +32,19 @@ double row_max_error_wide(const double* row, std::int64_t lo, std::int64_t hi, d
 double block_max_error(const double* heights, std::int64_t stride, std::int64_t rows, const std::int64_t* lo,
                        const std::int64_t* hi, const double* base, std::int64_t x0, double dzdx);
 
+/// block_max_error() on processors without AVX2: row_max_error() per piece, clamped to the block.
+double block_max_error_by_rows(const double* heights, std::int64_t stride, std::int64_t rows, const std::int64_t* lo,
+                               const std::int64_t* hi, const double* base, std::int64_t x0, double dzdx);
+
+/// The AVX2 loops that row_max_error_wide() and block_max_error() choose at run time, for tests that compare them
+/// with the fallbacks on any machine; both null where the processor or the build lacks AVX2.
+struct Avx2RowLoops {
+  double (*row)(const double* row, std::int64_t lo, std::int64_t hi, double base, double dzdx);
+  double (*block)(const double* heights, std::int64_t stride, std::int64_t rows, const std::int64_t* lo,
+                  const std::int64_t* hi, const double* base, std::int64_t x0, double dzdx);
+};
+Avx2RowLoops avx2_row_loops();
+
 /// Rows at least this long go to row_max_error_wide() (shorter ones do not repay the call).
 inline constexpr std::int64_t kWideRow = 32;
 

@@ -3,6 +3,7 @@
 // plain one.
 #include "terrain/detail/triangle_raster.hpp"
 
+#include <bit>
 #include <cmath>
 
 #include <cstdint>
@@ -17,6 +18,43 @@
 namespace meshlod::terrain_detail {
 namespace {
 
+std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
+
+/// Every path of the row loops over columns lo..hi, each beside the plain expression's bits: the dispatching ones,
+/// the SSE2 fallback, and the AVX2 loop itself where the processor has it (on an AVX2 machine the dispatch never
+/// takes the fallback, so it is called by name).
+void expect_row_loops_agree(const double* row, std::int64_t lo, std::int64_t hi, double base, double dzdx) {
+  double expected = 0.0;
+  for (std::int64_t x = lo; x <= hi; ++x) expected = std::max(expected, sample_error(row[x], base, x, dzdx));
+  SCOPED_TRACE(testing::Message() << "columns " << lo << ".." << hi);
+  EXPECT_EQ(bits(row_max_error(row, lo, hi, base, dzdx)), bits(expected));
+  EXPECT_EQ(bits(row_max_error(row, lo, hi, base, dzdx, false)), bits(expected));
+  EXPECT_EQ(bits(row_max_error_wide(row, lo, hi, base, dzdx)), bits(expected));
+  if (const auto avx2 = avx2_row_loops().row) {
+    EXPECT_EQ(bits(avx2(row, lo, hi, base, dzdx)), bits(expected));
+  }
+}
+
+/// block_max_error() (the dispatch), its per-row fallback and the AVX2 loop where the processor has it, each beside
+/// the plain expression's bits.
+void expect_block_loops_agree(const std::vector<double>& grid, std::int64_t stride, std::int64_t rows,
+                              const std::int64_t* lo, const std::int64_t* hi, const double* base, std::int64_t x0,
+                              double dzdx) {
+  double expected = 0.0;
+  for (std::int64_t k = 0; k < rows; ++k) {
+    const std::int64_t a = std::max(lo[k], x0), b = std::min(hi[k], x0 + 7);
+    for (std::int64_t x = a; x <= b; ++x) {
+      expected = std::max(expected, sample_error(grid[static_cast<std::size_t>(k * stride + x)], base[k], x, dzdx));
+    }
+  }
+  const double* heights = grid.data();
+  EXPECT_EQ(bits(block_max_error(heights, stride, rows, lo, hi, base, x0, dzdx)), bits(expected));
+  EXPECT_EQ(bits(block_max_error_by_rows(heights, stride, rows, lo, hi, base, x0, dzdx)), bits(expected));
+  if (const auto avx2 = avx2_row_loops().block) {
+    EXPECT_EQ(bits(avx2(heights, stride, rows, lo, hi, base, x0, dzdx)), bits(expected));
+  }
+}
+
 TEST(TriangleRaster, RowLoopsGiveTheBitsOfTheScalarExpression) {
   // Every length from 1 to past the wide (AVX2) threshold, at odd offsets, so every tail path is taken.
   std::mt19937 rng(7);
@@ -26,13 +64,22 @@ TEST(TriangleRaster, RowLoopsGiveTheBitsOfTheScalarExpression) {
   for (std::int64_t len = 1; len <= 3 * kWideRow + 5; ++len) {
     for (std::int64_t lo : {0, 1, 3, 7}) {
       const double base = height(rng), dzdx = slope(rng) / 7.0;
-      double expected = 0.0;
-      for (std::int64_t x = lo; x < lo + len; ++x) {
-        expected = std::max(expected, std::abs(row[x] - (base + static_cast<double>(x) * dzdx)));
-      }
-      EXPECT_EQ(row_max_error(row.data(), lo, lo + len - 1, base, dzdx), expected) << "length " << len;
-      EXPECT_EQ(row_max_error(row.data(), lo, lo + len - 1, base, dzdx, false), expected) << "length " << len;
-      EXPECT_EQ(row_max_error_wide(row.data(), lo, lo + len - 1, base, dzdx), expected) << "length " << len;
+      expect_row_loops_agree(row.data(), lo, lo + len - 1, base, dzdx);
+    }
+  }
+}
+
+TEST(TriangleRaster, RowLoopsReadNothingPastAPieceAtTheEndOfTheAllocation) {
+  // Each row is allocated to exactly its last column, so a load past the piece overruns the heap block (ASan).
+  // Every width 1..16 and past the wide threshold, so every vector body and tail ends at the last element.
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> height(-500.0, 3000.0), slope(-40.0, 40.0);
+  for (std::int64_t len = 1; len <= 3 * kWideRow + 5; ++len) {
+    for (std::int64_t lo : {0, 1, 3, 5}) {
+      std::vector<double> row(static_cast<std::size_t>(lo + len));
+      for (double& h : row) h = height(rng);
+      if (len % 3 == 0) row[static_cast<std::size_t>(lo + len / 2)] = std::nan("");
+      expect_row_loops_agree(row.data(), lo, lo + len - 1, height(rng), slope(rng) / 7.0);
     }
   }
 }
@@ -48,6 +95,9 @@ TEST(TriangleRaster, RowLoopsSkipANotANumberSampleAsTheScalarExpressionDoes) {
     EXPECT_EQ(row_max_error(r.data(), 0, hi, 0.0, 0.0), 9.0) << at;
     EXPECT_EQ(row_max_error(r.data(), 0, hi, 0.0, 0.0, false), 9.0) << at;
     EXPECT_EQ(row_max_error_wide(r.data(), 0, hi, 0.0, 0.0), 9.0) << at;
+    if (const auto avx2 = avx2_row_loops().row) {
+      EXPECT_EQ(avx2(r.data(), 0, hi, 0.0, 0.0), 9.0) << at;
+    }
   }
 }
 
@@ -103,8 +153,8 @@ TEST(TriangleRaster, ScanFindsTheWorstSampleOfEveryTriangle) {
 }
 
 TEST(TriangleRaster, BlockLoopGivesTheBitsOfTheRowLoops) {
-  // Pieces of every position and length in an 8-column block (empty ones too), a NaN sample in some rows (it
-  // never wins), the block at the end of the array (masked lanes past it are never read).
+  // Pieces of random position and length in an 8-column block (empty ones too), some reaching past the block on
+  // either side, a NaN sample in some rows (it never wins).
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> height(-500.0, 3000.0), slope(-40.0, 40.0);
   const std::int64_t stride = 13, rows = 6;
@@ -116,18 +166,47 @@ TEST(TriangleRaster, BlockLoopGivesTheBitsOfTheRowLoops) {
     const std::int64_t x0 = stride - 8;
     std::int64_t lo[rows], hi[rows];
     double base[rows];
-    const double dzdx = slope(rng);
-    double expected = 0.0;
     for (std::int64_t k = 0; k < rows; ++k) {
       lo[k] = x0 + column(rng);
       hi[k] = x0 + column(rng);
       base[k] = height(rng);
-      const std::int64_t a = std::max(lo[k], x0), b = std::min(hi[k], x0 + 7);
-      for (std::int64_t x = a; x <= b; ++x) {
-        expected = std::max(expected, sample_error(grid[static_cast<std::size_t>(k * stride + x)], base[k], x, dzdx));
+    }
+    SCOPED_TRACE(testing::Message() << "trial " << trial);
+    expect_block_loops_agree(grid, stride, rows, lo, hi, base, x0, slope(rng));
+  }
+}
+
+TEST(TriangleRaster, BlockLoopReadsNothingPastTheLastRowsPiece) {
+  // The last block of a grid whose width is no multiple of 8: its columns run past the row, and in the last row
+  // past the allocation, which ends at that row's last column (so a masked lane that is loaded overruns the heap
+  // block under ASan). The last row's piece takes every start and width 1..16 that ends inside the row, at every
+  // block offset; the rows above get random pieces (possibly empty), and some pieces hold a NaN sample.
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> height(-500.0, 3000.0), slope(-40.0, 40.0);
+  const std::int64_t stride = 13, rows = 3;
+  std::vector<double> grid(static_cast<std::size_t>(stride * rows));
+  std::uniform_int_distribution<std::int64_t> column(0, stride - 1);
+  int trial = 0;
+  for (std::int64_t x0 = stride - 8; x0 < stride; ++x0) {
+    for (std::int64_t first = std::max<std::int64_t>(0, x0 - 8); first <= x0 + 7; ++first) {
+      for (std::int64_t width = 1; width <= 16 && first + width <= stride; ++width, ++trial) {
+        for (double& z : grid) z = height(rng);
+        std::int64_t lo[rows], hi[rows];
+        double base[rows];
+        for (std::int64_t k = 0; k + 1 < rows; ++k) {
+          lo[k] = column(rng);
+          hi[k] = column(rng);
+          base[k] = height(rng);
+        }
+        lo[rows - 1] = first;
+        hi[rows - 1] = first + width - 1;
+        base[rows - 1] = height(rng);
+        if (trial % 3 == 0) grid[static_cast<std::size_t>((rows - 1) * stride + first + width / 2)] = std::nan("");
+        SCOPED_TRACE(testing::Message() << "block at " << x0 << ", last row's columns " << first << ".."
+                                        << first + width - 1);
+        expect_block_loops_agree(grid, stride, rows, lo, hi, base, x0, slope(rng));
       }
     }
-    EXPECT_EQ(block_max_error(grid.data(), stride, rows, lo, hi, base, x0, dzdx), expected) << "trial " << trial;
   }
 }
 
