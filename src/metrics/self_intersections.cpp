@@ -29,41 +29,68 @@ bool segments_meet(const Vec2& p, const Vec2& q, const Vec2& r, const Vec2& s) {
          (o4 == 0 && on(r, s, q));
 }
 
-/// Whether segment pq, in the plane of triangle abc, meets it: in the plane of the two axes other than the
-/// dominant one of its normal.
-bool coplanar_segment_meets(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
-  int w = 0;
-  (b - a).cross(c - a).cwiseAbs().maxCoeff(&w);
-  const int u = (w + 1) % 3, v = (w + 2) % 3;
-  const auto flat = [&](const Vec3& x) { return Vec2(x[u], x[v]); };
-  const Vec2 p2 = flat(p), q2 = flat(q), t[3] = {flat(a), flat(b), flat(c)};
+/// x without its coordinate `w`: its shadow on the plane of the other two axes.
+Vec2 shadow(const Vec3& x, int w) { return {x[(w + 1) % 3], x[(w + 2) % 3]}; }
+
+/// Twice the signed areas of the shadows of triangle abc along x, y and z (its normal's components): each with an
+/// exact sign, and exactly zero only when that shadow is a segment or a point.
+Vec3 shadow_areas(const Vec3& a, const Vec3& b, const Vec3& c) {
+  Vec3 areas;
+  for (int w = 0; w < 3; ++w) areas[w] = orient2d(shadow(a, w), shadow(b, w), shadow(c, w));
+  return areas;
+}
+
+/// Whether segment pq, in the plane of triangle abc, meets it, seen along axis w (abc's shadow along w has area).
+bool coplanar_segment_meets(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c, int w) {
+  const Vec2 p2 = shadow(p, w), q2 = shadow(q, w), t[3] = {shadow(a, w), shadow(b, w), shadow(c, w)};
   const int turn = sign(orient2d(t[0], t[1], t[2]));
-  if (turn != 0) {
-    bool inside = true;
-    for (int e = 0; e < 3 && inside; ++e) inside = sign(orient2d(t[e], t[(e + 1) % 3], p2)) * turn >= 0;
-    if (inside) return true;
-  }
+  bool inside = true;
+  for (int e = 0; e < 3 && inside; ++e) inside = sign(orient2d(t[e], t[(e + 1) % 3], p2)) * turn >= 0;
+  if (inside) return true;
   for (int e = 0; e < 3; ++e) {
     if (segments_meet(p2, q2, t[e], t[(e + 1) % 3])) return true;
   }
   return false;
 }
 
-/// Whether segment pq meets triangle abc.
-bool segment_meets_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
+/// Whether segment pq (possibly a point) meets triangle abc, which has area; its shadow along w has too.
+bool segment_meets_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c, int w) {
   const int sp = orientation(a, b, c, p), sq = orientation(a, b, c, q);
   if (sp == sq && sp != 0) return false;
-  if (sp == 0 && sq == 0) return coplanar_segment_meets(p, q, a, b, c);
+  if (sp == 0 && sq == 0) return coplanar_segment_meets(p, q, a, b, c, w);
   const int s1 = orientation(p, q, a, b), s2 = orientation(p, q, b, c), s3 = orientation(p, q, c, a);
   return !((s1 > 0 || s2 > 0 || s3 > 0) && (s1 < 0 || s2 < 0 || s3 < 0));
 }
 
-/// Two triangles meet iff an edge of one meets the other: the ends of their common part lie on such edges (or,
-/// coplanar and nested, every edge of the inner one lies in the outer one).
+/// Whether segments pq and rs of space (either possibly a point) meet. Coplanar ones meet iff their shadows along
+/// all three axes do: along an axis the plane's normal is not orthogonal to, the shadow is one-to-one on the plane,
+/// and some such axis exists; this needs no axis chosen from rounded directions and covers collinear segments.
+bool segments_meet(const Vec3& p, const Vec3& q, const Vec3& r, const Vec3& s) {
+  if (orientation(p, q, r, s) != 0) return false;
+  for (int w = 0; w < 3; ++w) {
+    if (!segments_meet(shadow(p, w), shadow(q, w), shadow(r, w), shadow(s, w))) return false;
+  }
+  return true;
+}
+
+/// Two triangles with area meet iff an edge of one meets the other: the ends of their common part lie on such edges
+/// (or, coplanar and nested, every edge of the inner one lies in the outer one). A zero-area triangle lies in every
+/// plane through its line, so its own plane says nothing: it is the union of its edges (one of them spans the other
+/// two), and is tested as those segments.
 bool triangles_meet(const std::array<Vec3, 3>& s, const std::array<Vec3, 3>& t) {
+  const Vec3 s_areas = shadow_areas(s[0], s[1], s[2]), t_areas = shadow_areas(t[0], t[1], t[2]);
+  int s_axis = 0, t_axis = 0;  // the axis along which the shadow is largest; zero only for a zero-area triangle
+  const bool s_flat = s_areas.cwiseAbs().maxCoeff(&s_axis) == 0, t_flat = t_areas.cwiseAbs().maxCoeff(&t_axis) == 0;
   for (int e = 0; e < 3; ++e) {
-    if (segment_meets_triangle(s[e], s[(e + 1) % 3], t[0], t[1], t[2])) return true;
-    if (segment_meets_triangle(t[e], t[(e + 1) % 3], s[0], s[1], s[2])) return true;
+    const Vec3 &p = s[e], &q = s[(e + 1) % 3], &r = t[e], &u = t[(e + 1) % 3];
+    if (s_flat && t_flat) {
+      for (int f = 0; f < 3; ++f) {
+        if (segments_meet(p, q, t[f], t[(f + 1) % 3])) return true;
+      }
+      continue;
+    }
+    if (!t_flat && segment_meets_triangle(p, q, t[0], t[1], t[2], t_axis)) return true;
+    if (!s_flat && segment_meets_triangle(r, u, s[0], s[1], s[2], s_axis)) return true;
   }
   return false;
 }

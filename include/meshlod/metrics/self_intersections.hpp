@@ -4,7 +4,9 @@
 //   tree  <- a bounding-box hierarchy over the triangles (median splits of the centroids, 4 per leaf)
 //   for each triangle t (in parallel): every triangle u > t whose box meets t's, sharing no vertex index with t:
 //     meets(t, u) <- some edge of either crosses the other (exact orientations of the edge's ends against the plane
-//                    and of the plane's corners around the edge; coplanar pairs in the plane of the dominant axis)
+//                    and of the plane's corners around the edge; coplanar pairs seen along the axis of the largest
+//                    exact shadow); a zero-area triangle is the union of its edges: segment against triangle, and
+//                    two of them segment against segment (coplanar by orient3d, then their shadows along x, y, z)
 // Two faces of a closed 2-manifold that share no vertex meet only where the surface passes through itself, so the
 // count is 0 for an embedded surface. Pairs sharing a vertex or an edge are not tested (a fold there is a flipped
 // face, which mesh_info() and the simplifiers' flip checks see).

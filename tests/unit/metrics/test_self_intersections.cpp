@@ -88,6 +88,60 @@ TEST(SelfIntersections, PiercingTouchingAndCoplanarPairs) {
             0u);
 }
 
+// A zero-area triangle lies in every plane through its line, so it must be tested as the segments it is: flattened
+// along the x axis (the "dominant" one of its zero normal), segments that miss in space cross.
+TEST(SelfIntersections, ZeroAreaTriangleMeetsOnlyWhereItsSegmentDoes) {
+  const std::array<Vec3, 3> slanted{Vec3(4, -1, -1), Vec3(1.9, 1, 1), Vec3(3, 1, -1)};  // meets the x axis at 2.95
+  const auto pairs = [&](const std::array<Vec3, 3>& flat) {
+    return find_self_intersections(two_triangles(flat, slanted)).pairs;
+  };
+  EXPECT_EQ(pairs({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0)}), 0u);  // the reviewer's case: ends at x = 2
+  EXPECT_EQ(pairs({Vec3(2, 0, 0), Vec3(0, 0, 0), Vec3(1, 0, 0)}), 0u);  // the same with its corners reordered
+  EXPECT_EQ(pairs({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(3, 0, 0)}), 1u);  // reaches 2.95
+  EXPECT_EQ(pairs({Vec3(0, 0, 0), Vec3(3, 0, 0), Vec3(1, 0, 0)}), 1u);  // the longest edge is not the first
+  EXPECT_EQ(pairs({Vec3(3.5, 0, -3), Vec3(3.5, 0, -1), Vec3(3.5, 0, -2)}), 1u);  // ends on its edge's midpoint
+  EXPECT_EQ(pairs({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 0, 0)}), 0u);  // two corners equal
+  EXPECT_EQ(pairs({Vec3(3.5, 0, -1), Vec3(3.5, 0, -1), Vec3(3.5, 0, -1)}), 1u);  // a point on that midpoint
+  EXPECT_EQ(pairs({Vec3(2.9, 0, 0), Vec3(2.9, 0, 0), Vec3(2.9, 0, 0)}), 0u);     // a point beside it
+  // In the plane of a triangle: crossing its edge, and beside it where the x-flattened shadows overlap.
+  const std::array<Vec3, 3> base{Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, 2, 0)};
+  EXPECT_EQ(find_self_intersections(two_triangles({Vec3(1, -1, 0), Vec3(1, 1, 0), Vec3(1, 3, 0)}, base)).pairs, 1u);
+  EXPECT_EQ(
+      find_self_intersections(two_triangles({Vec3(1.5, 1.5, 0), Vec3(1.7, 1.5, 0), Vec3(1.9, 1.5, 0)}, base)).pairs,
+      0u);
+}
+
+// Two zero-area triangles meet where their segments do: skew, parallel, crossing, collinear apart or overlapping.
+// Each pair's boxes overlap, and seen along x (the axis of a zero normal) their segments cross or touch.
+TEST(SelfIntersections, ZeroAreaTrianglesMeetWhereTheirSegmentsDo) {
+  const std::array<Vec3, 3> diagonal{Vec3(0, 0, 0), Vec3(1, 1, 1), Vec3(2, 2, 2)};
+  const auto pairs = [&](const std::array<Vec3, 3>& other) {
+    return find_self_intersections(two_triangles(diagonal, other)).pairs;
+  };
+  EXPECT_EQ(pairs({Vec3(0, 2, 0), Vec3(1, 0, 2), Vec3(0.5, 1, 1)}), 0u);        // skew
+  EXPECT_EQ(pairs({Vec3(1, 0, 0), Vec3(2, 1, 1), Vec3(3, 2, 2)}), 0u);          // parallel
+  EXPECT_EQ(pairs({Vec3(2, 0, 0), Vec3(2, 1, 1), Vec3(2, 0.5, 0.5)}), 0u);      // coplanar, beside its end
+  EXPECT_EQ(pairs({Vec3(0, 2, 2), Vec3(2, 0, 0), Vec3(1.5, 0.5, 0.5)}), 1u);    // crossing
+  EXPECT_EQ(pairs({Vec3(2, 2, 2), Vec3(3, 0, 0), Vec3(2.5, 1, 1)}), 1u);        // an end on its end
+  EXPECT_EQ(pairs({Vec3(3, 3, 3), Vec3(4, 4, 4), Vec3(2.5, 2.5, 2.5)}), 0u);    // collinear, apart
+  EXPECT_EQ(pairs({Vec3(3, 3, 3), Vec3(4, 4, 4), Vec3(1.5, 1.5, 1.5)}), 1u);    // collinear, overlapping
+  EXPECT_EQ(pairs({Vec3(2, 2, 2), Vec3(2, 2, 2), Vec3(2, 2, 2)}), 1u);          // a point at its end
+  EXPECT_EQ(pairs({Vec3(1.5, 1, 1), Vec3(1.5, 1, 1), Vec3(1.5, 1, 1)}), 0u);    // a point beside it
+}
+
+// A sliver whose normal, computed in doubles from its edge vectors, is zero ((1 + e)(1 - e) - 1 rounds to 0 for
+// e = 2^-30): it is still flattened along its true normal (z), so a coplanar triangle beside it stays apart.
+TEST(SelfIntersections, SliverIsSeenAlongItsExactNormal) {
+  const double e = 0x1p-30;
+  const std::array<Vec3, 3> sliver{Vec3(0, 0, 0), Vec3(1 + e, 1, 0), Vec3(1, 1 - e, 0)};
+  EXPECT_EQ(find_self_intersections(two_triangles(sliver, {Vec3(0.6, 0.1, 0), Vec3(0.9, 0.1, 0), Vec3(0.6, 0.3, 0)}))
+                .pairs,
+            0u);
+  EXPECT_EQ(find_self_intersections(two_triangles(sliver, {Vec3(0.6, 0.1, 0), Vec3(0.9, 0.1, 0), Vec3(0.6, 0.9, 0)}))
+                .pairs,
+            1u);
+}
+
 TEST(SelfIntersections, TrianglesSharingAVertexAreNotTested) {
   IndexedMesh mesh = generate::icosphere(2);
   // A fin through the sphere from one of its vertices: it shares that vertex with the faces around it, but meets
