@@ -110,9 +110,11 @@ TEST_P(ReconstructSolid, IsAFeasibleClosedManifoldWithinTheBound) {
 // level 5 with planar (triangulate()'s ear clipping puts a diagonal through a collinear corner of a merged polygon).
 TEST_P(ReconstructSolid, HasNoSelfIntersections) {
   for (const Solid& solid : solids()) {
-    if (solid.name == "two_boxes" || solid.name == "plate3") continue;
+    const bool planar = GetParam() == SolidMethod::planar;
+    if (solid.name == "two_boxes" && !planar) continue;
     const SolidOctree octree(solid.mesh, {.depth = 5});
     for (int level = 3; level <= 5; ++level) {
+      if (solid.name == "plate3" && planar && level == 5) continue;
       SCOPED_TRACE(solid.name + " level " + std::to_string(level));
       EXPECT_EQ(find_self_intersections(reconstruct_solid(octree, level, {.method = GetParam()}).mesh).pairs, 0u);
     }
