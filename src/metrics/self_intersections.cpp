@@ -112,11 +112,12 @@ class BoxTree {
     build(0, 0, static_cast<Index>(order_.size()));
   }
 
-  /// Calls visit(u) for every triangle u whose box meets `box`.
+  /// Calls visit(u) for every triangle u whose box meets `box`. `stack` is the caller's scratch, kept between calls
+  /// so that a query allocates nothing once it has grown.
   template <class Visit>
-  void query(const Box& box, Visit&& visit) const {
+  void query(const Box& box, std::vector<Index>& stack, Visit&& visit) const {
     if (nodes_.empty()) return;
-    std::vector<Index> stack{0};
+    stack.assign(1, 0);
     while (!stack.empty()) {
       const Node& node = nodes_[stack.back()];
       stack.pop_back();
@@ -186,16 +187,17 @@ SelfIntersections find_self_intersections(const IndexedMesh& mesh, std::size_t m
     }
   }
   const BoxTree tree(boxes);
-  struct Found {
+  struct PerThread {
     std::size_t pairs = 0;
     std::vector<std::pair<Index, Index>> examples;
+    std::vector<Index> stack;  ///< this thread's scratch for tree.query()
   };
-  tbb::combinable<Found> found;
+  tbb::combinable<PerThread> found;
   tbb::parallel_for(std::size_t{0}, count, [&](std::size_t t) {
     const auto a = triangles.triangle(t);
     const std::array<Vec3, 3> s{triangles.positions[a[0]], triangles.positions[a[1]], triangles.positions[a[2]]};
-    Found& mine = found.local();
-    tree.query(boxes[t], [&](Index u) {
+    PerThread& mine = found.local();
+    tree.query(boxes[t], mine.stack, [&](Index u) {
       if (u <= t) return;
       const auto b = triangles.triangle(u);
       for (Index x : a) {
@@ -213,7 +215,7 @@ SelfIntersections find_self_intersections(const IndexedMesh& mesh, std::size_t m
     });
   });
   SelfIntersections result;
-  found.combine_each([&](const Found& f) {
+  found.combine_each([&](const PerThread& f) {
     result.pairs += f.pairs;
     result.examples.insert(result.examples.end(), f.examples.begin(), f.examples.end());
   });
