@@ -2,8 +2,8 @@
 
 #include "meshlod/core/types.hpp"
 
-/// Robust geometric predicates in the plane and orient3d in space (Shewchuk 1997, "Adaptive precision floating-point arithmetic and
-/// fast robust geometric predicates").
+/// Robust geometric predicates in the plane and orient3d in space (Shewchuk 1997, "Adaptive precision floating-point
+/// arithmetic and fast robust geometric predicates").
 ///
 ///   value = plain double evaluation
 ///   if |value| > error_bound(magnitudes): return sign(value)        (fast filter: almost every call)
