@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include "meshlod/maps/dk_hierarchy.hpp"
 #include "meshlod/maps/orientation.hpp"
 #include "meshlod/maps/remesh.hpp"
+#include "meshlod/maps/verified_remesh.hpp"
 #include "meshlod/metrics/compare.hpp"
 
 namespace meshlod::cli {
@@ -120,32 +122,44 @@ Action add_maps_command(CLI::App& app) {
         is_uniform || cone_option->count() > 0
             ? std::vector<Attempt>{{options->settings.max_normal_cone_degrees, false}}
             : std::vector<Attempt>{{75, false}, {75, true}, {60, true}, {45, true}, {30, true}};
+    // An adaptive remesh is measured against the input (compare(), as `meshlod compare` does) and rebuilt with a
+    // tighter internal tolerance while its distance exceeds the bound (maps::verified_adaptive_remesh). The check
+    // samples each surface twice per input face (at least 25,000), far fewer than compare()'s default 10^6: its
+    // maxima are climbed to their local peaks, which finds the same max on fandisk from 20,000 samples as from
+    // 10^6. The figures reported below are measured again at the default, and bound_met needs both.
+    const CompareSettings check{.samples = std::max<std::size_t>(25000, 2 * mesh.face_count()), .threads = 0};
     maps::Hierarchy h;
-    maps::RemeshResult r;
+    maps::VerifiedRemeshResult r;
     Attempt kept = attempts.front();
     for (const Attempt& attempt : attempts) {
       maps::HierarchySettings settings = options->settings;
       settings.max_normal_cone_degrees = attempt.cone;
       settings.keep_triangles_in_stars = attempt.keeps_triangles_in_stars;
       maps::Hierarchy hierarchy = maps::build_hierarchy(mesh, settings);
-      maps::RemeshResult remesh =
-          is_uniform ? maps::uniform_remesh(mesh, hierarchy, options->uniform_levels)
-                     : maps::adaptive_remesh(mesh, hierarchy, {.tolerance = options->tolerance, .max_level = options->max_level});
-      if (&attempt == &attempts.front() || remesh.estimated_error < r.estimated_error) {
+      maps::VerifiedRemeshResult remesh;
+      if (is_uniform) {  // one attempt, nothing to verify
+        remesh.remesh = maps::uniform_remesh(mesh, hierarchy, options->uniform_levels);
+        remesh.rounds = 1;
+      } else {
+        remesh = maps::verified_adaptive_remesh(
+            mesh, hierarchy,
+            {.remesh = {.tolerance = options->tolerance, .max_level = options->max_level}, .compare = check});
+      }
+      if (&attempt == &attempts.front() || remesh.distances.hausdorff < r.distances.hausdorff) {
         h = std::move(hierarchy);
         r = std::move(remesh);
         kept = attempt;
       }
-      if (r.is_bound_met) break;
+      if (r.is_verified) break;
     }
     const double cone = kept.cone;
     const double time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    write_mesh(r.mesh, options->output, options->write);
+    write_mesh(r.remesh.mesh, options->output, options->write);
     if (!options->base_output.empty()) write_mesh(h.base, options->base_output, options->write);
     if (!options->param_output.empty()) write_file_atomically(options->param_output, parameter_text(h));
 
     // Measured, not estimated: Metro distances between the input and the remesh, relative to B.
-    const CompareResult c = compare(mesh, r.mesh, {.threads = 0, .per_vertex_error = true});
+    const CompareResult c = compare(mesh, r.remesh.mesh, {.threads = 0, .per_vertex_error = true});
     const double b = maps::largest_box_side(mesh);
     float vertex_max = 0;
     for (const float d : c.a_vertex_distance) vertex_max = std::max(vertex_max, d);
@@ -167,29 +181,33 @@ Action add_maps_command(CLI::App& app) {
       j["feature_edges"] = h.feature_edges;
       j["fixed_vertices"] = h.fixed_vertices;
       j["folded_triangles"] = h.folded_triangles;
-      j["output_vertices"] = r.mesh.vertex_count();
-      j["output_faces"] = r.mesh.face_count();
-      j["subdivision_levels"] = r.max_level;
+      j["output_vertices"] = r.remesh.mesh.vertex_count();
+      j["output_faces"] = r.remesh.mesh.face_count();
+      j["subdivision_levels"] = r.remesh.max_level;
       if (is_uniform) {
         j["tolerance"] = nullptr;
+        j["remesh_tolerance"] = nullptr;
+        j["bound_met"] = r.remesh.is_bound_met;
       } else {
         j["tolerance"] = options->tolerance;
+        j["remesh_tolerance"] = r.remesh_tolerance;
+        j["bound_met"] = r.is_verified && max_error <= options->tolerance;
       }
-      j["bound_met"] = r.is_bound_met;
+      j["remesh_rounds"] = r.rounds;
       j["max_error"] = max_error;
       j["max_vertex_error"] = vertex_error;
       j["hausdorff"] = c.hausdorff;
       j["box_side"] = b;
-      j["approximate_points"] = r.approximate_points;
+      j["approximate_points"] = r.remesh.approximate_points;
       j["hierarchy_ms"] = h.seconds * 1000;
-      j["remesh_ms"] = r.seconds * 1000;
+      j["remesh_ms"] = r.remesh.seconds * 1000;
       j["time_ms"] = time_ms;
       print_json(j);
     }
     print_line(options->common,
                fmt::format("{} -> {}: {} levels, base {} faces, remesh {} faces ({}), max error {:.4g} of B "
                            "(vertices {:.4g}), {:.0f} ms",
-                           options->input, options->output, h.levels, h.base.face_count(), r.mesh.face_count(),
+                           options->input, options->output, h.levels, h.base.face_count(), r.remesh.mesh.face_count(),
                            is_uniform ? fmt::format("uniform x{}", options->uniform_levels)
                                       : fmt::format("tolerance {:g}", options->tolerance),
                            max_error, vertex_error, time_ms));

@@ -7,4 +7,5 @@ list(APPEND MESHLOD_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/detail/base_charts.cpp
   ${CMAKE_CURRENT_LIST_DIR}/surface_locator.cpp
   ${CMAKE_CURRENT_LIST_DIR}/remesh.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/verified_remesh.cpp
 )

@@ -1,0 +1,47 @@
+#pragma once
+
+#include "meshlod/maps/remesh.hpp"
+#include "meshlod/metrics/compare.hpp"
+
+/// An adaptive remesh whose bound is checked by measurement, not only estimated.
+///
+/// adaptive_remesh() bounds E(t), which samples each flat triangle at the original vertices mapped into it and at
+/// a few points of its own; between them the two surfaces can be farther apart than ε·B (measured on libcgal-demo:
+/// up to 1.85 × ε·B at ε = 1 %). So the remesh is measured both ways with compare() (Metro), and while the
+/// symmetric Hausdorff distance exceeds ε·B it is rebuilt from the same hierarchy with a tighter internal
+/// tolerance, scaled by 0.9 · ε·B / measured (at most a factor 4 per round):
+///
+///   τ ← ε
+///   repeat up to max_rounds:
+///     r ← adaptive_remesh(τ);  d ← compare(original, r).hausdorff
+///     if d ≤ ε·B: verified, stop
+///     if r missed its own estimate (max_level or the budget stopped it): stop, tightening cannot help
+///     τ ← τ · max(1/4, 0.9 · ε·B / d)
+///
+/// "Verified" is what compare() measures: a dense area sampling of both surfaces with the maxima climbed to their
+/// local peaks, the measurement `meshlod compare` reports, not a proof.
+
+namespace meshlod::maps {
+
+/// Options of verified_adaptive_remesh().
+struct VerifiedRemeshSettings {
+  AdaptiveRemeshSettings remesh;  ///< ε (remesh.tolerance) and the deepest level
+  CompareSettings compare;        ///< how the remesh is measured (default: compare()'s automatic sampling)
+  int max_rounds = 6;             ///< remeshes at most; >= 1
+};
+
+/// What verified_adaptive_remesh() kept: the first remesh within ε·B, else the one measured nearest to it.
+struct VerifiedRemeshResult {
+  RemeshResult remesh;
+  CompareResult distances;      ///< compare(original, remesh.mesh) with the settings' compare options
+  double remesh_tolerance = 0;  ///< the internal tolerance τ of the kept remesh (relative to B, ≤ ε)
+  int rounds = 0;               ///< remeshes built
+  bool is_verified = false;     ///< distances.hausdorff ≤ ε·B
+};
+
+/// Adaptive remesh of `original` over `hierarchy` whose measured two-sided distance is within ε·B (see above).
+/// Precondition and exceptions as adaptive_remesh(); also InvalidInput for max_rounds < 1.
+[[nodiscard]] VerifiedRemeshResult verified_adaptive_remesh(const IndexedMesh& original, const Hierarchy& hierarchy,
+                                                            const VerifiedRemeshSettings& settings = {});
+
+}  // namespace meshlod::maps

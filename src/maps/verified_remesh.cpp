@@ -1,0 +1,39 @@
+#include "meshlod/maps/verified_remesh.hpp"
+
+#include <algorithm>
+#include <utility>
+
+#include "meshlod/core/error.hpp"
+
+namespace meshlod::maps {
+
+VerifiedRemeshResult verified_adaptive_remesh(const IndexedMesh& original, const Hierarchy& hierarchy,
+                                              const VerifiedRemeshSettings& settings) {
+  if (settings.max_rounds < 1) throw InvalidInput("verified_adaptive_remesh: max_rounds must be >= 1");
+  const double bound = settings.remesh.tolerance * largest_box_side(original);
+  VerifiedRemeshResult kept;
+  AdaptiveRemeshSettings round_settings = settings.remesh;
+  for (int round = 1; round <= settings.max_rounds; ++round) {
+    RemeshResult remesh = adaptive_remesh(original, hierarchy, round_settings);
+    const bool is_estimate_met = remesh.is_bound_met;
+    CompareResult distances = compare(original, remesh.mesh, settings.compare);
+    const double measured = distances.hausdorff;
+    if (round == 1 || measured < kept.distances.hausdorff) {
+      kept.remesh = std::move(remesh);
+      kept.distances = std::move(distances);
+      kept.remesh_tolerance = round_settings.tolerance;
+    }
+    kept.rounds = round;
+    if (measured <= bound) {
+      kept.is_verified = true;
+      break;
+    }
+    // A remesh that missed its own estimate was stopped by max_level or the budget: a smaller τ only refines
+    // more of what was already cut short.
+    if (!is_estimate_met) break;
+    round_settings.tolerance *= std::max(0.25, 0.9 * bound / measured);
+  }
+  return kept;
+}
+
+}  // namespace meshlod::maps
