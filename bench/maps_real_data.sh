@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `meshlod maps` at one tolerance over every .off mesh of a directory (default: libcgal-demo's), with the defaults
-# (no features, the CLI's retries). One line per file and a summary: how many meet the bound (the remesher's
+# (no features, the CLI's retries). One line per file and a summary: how many meet the bound (verified by
 # estimate, bound_met), how many keep every original vertex within EPS·B (max_vertex_error, measured by compare()),
 # how many are within EPS·B both ways by Metro (max_error), which were refused (exit code and message) and which
 # ran into the time limit.
