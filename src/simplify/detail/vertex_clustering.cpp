@@ -22,7 +22,8 @@ constexpr double kTolerance = 0.01;  // the promise: output within 1 % of the ta
 
 // The distinct cell triples of one grid's faces: open addressing with 4-byte slots (index + 1 into `triples_`, 0 =
 // empty), so the table stays small enough for the cache; grows at half load. Keeps, in input order, the first face
-// of every triple (either orientation), which is the output's face list.
+// of every triple (either orientation), which is the output's face list. The slot count is a power of two from
+// construction on and the probe mask is derived from it, so add() is safe after any call order.
 class DistinctTriangles {
  public:
   /// Room for n triples without growing (the search's passes land near the target).
@@ -32,15 +33,14 @@ class DistinctTriangles {
     faces_.reserve(n);
   }
   void clear() {
-    if (slots_.empty()) slots_.assign(1024, 0);
     std::fill(slots_.begin(), slots_.end(), 0u);
-    mask_ = slots_.size() - 1;
     triples_.clear();
     faces_.clear();
   }
   void add(const Triple& t, Index face) {
     if (2 * (triples_.size() + 1) > slots_.size()) grow();
-    for (std::size_t i = hash(t) & mask_;; i = (i + 1) & mask_) {
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t i = hash(t) & mask;; i = (i + 1) & mask) {
       const std::uint32_t s = slots_[i];
       if (s == 0) {
         triples_.push_back(t);
@@ -56,15 +56,14 @@ class DistinctTriangles {
  private:
   void grow() {
     slots_.assign(2 * slots_.size(), 0);
-    mask_ = slots_.size() - 1;
+    const std::size_t mask = slots_.size() - 1;
     for (std::size_t j = 0; j < triples_.size(); ++j) {
-      std::size_t i = hash(triples_[j]) & mask_;
-      while (slots_[i] != 0) i = (i + 1) & mask_;
+      std::size_t i = hash(triples_[j]) & mask;
+      while (slots_[i] != 0) i = (i + 1) & mask;
       slots_[i] = static_cast<std::uint32_t>(j + 1);
     }
   }
-  std::vector<std::uint32_t> slots_;
-  std::size_t mask_ = 0;
+  std::vector<std::uint32_t> slots_ = std::vector<std::uint32_t>(1024, 0);  // always a power of two
   std::vector<Triple> triples_;
   std::vector<Index> faces_;
 };
