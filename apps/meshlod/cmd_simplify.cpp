@@ -147,6 +147,13 @@ Action add_simplify_command(CLI::App& app) {
   add_write_flags(*command, options->write);
   add_common_flags(*command, options->common);
   return [options, method] {
+    if (options->settings.preserve_volume && (options->out_of_core || options->method != "qem")) {
+      std::fputs(fmt::format("meshlod simplify: --preserve-volume is for --method qem only (got {})\n",
+                             options->out_of_core ? "--out-of-core" : "--method " + options->method)
+                     .c_str(),
+                 stderr);
+      return static_cast<int>(kUsageError);
+    }
     if (options->out_of_core) {
       if (method->count() > 0 || options->measure) {
         std::fputs("meshlod simplify: --out-of-core runs clustering then pair: no --method, no --measure\n", stderr);

@@ -196,6 +196,28 @@ TEST_F(Cli, SimplifyByVertexRemovalAndTriangleCollapse) {
   EXPECT_EQ(run_cli("simplify --method vertex-removal --feature-angle 200 a.ply b.ply").status, 2);
 }
 
+// Only qem places vertices where the volume constraint applies; elsewhere the flag would be silently ignored.
+TEST_F(Cli, SimplifyRefusesPreserveVolumeOutsideQem) {
+  write_mesh(generate::icosphere(2), path("ball.ply"));
+  for (const std::string method : {"halfedge", "vertex-removal", "triangle-collapse", "cluster", "pair"}) {
+    const std::string out = path(method + ".ply");
+    const CliRun run =
+        run_cli("simplify --ratio 0.5 --preserve-volume --method " + method + " " + path("ball.ply") + " " + out);
+    EXPECT_EQ(run.status, 2) << method;
+    EXPECT_NE(run.err.find("--preserve-volume is for --method qem only (got --method " + method + ")"),
+              std::string::npos)
+        << run.err;
+    EXPECT_FALSE(fs::exists(out)) << method;
+  }
+  const CliRun streamed =
+      run_cli("simplify --faces 50 --preserve-volume --out-of-core " + path("ball.ply") + " " + path("s.ply"));
+  EXPECT_EQ(streamed.status, 2);
+  EXPECT_NE(streamed.err.find("(got --out-of-core)"), std::string::npos) << streamed.err;
+  const CliRun qem = run_cli("simplify -q --ratio 0.5 --preserve-volume " + path("ball.ply") + " " + path("q.ply"));
+  EXPECT_EQ(qem.status, 0) << qem.err;
+  EXPECT_LT(read_mesh(path("q.ply")).face_count(), generate::icosphere(2).face_count());
+}
+
 TEST_F(Cli, SimplifyByPairContractionFusesNearbySpheres) {
   MESHLOD_SKIP_UNDER_SANITIZERS();
   // Two unit spheres whose nearest vertices are 0.01 apart (the second is the first moved by 2.01 p: its vertex −p
