@@ -134,11 +134,16 @@ class Engine {
   void build_adjacency();
   void classify_and_build_quadrics();
   // Per thread: a vertex's fan, and per neighbour w how many of its faces have w next (out) / previous (in) to it
-  // and the first fan index i with prv[i] == w (what a search of prv would return); the counts are reset after
-  // each vertex.
+  // and the first fan index i with prv[i] == w (what a search of prv would return), in an open-addressing table
+  // keyed by w (kInvalidIndex: empty) whose used slots are emptied after each vertex.
+  struct NeighbourCount {
+    Index vertex = kInvalidIndex;
+    std::uint32_t out = 0, in = 0, first_in = 0;
+  };
   struct ClassifyScratch {
     std::vector<Index> nxt, prv, face;
-    std::vector<std::uint32_t> out_count, in_count, first_in;
+    std::vector<std::uint32_t> nxt_slot, prv_slot;  // where nxt[i] / prv[i] are in `counts`
+    std::vector<NeighbourCount> counts;             // all empty between vertices
   };
   void classify_vertex(Index v, const std::vector<Vec3>& face_normal, const std::vector<double>& face_area,
                        ClassifyScratch& scratch);
@@ -372,8 +377,9 @@ void Engine::build_adjacency() {
 // Per vertex, from its face list alone: the kind of each incident edge (manifold, boundary, complex) from the
 // counts of faces using it in each direction, the number of fans by walking them, the face and boundary quadrics,
 // and the reference normal. O(Σ valence): how often each neighbour appears as a next / previous vertex of v's
-// faces is counted in two scratch arrays indexed by vertex (reset after each vertex), which replaced counting by
-// search through the lists (armadillo: 59 → 34 M instructions here, of 222 M for the whole engine; cachegrind).
+// faces is counted in a small hash table keyed by neighbour (O(valence), emptied after each vertex through the
+// slots it used), which replaced counting by search through the lists (armadillo: 59 → 34 M instructions here,
+// of 222 M for the whole engine; cachegrind) and then arrays indexed by vertex (12 bytes × V on every thread).
 // Every vertex is classified from its own face list and writes only its own state, so with several threads the
 // vertices are shared out in runs, each thread with its own scratch: the result does not depend on the split.
 void Engine::classify_and_build_quadrics() {
@@ -422,15 +428,9 @@ void Engine::classify_vertex(Index v, const std::vector<Vec3>& face_normal, cons
   const auto faces = faces_of(v);
   const std::size_t d = faces.size();
   if (d == 0) return;
-  if (s.out_count.empty()) {
-    s.out_count.assign(vertex_count_, 0), s.in_count.assign(vertex_count_, 0), s.first_in.assign(vertex_count_, 0);
-  }
   std::vector<Index>& nxt = s.nxt;
   std::vector<Index>& prv = s.prv;
   std::vector<Index>& face = s.face;
-  std::vector<std::uint32_t>& out_count = s.out_count;
-  std::vector<std::uint32_t>& in_count = s.in_count;
-  std::vector<std::uint32_t>& first_in = s.first_in;
   nxt.resize(d), prv.resize(d), face.resize(d);
   Quadric q;
   Vec3 ref = Vec3::Zero();
@@ -444,22 +444,39 @@ void Engine::classify_vertex(Index v, const std::vector<Vec3>& face_normal, cons
     q += Quadric::plane(n, -n.dot(vx_[v].p), face_area[f], face_area[f]);
     ref += (2.0 * face_area[f]) * n;  // the face's cross product
   }
+  // At most 2d distinct neighbours in a table of at least 16d slots: most lookups end at their first slot.
+  const int bits = static_cast<int>(std::bit_width(16 * d - 1));
+  const std::uint32_t mask = (std::uint32_t{1} << bits) - 1;
+  if (s.counts.size() <= mask) s.counts.resize(std::size_t{mask} + 1);
+  std::vector<NeighbourCount>& counts = s.counts;
+  const auto slot_of = [&](Index w) {
+    std::uint32_t h = w & mask;  // neighbours have nearby ids (Morton order): their low bits differ
+    // One branch for "found or empty": which of the two it is does not predict.
+    while (!((counts[h].vertex == w) | (counts[h].vertex == kInvalidIndex))) h = (h + 1) & mask;
+    counts[h].vertex = w;
+    return h;
+  };
+  s.nxt_slot.resize(d), s.prv_slot.resize(d);
   for (std::size_t i = 0; i < d; ++i) {
-    ++out_count[nxt[i]];
-    if (in_count[prv[i]]++ == 0) first_in[prv[i]] = static_cast<std::uint32_t>(i);
+    const std::uint32_t sn = s.nxt_slot[i] = slot_of(nxt[i]);
+    ++counts[sn].out;
+    const std::uint32_t sp = s.prv_slot[i] = slot_of(prv[i]);
+    counts[sp].first_in = counts[sp].in++ == 0 ? static_cast<std::uint32_t>(i) : counts[sp].first_in;
   }
-  const auto in_index = [&](Index w) { return in_count[w] > 0 ? static_cast<std::size_t>(first_in[w]) : d; };
+  const auto in_index = [&](std::uint32_t slot) {
+    return counts[slot].in > 0 ? static_cast<std::size_t>(counts[slot].first_in) : d;
+  };
   bool complex = false;
   int boundary_out = 0, boundary_in = 0, seams = 0;
   std::size_t start = 0;
   for (std::size_t i = 0; i < d && !complex; ++i) {
     // Edge v → nxt[i]: the same direction count (out) must be 1, the reverse (in) 0 or 1.
-    const std::uint32_t out_n = out_count[nxt[i]], in_n = in_count[nxt[i]];
+    const std::uint32_t out_n = counts[s.nxt_slot[i]].out, in_n = counts[s.nxt_slot[i]].in;
     if (out_n != 1 || in_n > 1) complex = true;
     if (in_n == 1 && wedges_.is_active()) {
       // A seam edge gets the boundary's perpendicular plane, about the mean normal of its two faces (the same
       // plane at both ends); it makes v a seam vertex where the faces differ at v.
-      const Index g = face[in_index(nxt[i])];
+      const Index g = face[in_index(s.nxt_slot[i])];
       const bool at_v = !wedges_.same_at(tri_, face[i], g, v);
       if (at_v || !wedges_.same_at(tri_, face[i], g, nxt[i])) {
         seams += at_v ? 1 : 0;
@@ -483,7 +500,7 @@ void Engine::classify_vertex(Index v, const std::vector<Vec3>& face_normal, cons
       }
     }
     // Edge prv[i] → v.
-    const std::uint32_t in_p = in_count[prv[i]], out_p = out_count[prv[i]];
+    const std::uint32_t in_p = counts[s.prv_slot[i]].in, out_p = counts[s.prv_slot[i]].out;
     if (in_p != 1 || out_p > 1) complex = true;
     if (out_p == 0) {
       ++boundary_in;
@@ -503,7 +520,7 @@ void Engine::classify_vertex(Index v, const std::vector<Vec3>& face_normal, cons
     // Walk the fan across v → nxt edges; it must visit every face once.
     std::size_t visited = 1, i = start;
     while (visited <= d) {
-      const std::size_t next = in_index(nxt[i]);
+      const std::size_t next = in_index(s.nxt_slot[i]);
       if (next == d) break;  // reached the boundary
       i = next;
       if (i == start) break;
@@ -511,7 +528,7 @@ void Engine::classify_vertex(Index v, const std::vector<Vec3>& face_normal, cons
     }
     if (visited != d) complex = true;
   }
-  for (std::size_t i = 0; i < d; ++i) out_count[nxt[i]] = in_count[prv[i]] = 0;
+  for (std::size_t i = 0; i < d; ++i) counts[s.nxt_slot[i]] = counts[s.prv_slot[i]] = NeighbourCount{};
   if (complex) {
     vx_[v].flags |= kComplex;
   } else if (boundary_out == 1) {
