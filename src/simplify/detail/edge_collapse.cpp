@@ -451,8 +451,10 @@ void Engine::classify_vertex(Index v, const std::vector<Vec3>& face_normal, cons
   std::vector<NeighbourCount>& counts = s.counts;
   const auto slot_of = [&](Index w) {
     std::uint32_t h = w & mask;  // neighbours have nearby ids (Morton order): their low bits differ
-    // One branch for "found or empty": which of the two it is does not predict.
-    while (!((counts[h].vertex == w) | (counts[h].vertex == kInvalidIndex))) h = (h + 1) & mask;
+    for (;; h = (h + 1) & mask) {
+      const Index k = counts[h].vertex;
+      if ((k == w) | (k == kInvalidIndex)) break;  // one branch: whether found or empty does not predict
+    }
     counts[h].vertex = w;
     return h;
   };
