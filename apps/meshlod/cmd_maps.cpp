@@ -124,10 +124,10 @@ Action add_maps_command(CLI::App& app) {
             : std::vector<Attempt>{{75, false}, {75, true}, {60, true}, {45, true}, {30, true}};
     // An adaptive remesh is measured against the input (compare(), as `meshlod compare` does) and rebuilt with a
     // tighter internal tolerance while its distance exceeds the bound (maps::verified_adaptive_remesh). The check
-    // samples each surface twice per input face (at least 25,000), far fewer than compare()'s default 10^6: its
-    // maxima are climbed to their local peaks, which finds the same max on fandisk from 20,000 samples as from
-    // 10^6. The figures reported below are measured again at the default, and bound_met needs both.
+    // samples each surface twice per input face (at least 25,000), far fewer than compare()'s default 10^6; a
+    // remesh that passes it is measured at the default, which is also the measurement reported below.
     const CompareSettings check{.samples = std::max<std::size_t>(25000, 2 * mesh.face_count()), .threads = 0};
+    const CompareSettings measure{.threads = 0, .per_vertex_error = true};
     maps::Hierarchy h;
     maps::VerifiedRemeshResult r;
     Attempt kept = attempts.front();
@@ -143,7 +143,9 @@ Action add_maps_command(CLI::App& app) {
       } else {
         remesh = maps::verified_adaptive_remesh(
             mesh, hierarchy,
-            {.remesh = {.tolerance = options->tolerance, .max_level = options->max_level}, .compare = check});
+            {.remesh = {.tolerance = options->tolerance, .max_level = options->max_level},
+             .check = check,
+             .confirm = measure});
       }
       if (&attempt == &attempts.front() || remesh.distances.hausdorff < r.distances.hausdorff) {
         h = std::move(hierarchy);
@@ -159,7 +161,7 @@ Action add_maps_command(CLI::App& app) {
     if (!options->param_output.empty()) write_file_atomically(options->param_output, parameter_text(h));
 
     // Measured, not estimated: Metro distances between the input and the remesh, relative to B.
-    const CompareResult c = compare(mesh, r.remesh.mesh, {.threads = 0, .per_vertex_error = true});
+    const CompareResult c = is_uniform ? compare(mesh, r.remesh.mesh, measure) : r.distances;
     const double b = maps::largest_box_side(mesh);
     float vertex_max = 0;
     for (const float d : c.a_vertex_distance) vertex_max = std::max(vertex_max, d);
@@ -191,7 +193,7 @@ Action add_maps_command(CLI::App& app) {
       } else {
         j["tolerance"] = options->tolerance;
         j["remesh_tolerance"] = r.remesh_tolerance;
-        j["bound_met"] = r.is_verified && max_error <= options->tolerance;
+        j["bound_met"] = r.is_verified;
       }
       j["remesh_rounds"] = r.rounds;
       j["max_error"] = max_error;

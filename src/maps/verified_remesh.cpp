@@ -12,19 +12,28 @@ VerifiedRemeshResult verified_adaptive_remesh(const IndexedMesh& original, const
   if (settings.max_rounds < 1) throw InvalidInput("verified_adaptive_remesh: max_rounds must be >= 1");
   const double bound = settings.remesh.tolerance * largest_box_side(original);
   VerifiedRemeshResult kept;
+  double kept_distance = 0;
+  bool is_kept_confirmed = false;
   AdaptiveRemeshSettings round_settings = settings.remesh;
   for (int round = 1; round <= settings.max_rounds; ++round) {
     RemeshResult remesh = adaptive_remesh(original, hierarchy, round_settings);
     const bool is_estimate_met = remesh.is_bound_met;
-    CompareResult distances = compare(original, remesh.mesh, settings.compare);
+    CompareResult distances = compare(original, remesh.mesh, settings.check);
+    bool is_confirmed = false;
+    if (distances.hausdorff <= bound) {
+      distances = compare(original, remesh.mesh, settings.confirm);
+      is_confirmed = true;
+    }
     const double measured = distances.hausdorff;
-    if (round == 1 || measured < kept.distances.hausdorff) {
+    if (round == 1 || measured < kept_distance) {
       kept.remesh = std::move(remesh);
       kept.distances = std::move(distances);
       kept.remesh_tolerance = round_settings.tolerance;
+      kept_distance = measured;
+      is_kept_confirmed = is_confirmed;
     }
     kept.rounds = round;
-    if (measured <= bound) {
+    if (is_confirmed && measured <= bound) {
       kept.is_verified = true;
       break;
     }
@@ -33,6 +42,7 @@ VerifiedRemeshResult verified_adaptive_remesh(const IndexedMesh& original, const
     if (!is_estimate_met) break;
     round_settings.tolerance *= std::max(0.25, 0.9 * bound / measured);
   }
+  if (!is_kept_confirmed) kept.distances = compare(original, kept.remesh.mesh, settings.confirm);
   return kept;
 }
 

@@ -7,33 +7,34 @@
 ///
 /// adaptive_remesh() bounds E(t), which samples each flat triangle at the original vertices mapped into it and at
 /// a few points of its own; between them the two surfaces can be farther apart than ε·B (measured on libcgal-demo:
-/// up to 1.85 × ε·B at ε = 1 %). So the remesh is measured both ways with compare() (Metro), and while the
-/// symmetric Hausdorff distance exceeds ε·B it is rebuilt from the same hierarchy with a tighter internal
-/// tolerance, scaled by 0.9 · ε·B / measured (at most a factor 4 per round):
+/// up to 1.85 × ε·B at ε = 1 %). So the remesh is measured both ways with compare() (Metro), first by a light
+/// check, then, once the check passes, by the full measurement (confirm); while the distance exceeds ε·B the
+/// remesh is rebuilt from the same hierarchy with a tighter internal tolerance:
 ///
 ///   τ ← ε
 ///   repeat up to max_rounds:
-///     r ← adaptive_remesh(τ);  d ← compare(original, r).hausdorff
-///     if d ≤ ε·B: verified, stop
+///     r ← adaptive_remesh(τ);  d ← compare(original, r, check).hausdorff
+///     if d ≤ ε·B: d ← compare(original, r, confirm).hausdorff;  if d ≤ ε·B: verified, stop
 ///     if r missed its own estimate (max_level or the budget stopped it): stop, tightening cannot help
 ///     τ ← τ · max(1/4, 0.9 · ε·B / d)
 ///
-/// "Verified" is what compare() measures: a dense area sampling of both surfaces with the maxima climbed to their
-/// local peaks, the measurement `meshlod compare` reports, not a proof.
+/// "Verified" is what compare() measures with the confirm settings: a dense area sampling of both surfaces with
+/// the maxima climbed to their local peaks, the measurement `meshlod compare` reports, not a proof.
 
 namespace meshlod::maps {
 
 /// Options of verified_adaptive_remesh().
 struct VerifiedRemeshSettings {
-  AdaptiveRemeshSettings remesh;  ///< ε (remesh.tolerance) and the deepest level
-  CompareSettings compare;        ///< how the remesh is measured (default: compare()'s automatic sampling)
+  AdaptiveRemeshSettings remesh = {};  ///< ε (remesh.tolerance) and the deepest level
+  CompareSettings check = {};     ///< the light measurement of every remesh (e.g. a few samples per face)
+  CompareSettings confirm = {};   ///< the full one, of a remesh the check passes (default: compare()'s own)
   int max_rounds = 6;             ///< remeshes at most; >= 1
 };
 
 /// What verified_adaptive_remesh() kept: the first remesh within ε·B, else the one measured nearest to it.
 struct VerifiedRemeshResult {
   RemeshResult remesh;
-  CompareResult distances;      ///< compare(original, remesh.mesh) with the settings' compare options
+  CompareResult distances;      ///< compare(original, remesh.mesh, confirm): always the full measurement
   double remesh_tolerance = 0;  ///< the internal tolerance τ of the kept remesh (relative to B, ≤ ε)
   int rounds = 0;               ///< remeshes built
   bool is_verified = false;     ///< distances.hausdorff ≤ ε·B

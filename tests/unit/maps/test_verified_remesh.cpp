@@ -24,7 +24,7 @@ TEST(VerifiedRemesh, TightensUntilTheMeasuredDistanceIsWithinTheBound) {
   ASSERT_TRUE(plain.is_bound_met);
   ASSERT_GT(compare(t.mesh, plain.mesh, t.measure).hausdorff, t.bound) << "the case no longer shows the gap";
 
-  const VerifiedRemeshResult r = verified_adaptive_remesh(t.mesh, t.hierarchy, {.remesh = {.tolerance = 0.01}, .compare = t.check});
+  const VerifiedRemeshResult r = verified_adaptive_remesh(t.mesh, t.hierarchy, {.remesh = {.tolerance = 0.01}, .check = t.check, .confirm = t.measure});
   EXPECT_TRUE(r.is_verified);
   EXPECT_GT(r.rounds, 1);
   EXPECT_LT(r.remesh_tolerance, 0.01);
@@ -36,12 +36,25 @@ TEST(VerifiedRemesh, TightensUntilTheMeasuredDistanceIsWithinTheBound) {
   EXPECT_GT(r.remesh.mesh.face_count(), plain.mesh.face_count());
 }
 
+TEST(VerifiedRemesh, TheConfirmingMeasurementOverrulesALightCheck) {
+  // A check of 64 samples without peak climbing sees hardly more than the vertices, where the remesh is within
+  // the bound; the full measurement is what decides, and what is returned.
+  const TorusCase t;
+  const CompareSettings blind{.samples = 64, .include_vertices = false, .refine_max = false};
+  const VerifiedRemeshResult r = verified_adaptive_remesh(
+      t.mesh, t.hierarchy, {.remesh = {.tolerance = 0.01}, .check = blind, .confirm = t.measure});
+  EXPECT_TRUE(r.is_verified);
+  EXPECT_GT(r.rounds, 1);
+  EXPECT_EQ(r.distances.samples, t.measure.samples);
+  EXPECT_LE(r.distances.hausdorff, t.bound);
+}
+
 TEST(VerifiedRemesh, KeepsTheFirstRemeshWhenItIsAlreadyWithin) {
   // On a sphere the flat triangles' largest distance is at the points E(t) samples (their centroids).
   const IndexedMesh sphere = generate::icosphere(3);
   const Hierarchy hierarchy = build_hierarchy(sphere);
   const VerifiedRemeshResult r =
-      verified_adaptive_remesh(sphere, hierarchy, {.remesh = {.tolerance = 0.01}, .compare = {.samples = 20000}});
+      verified_adaptive_remesh(sphere, hierarchy, {.remesh = {.tolerance = 0.01}, .check = {.samples = 20000}, .confirm = {.samples = 100000}});
   ASSERT_TRUE(r.is_verified);
   EXPECT_EQ(r.rounds, 1);
   EXPECT_EQ(r.remesh_tolerance, 0.01);
@@ -51,7 +64,7 @@ TEST(VerifiedRemesh, KeepsTheFirstRemeshWhenItIsAlreadyWithin) {
 TEST(VerifiedRemesh, StopsWhenTheRemeshMissesItsOwnEstimate) {
   const TorusCase t;
   const VerifiedRemeshResult r =
-      verified_adaptive_remesh(t.mesh, t.hierarchy, {.remesh = {.tolerance = 1e-5, .max_level = 1}, .compare = t.check});
+      verified_adaptive_remesh(t.mesh, t.hierarchy, {.remesh = {.tolerance = 1e-5, .max_level = 1}, .check = t.check, .confirm = t.measure});
   EXPECT_FALSE(r.is_verified);
   EXPECT_FALSE(r.remesh.is_bound_met);
   EXPECT_EQ(r.rounds, 1);
@@ -59,7 +72,7 @@ TEST(VerifiedRemesh, StopsWhenTheRemeshMissesItsOwnEstimate) {
 
 TEST(VerifiedRemesh, RejectsBadRounds) {
   const TorusCase t;
-  EXPECT_THROW((void)verified_adaptive_remesh(t.mesh, t.hierarchy, {.remesh = {}, .compare = {}, .max_rounds = 0}), InvalidInput);
+  EXPECT_THROW((void)verified_adaptive_remesh(t.mesh, t.hierarchy, {.remesh = {}, .check = {}, .confirm = {}, .max_rounds = 0}), InvalidInput);
 }
 
 }  // namespace
