@@ -1,4 +1,7 @@
+#include <algorithm>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -36,6 +39,39 @@ const char* reject_reason_name(RejectReason reason) {
     case RejectReason::count_: break;
   }
   return "unknown";
+}
+
+// An option that only some simplification paths read, with those paths: the --method names, and "out-of-core" for
+// --out-of-core (clustering, then pair on its result). Given explicitly to any other path it is refused, not ignored.
+struct MethodOption {
+  CLI::Option* option;
+  std::vector<std::string> paths;
+};
+
+std::string describe_path(const std::string& path, bool first) {
+  if (path == "out-of-core") return "--out-of-core";
+  return first ? "--method " + path : path;
+}
+
+// "--method qem", "--method qem or halfedge", "--method pair or --out-of-core", ...
+std::string describe_paths(const std::vector<std::string>& paths) {
+  std::string text;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    if (i > 0) text += i + 1 == paths.size() ? " or " : ", ";
+    text += describe_path(paths[i], i == 0);
+  }
+  return text;
+}
+
+// The usage error for the first option of `options` given on the command line that `path` does not read; empty if
+// there is none.
+std::string inapplicable_option_error(const std::vector<MethodOption>& options, const std::string& path) {
+  for (const MethodOption& o : options) {
+    if (o.option->count() == 0 || std::find(o.paths.begin(), o.paths.end(), path) != o.paths.end()) continue;
+    return fmt::format("meshlod simplify: {} is for {} only (got {})", o.option->get_name(), describe_paths(o.paths),
+                       describe_path(path, true));
+  }
+  return {};
 }
 
 // --out-of-core: the input is streamed, never loaded (quadric clustering, then pair contraction on its result).
@@ -135,7 +171,7 @@ Action add_simplify_command(CLI::App& app) {
   command->add_option("--uv-weight", options->settings.uv_weight,
                       "qem, halfedge: weight of the per-vertex UVs in the error metric (0: geometry only)")
       ->check(CLI::NonNegativeNumber);
-  command->add_option("--threads", options->settings.threads, "Worker threads (0: all cores)")
+  command->add_option("--threads", options->settings.threads, "qem, halfedge: worker threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);
   command->add_flag("--measure", options->measure,
                     "Measure the result against the input with compare (Hausdorff, mean, RMS) and check validity");
@@ -146,12 +182,28 @@ Action add_simplify_command(CLI::App& app) {
                       "[min(target, 4M), max(target, 4M)])");
   add_write_flags(*command, options->write);
   add_common_flags(*command, options->common);
-  return [options, method] {
-    if (options->settings.preserve_volume && (options->out_of_core || options->method != "qem")) {
-      std::fputs(fmt::format("meshlod simplify: --preserve-volume is for --method qem only (got {})\n",
-                             options->out_of_core ? "--out-of-core" : "--method " + options->method)
-                     .c_str(),
-                 stderr);
+  // Which paths read each option (src/simplify/: the SimplifySettings fields each method's code reads; out-of-core
+  // reads the pair stage's); the options not listed (targets, --max-error, --absolute-error) apply to all.
+  const auto option = [command](const std::string& name) { return command->get_option(name); };
+  const std::vector<MethodOption> method_options = {
+      {option("--preserve-volume"), {"qem"}},
+      {option("--normal-weight"), {"qem", "halfedge"}},
+      {option("--color-weight"), {"qem", "halfedge"}},
+      {option("--uv-weight"), {"qem", "halfedge"}},
+      {option("--threads"), {"qem", "halfedge"}},
+      {option("--feature-angle"), {"vertex-removal"}},
+      {option("--cluster-representative"), {"cluster"}},
+      {option("--pair-distance"), {"pair", "out-of-core"}},
+      {option("--preserve-boundary"),
+       {"qem", "halfedge", "vertex-removal", "triangle-collapse", "pair", "out-of-core"}},  // all but cluster
+      {option("--boundary-weight"), {"qem", "halfedge", "triangle-collapse", "pair", "out-of-core"}},
+      {option("--cluster-faces"), {"out-of-core"}},
+  };
+  return [options, method, method_options] {
+    const std::string refused =
+        inapplicable_option_error(method_options, options->out_of_core ? "out-of-core" : options->method);
+    if (!refused.empty()) {
+      std::fputs((refused + "\n").c_str(), stderr);
       return static_cast<int>(kUsageError);
     }
     if (options->out_of_core) {

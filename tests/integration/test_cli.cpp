@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
+#include <utility>
 
 #include "meshlod/core/generators.hpp"
 #include "meshlod/io/mesh_io.hpp"
@@ -216,6 +217,45 @@ TEST_F(Cli, SimplifyRefusesPreserveVolumeOutsideQem) {
   const CliRun qem = run_cli("simplify -q --ratio 0.5 --preserve-volume " + path("ball.ply") + " " + path("q.ply"));
   EXPECT_EQ(qem.status, 0) << qem.err;
   EXPECT_LT(read_mesh(path("q.ply")).face_count(), generate::icosphere(2).face_count());
+}
+
+// Each method-specific option is refused, naming the paths that read it, when given to one that would ignore it.
+TEST_F(Cli, SimplifyRefusesOptionsTheMethodIgnores) {
+  write_mesh(generate::icosphere(2), path("ball.ply"));
+  const std::pair<std::string, std::string> refused[] = {
+      {"--pair-distance 0.01", "--pair-distance is for --method pair or --out-of-core only (got --method qem)"},
+      {"--method pair --cluster-representative graded",
+       "--cluster-representative is for --method cluster only (got --method pair)"},
+      {"--method halfedge --feature-angle 45",
+       "--feature-angle is for --method vertex-removal only (got --method halfedge)"},
+      {"--method cluster --threads 2", "--threads is for --method qem or halfedge only (got --method cluster)"},
+      {"--method vertex-removal --boundary-weight 1",
+       "--boundary-weight is for --method qem, halfedge, triangle-collapse, pair or --out-of-core only (got --method "
+       "vertex-removal)"},
+      {"--method cluster --preserve-boundary", "--preserve-boundary is for --method qem, halfedge, vertex-removal, "
+                                               "triangle-collapse, pair or --out-of-core only (got --method cluster)"},
+      {"--method triangle-collapse --uv-weight 0", "--uv-weight is for --method qem or halfedge only"},
+      {"--cluster-faces 100", "--cluster-faces is for --out-of-core only (got --method qem)"},
+      {"--out-of-core --normal-weight 1", "--normal-weight is for --method qem or halfedge only (got --out-of-core)"},
+  };
+  for (const auto& [options, message] : refused) {
+    const CliRun run = run_cli("simplify --ratio 0.5 " + options + " " + path("ball.ply") + " " + path("out.ply"));
+    EXPECT_EQ(run.status, 2) << options;
+    EXPECT_NE(run.err.find("meshlod simplify: " + message), std::string::npos) << options << ": " << run.err;
+    EXPECT_FALSE(fs::exists(path("out.ply"))) << options;
+  }
+  // The options each path does read; and the defaults of all the others, which are never refused.
+  for (const std::string options :
+       {"--method pair --pair-distance 0.01 --preserve-boundary --boundary-weight 5",
+        "--method vertex-removal --feature-angle 45 --preserve-boundary", "--method halfedge --threads 2 --uv-weight 0",
+        "--method cluster --cluster-representative graded", "--method triangle-collapse",
+        "--out-of-core --pair-distance 0.01 --preserve-boundary --cluster-faces 200"}) {
+    fs::remove(path("accepted.ply"));
+    const CliRun run =
+        run_cli("simplify -q --ratio 0.5 " + options + " " + path("ball.ply") + " " + path("accepted.ply"));
+    ASSERT_EQ(run.status, 0) << options << ": " << run.err;
+    EXPECT_LT(read_mesh(path("accepted.ply")).face_count(), generate::icosphere(2).face_count()) << options;
+  }
 }
 
 TEST_F(Cli, SimplifyByPairContractionFusesNearbySpheres) {
