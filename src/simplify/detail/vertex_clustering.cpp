@@ -19,6 +19,10 @@ constexpr int kMaxPasses = 32;       // first search, grid shift 0
 constexpr int kShiftPasses = 4;      // each further grid shift (a fresh shift finds more than a longer search)
 constexpr double kJump = 1e-3;       // a measured bracket this narrow (relative) holds a jump of the count
 constexpr double kTolerance = 0.01;  // the promise: output within 1 % of the target
+// Grid shifts after 0 (a van der Corput sequence, so each falls between the earlier ones).
+constexpr std::array<double, 14> kShifts = {0.5,    0.25,   0.75,   0.125,  0.625,  0.375,  0.875,
+                                            0.0625, 0.5625, 0.3125, 0.8125, 0.1875, 0.6875, 0.4375};
+constexpr int kPassBudget = kMaxPasses + static_cast<int>(kShifts.size()) * kShiftPasses;
 
 // The distinct cell triples of one grid's faces: open addressing with 4-byte slots (index + 1 into `triples_`, 0 =
 // empty), so the table stays small enough for the cache; grows at half load. Keeps, in input order, the first face
@@ -206,20 +210,17 @@ void average_attribute(std::vector<T>& values, const std::vector<Index>& cluster
   values.swap(out);
 }
 
-// Replaces `mesh` by its clustering under `keys` (one per vertex), keeping `faces` (the distinct_faces() of the
-// same keys). `referenced` flags the vertices some face uses. `grid` gives the cell boxes for the quadric
-// representative (ignored for locked singletons, whose position is kept).
-void build(IndexedMesh& mesh, const std::vector<std::uint64_t>& keys, const std::vector<Index>& faces,
-           const std::vector<std::uint8_t>& referenced, const Grid* grid, ClusterRepresentative representative,
-           SimplifyResult& result) {
-  const std::size_t nv = mesh.vertex_count(), nf = mesh.face_count();
-
-  // Dense cluster ids, numbered by first appearance in vertex order (open addressing on the cell key, sized for
-  // the cells the kept faces use, growing at half load).
-  std::vector<Index> cluster(nv, kInvalidIndex);
+// Dense cluster ids (`cluster`, one per vertex, kInvalidIndex where unreferenced), numbered by first appearance in
+// vertex order; returns each cluster's key. Open addressing on the cell key, sized for `expected` cells, growing
+// at half load.
+std::vector<std::uint64_t> number_clusters(const std::vector<std::uint64_t>& keys,
+                                           const std::vector<std::uint8_t>& referenced, std::size_t expected,
+                                           std::vector<Index>& cluster) {
+  const std::size_t nv = keys.size();
+  cluster.assign(nv, kInvalidIndex);
   std::vector<std::uint64_t> cluster_key;
   {
-    std::vector<std::uint64_t> slot_key(table_size(faces.size()), kEmptyKey);
+    std::vector<std::uint64_t> slot_key(table_size(expected), kEmptyKey);
     std::vector<Index> slot_id(slot_key.size());
     std::size_t mask = slot_key.size() - 1;
     std::uint64_t last_key = kEmptyKey;  // neighbours in vertex order often share a cell: skip their lookup
@@ -254,12 +255,73 @@ void build(IndexedMesh& mesh, const std::vector<std::uint64_t>& keys, const std:
       last_key = k;
     }
   }
-  const std::size_t nc = cluster_key.size();
-  std::vector<Index> counts(nc, 0);
-  std::vector<Vec3> sum(nc, Vec3::Zero());
-  for (std::size_t v = 0; v < nv; ++v) {
+  return cluster_key;
+}
+
+// Lindstrom's quadric representative of every cluster (locked singletons keep their vertex); adds the quadric
+// error of the representatives, summed over the clusters, to `*error` when given.
+std::vector<Vec3> quadric_representatives(const IndexedMesh& mesh, const std::vector<Index>& cluster,
+                                          const std::vector<std::uint64_t>& cluster_key, const std::vector<Vec3>& sum,
+                                          const std::vector<Index>& counts, const Grid& grid, double* error) {
+  const std::size_t nc = cluster_key.size(), nf = mesh.face_count();
+  std::vector<Quadric> quadric(nc);
+  for (std::size_t f = 0; f < nf; ++f) {
+    const auto t = mesh.triangle(f);
+    Quadric q;
+    if (!triangle_quadric(mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]], q)) continue;
+    for (const Index v : t) quadric[cluster[v]] += q;
+  }
+  std::vector<Vec3> position(nc);
+  for (std::size_t c = 0; c < nc; ++c) {
+    const Vec3 mean = sum[c] / static_cast<double>(counts[c]);
+    if (cluster_key[c] & kLockedBit) {
+      position[c] = mean;  // a locked singleton: the vertex itself
+      continue;
+    }
+    const Vec3 lo = grid.cell_min(cluster_key[c]);
+    position[c] = quadric_representative(quadric[c], mean, lo, lo + Vec3::Constant(grid.cell));
+    if (error != nullptr) *error += quadric[c].evaluate(position[c]);
+  }
+  return position;
+}
+
+// Per-cell sums and counts of the referenced vertices' positions.
+void cluster_sums(const IndexedMesh& mesh, const std::vector<Index>& cluster, std::size_t nc, std::vector<Vec3>& sum,
+                  std::vector<Index>& counts) {
+  counts.assign(nc, 0);
+  sum.assign(nc, Vec3::Zero());
+  for (std::size_t v = 0; v < cluster.size(); ++v) {
     if (cluster[v] != kInvalidIndex) ++counts[cluster[v]], sum[cluster[v]] += mesh.positions[v];
   }
+}
+
+// The summed quadric error of a grid's representatives (Lindstrom's own measure): what the clustering minimises per
+// cell, so it ranks grids whose face counts are equally good.
+double grid_quadric_error(const IndexedMesh& mesh, const std::vector<std::uint64_t>& keys,
+                          const std::vector<std::uint8_t>& referenced, std::size_t expected, const Grid& grid) {
+  std::vector<Index> cluster;
+  const std::vector<std::uint64_t> cluster_key = number_clusters(keys, referenced, expected, cluster);
+  std::vector<Vec3> sum;
+  std::vector<Index> counts;
+  cluster_sums(mesh, cluster, cluster_key.size(), sum, counts);
+  double error = 0;
+  quadric_representatives(mesh, cluster, cluster_key, sum, counts, grid, &error);
+  return error;
+}
+
+// Replaces `mesh` by its clustering under `keys` (one per vertex), keeping `faces` (the distinct_faces() of the
+// same keys). `referenced` flags the vertices some face uses. `grid` gives the cell boxes for the quadric
+// representative (ignored for locked singletons, whose position is kept).
+void build(IndexedMesh& mesh, const std::vector<std::uint64_t>& keys, const std::vector<Index>& faces,
+           const std::vector<std::uint8_t>& referenced, const Grid* grid, ClusterRepresentative representative,
+           SimplifyResult& result) {
+  const std::size_t nv = mesh.vertex_count();
+  std::vector<Index> cluster;
+  const std::vector<std::uint64_t> cluster_key = number_clusters(keys, referenced, faces.size(), cluster);
+  const std::size_t nc = cluster_key.size();
+  std::vector<Index> counts;
+  std::vector<Vec3> sum;
+  cluster_sums(mesh, cluster, nc, sum, counts);
 
   // Representatives and their birth vertex.
   std::vector<Vec3> position(nc);
@@ -272,22 +334,7 @@ void build(IndexedMesh& mesh, const std::vector<std::uint64_t>& keys, const std:
     }
     for (std::size_t c = 0; c < nc; ++c) position[c] = mesh.positions[origin[c]];
   } else {
-    std::vector<Quadric> quadric(nc);
-    for (std::size_t f = 0; f < nf; ++f) {
-      const auto t = mesh.triangle(f);
-      Quadric q;
-      if (!triangle_quadric(mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]], q)) continue;
-      for (const Index v : t) quadric[cluster[v]] += q;
-    }
-    for (std::size_t c = 0; c < nc; ++c) {
-      const Vec3 mean = sum[c] / static_cast<double>(counts[c]);
-      if (cluster_key[c] & kLockedBit) {
-        position[c] = mean;  // a locked singleton: the vertex itself
-        continue;
-      }
-      const Vec3 lo = grid->cell_min(cluster_key[c]);
-      position[c] = quadric_representative(quadric[c], mean, lo, lo + Vec3::Constant(grid->cell));
-    }
+    position = quadric_representatives(mesh, cluster, cluster_key, sum, counts, *grid, nullptr);
     // Birth vertex: the cell's input vertex nearest the representative (lowest index on ties).
     std::vector<double> nearest(nc, std::numeric_limits<double>::infinity());
     for (std::size_t v = 0; v < nv; ++v) {
@@ -374,6 +421,33 @@ double sampled_area(const IndexedMesh& mesh) {
   return 0.5 * area * static_cast<double>(stride);
 }
 
+// On a count that jumps (the grid had to be shifted), the grids that land in the window differ in error by up to 3x
+// (fandisk at 1 %: summed quadric error 2.6e-3 to 8.0e-3 over 88 such grids); the found cell size is measured again
+// at kAlternativeShifts other shifts, one pass each within the pass budget, and the in-window grid with the lowest
+// summed quadric error of its representatives is kept. `found` is in the window and the latest grid measured.
+constexpr int kAlternativeShifts = 32;  // shifts j / 32 (fandisk 1 %: 3 more in the window, mean error 8.0 -> 5.2e-3)
+Probe lowest_error_grid(Search& search, std::size_t target, const std::vector<std::uint8_t>& referenced,
+                        Probe found, const std::function<bool(double)>& progress, bool& cancelled) {
+  const double goal = kTolerance * static_cast<double>(target);
+  Probe chosen = found;
+  double lowest =
+      grid_quadric_error(search.mesh, search.keys, referenced, target, Grid(search.box, found.h, found.shift));
+  for (int j = 0; j < kAlternativeShifts && search.passes < kPassBudget; ++j) {
+    const double shift = static_cast<double>(j) / kAlternativeShifts;
+    if (shift == found.shift) continue;
+    if (progress && !progress(std::min(0.9, 0.02 * search.passes))) {
+      cancelled = true;
+      return found;
+    }
+    const std::size_t faces = search.count(found.h, shift);
+    if (distance_to(faces, target) > goal) continue;
+    const double error =
+        grid_quadric_error(search.mesh, search.keys, referenced, target, Grid(search.box, found.h, shift));
+    if (error < lowest) lowest = error, chosen = {found.h, shift, faces};
+  }
+  return chosen;
+}
+
 }  // namespace
 
 void cluster_vertices(IndexedMesh& mesh, const SimplifySettings& settings, const StopRule& stop,
@@ -439,12 +513,14 @@ void cluster_vertices(IndexedMesh& mesh, const SimplifySettings& settings, const
                                     cancelled);
       // A count that jumps over the target window near the best size: shift the grid by fractions of a cell
       // (a van der Corput sequence, so each shift falls between the earlier ones) and search again from there.
-      for (const double shift : {0.5, 0.25, 0.75, 0.125, 0.625, 0.375, 0.875, 0.0625, 0.5625, 0.3125, 0.8125,
-                                 0.1875, 0.6875, 0.4375}) {
+      for (const double shift : kShifts) {
         if (found || cancelled || distance_to(best.faces, target) <= kTolerance * static_cast<double>(target)) break;
         const double hi_shift = std::min(h_hi, extent / (1.0 - shift));
         found = search_cell_size(search, target, shift, h_min, hi_shift, best.h, kShiftPasses, best,
                                  settings.progress, cancelled);
+      }
+      if (found && best.shift != 0.0 && !cancelled) {
+        best = lowest_error_grid(search, target, referenced, best, settings.progress, cancelled);
       }
       chosen = best;
       const bool within = distance_to(best.faces, target) <= kTolerance * static_cast<double>(target);
