@@ -124,9 +124,10 @@ Action add_maps_command(CLI::App& app) {
             : std::vector<Attempt>{{75, false}, {75, true}, {60, true}, {45, true}, {30, true}};
     // An adaptive remesh is measured against the input (compare(), as `meshlod compare` does) and rebuilt with a
     // tighter internal tolerance while its distance exceeds the bound (maps::verified_adaptive_remesh). The check
-    // samples each surface twice per input face (at least 25,000), far fewer than compare()'s default 10^6; a
+    // samples each surface twice per input face, from 25,000 up to an eighth of compare()'s default 10^6; a
     // remesh that passes it is measured at the default, which is also the measurement reported below.
-    const CompareSettings check{.samples = std::max<std::size_t>(25000, 2 * mesh.face_count()), .threads = 0};
+    const CompareSettings check{.samples = std::clamp<std::size_t>(2 * mesh.face_count(), 25000, 125000),
+                                .threads = 0};
     const CompareSettings measure{.threads = 0, .per_vertex_error = true};
     maps::Hierarchy h;
     maps::VerifiedRemeshResult r;

@@ -25,7 +25,10 @@ VerifiedRemeshResult verified_adaptive_remesh(const IndexedMesh& original, const
       is_confirmed = true;
     }
     const double measured = distances.hausdorff;
-    if (round == 1 || measured < kept_distance) {
+    // A full measurement outranks a light one: a remesh only the light check measured replaces a confirmed one
+    // never, an unconfirmed one when it measures nearer.
+    const bool is_better = is_confirmed == is_kept_confirmed ? measured < kept_distance : is_confirmed;
+    if (round == 1 || is_better) {
       kept.remesh = std::move(remesh);
       kept.distances = std::move(distances);
       kept.remesh_tolerance = round_settings.tolerance;

@@ -26,12 +26,13 @@ namespace meshlod::maps {
 /// Options of verified_adaptive_remesh().
 struct VerifiedRemeshSettings {
   AdaptiveRemeshSettings remesh = {};  ///< ε (remesh.tolerance) and the deepest level
-  CompareSettings check = {};     ///< the light measurement of every remesh (e.g. a few samples per face)
+  CompareSettings check = {.samples = 25000};  ///< the light measurement of every remesh
   CompareSettings confirm = {};   ///< the full one, of a remesh the check passes (default: compare()'s own)
   int max_rounds = 6;             ///< remeshes at most; >= 1
 };
 
-/// What verified_adaptive_remesh() kept: the first remesh within ε·B, else the one measured nearest to it.
+/// What verified_adaptive_remesh() kept: the first remesh within ε·B, else the one measured nearest to it (by the
+/// full measurement where one was made).
 struct VerifiedRemeshResult {
   RemeshResult remesh;
   CompareResult distances;      ///< compare(original, remesh.mesh, confirm): always the full measurement
