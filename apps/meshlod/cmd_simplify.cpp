@@ -183,14 +183,15 @@ Action add_simplify_command(CLI::App& app) {
   add_write_flags(*command, options->write);
   add_common_flags(*command, options->common);
   // Which paths read each option (src/simplify/: the SimplifySettings fields each method's code reads; out-of-core
-  // reads the pair stage's); the options not listed (targets, --max-error, --absolute-error) apply to all.
+  // reads the pair stage's); the options not listed (targets, --max-error, --absolute-error) apply to all, and so
+  // does --threads: a resource limit, not a result (issue 3's contract lists it for every method), read by qem and
+  // halfedge and reported as `threads` by all.
   const auto option = [command](const std::string& name) { return command->get_option(name); };
   const std::vector<MethodOption> method_options = {
       {option("--preserve-volume"), {"qem"}},
       {option("--normal-weight"), {"qem", "halfedge"}},
       {option("--color-weight"), {"qem", "halfedge"}},
       {option("--uv-weight"), {"qem", "halfedge"}},
-      {option("--threads"), {"qem", "halfedge"}},
       {option("--feature-angle"), {"vertex-removal"}},
       {option("--cluster-representative"), {"cluster"}},
       {option("--pair-distance"), {"pair", "out-of-core"}},

@@ -228,7 +228,6 @@ TEST_F(Cli, SimplifyRefusesOptionsTheMethodIgnores) {
        "--cluster-representative is for --method cluster only (got --method pair)"},
       {"--method halfedge --feature-angle 45",
        "--feature-angle is for --method vertex-removal only (got --method halfedge)"},
-      {"--method cluster --threads 2", "--threads is for --method qem or halfedge only (got --method cluster)"},
       {"--method vertex-removal --boundary-weight 1",
        "--boundary-weight is for --method qem, halfedge, triangle-collapse, pair or --out-of-core only (got --method "
        "vertex-removal)"},
@@ -244,11 +243,12 @@ TEST_F(Cli, SimplifyRefusesOptionsTheMethodIgnores) {
     EXPECT_NE(run.err.find("meshlod simplify: " + message), std::string::npos) << options << ": " << run.err;
     EXPECT_FALSE(fs::exists(path("out.ply"))) << options;
   }
-  // The options each path does read; and the defaults of all the others, which are never refused.
+  // The options each path does read, --threads everywhere (a resource limit, in issue 3's contract for every
+  // method); and the defaults of all the others, which are never refused.
   for (const std::string options :
        {"--method pair --pair-distance 0.01 --preserve-boundary --boundary-weight 5",
         "--method vertex-removal --feature-angle 45 --preserve-boundary", "--method halfedge --threads 2 --uv-weight 0",
-        "--method cluster --cluster-representative graded", "--method triangle-collapse",
+        "--method cluster --cluster-representative graded --threads 2", "--method triangle-collapse --threads 1",
         "--out-of-core --pair-distance 0.01 --preserve-boundary --cluster-faces 200"}) {
     fs::remove(path("accepted.ply"));
     const CliRun run =

@@ -444,9 +444,11 @@ void Engine::classify_vertex(Index v, const std::vector<Vec3>& face_normal, cons
     q += Quadric::plane(n, -n.dot(vx_[v].p), face_area[f], face_area[f]);
     ref += (2.0 * face_area[f]) * n;  // the face's cross product
   }
-  // At most 2d distinct neighbours in a table of at least 16d slots: most lookups end at their first slot.
-  const int bits = static_cast<int>(std::bit_width(16 * d - 1));
-  const std::uint32_t mask = (std::uint32_t{1} << bits) - 1;
+  // At most min(2d, V) distinct neighbours. A usual fan gets at least 16d slots, so most lookups end at their
+  // first one; a hub of a large fan gets a table at most half full, so it never outgrows a few bytes per vertex.
+  const std::size_t wanted = d <= 64 ? 16 * d : 4 * std::min<std::size_t>(2 * d, vertex_count_);
+  const auto bits = static_cast<unsigned>(std::bit_width(wanted - 1));
+  const auto mask = static_cast<std::uint32_t>((std::uint64_t{1} << bits) - 1);
   if (s.counts.size() <= mask) s.counts.resize(std::size_t{mask} + 1);
   std::vector<NeighbourCount>& counts = s.counts;
   const auto slot_of = [&](Index w) {

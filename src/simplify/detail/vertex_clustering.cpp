@@ -519,7 +519,9 @@ void cluster_vertices(IndexedMesh& mesh, const SimplifySettings& settings, const
         found = search_cell_size(search, target, shift, h_min, hi_shift, best.h, kShiftPasses, best,
                                  settings.progress, cancelled);
       }
-      if (found && best.shift != 0.0 && !cancelled) {
+      // Ranked by the quadric representatives' error: only when those are what the build will place.
+      if (found && best.shift != 0.0 && !cancelled &&
+          settings.cluster_representative == ClusterRepresentative::quadric) {
         best = lowest_error_grid(search, target, referenced, best, settings.progress, cancelled);
       }
       chosen = best;
