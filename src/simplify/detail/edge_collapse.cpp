@@ -444,9 +444,10 @@ void Engine::classify_vertex(Index v, const std::vector<Vec3>& face_normal, cons
     q += Quadric::plane(n, -n.dot(vx_[v].p), face_area[f], face_area[f]);
     ref += (2.0 * face_area[f]) * n;  // the face's cross product
   }
-  // At most min(2d, V) distinct neighbours. A usual fan gets at least 16d slots, so most lookups end at their
-  // first one; a hub of a large fan gets a table at most half full, so it never outgrows a few bytes per vertex.
-  const std::size_t wanted = d <= 64 ? 16 * d : 4 * std::min<std::size_t>(2 * d, vertex_count_);
+  // At most n = min(2d, V) distinct neighbours. A usual fan gets at least 16d slots, so most lookups end at their
+  // first one; a fan of more than 64 faces gets 2n to 4n slots (at least half empty): 16 bytes each, so even a
+  // hub joined to every vertex costs O(V) per thread, not 16d slots of it.
+  const std::size_t wanted = d <= 64 ? 16 * d : 2 * std::min<std::size_t>(2 * d, vertex_count_);
   const auto bits = static_cast<unsigned>(std::bit_width(wanted - 1));
   const auto mask = static_cast<std::uint32_t>((std::uint64_t{1} << bits) - 1);
   if (s.counts.size() <= mask) s.counts.resize(std::size_t{mask} + 1);
