@@ -138,7 +138,6 @@ Action add_simplify_command(CLI::App& app) {
                                     "diagonal unless --absolute-error)")
                     ->check(CLI::NonNegativeNumber);
   ratio->excludes(faces);
-  (void)error;
   command->add_flag("--absolute-error", options->settings.error_is_absolute,
                     "--max-error and --pair-distance are in mesh units");
   CLI::Option* method = command->add_option("--method", options->method, "Simplification method")
@@ -200,7 +199,12 @@ Action add_simplify_command(CLI::App& app) {
       {option("--boundary-weight"), {"qem", "halfedge", "triangle-collapse", "pair", "out-of-core"}},
       {option("--cluster-faces"), {"out-of-core"}},
   };
-  return [options, method, method_options] {
+  return [options, method, error, method_options, option] {
+    // A unit flag with no value to apply it to would pass silently and leave a script's error stop relative.
+    if (options->settings.error_is_absolute && error->count() == 0 && option("--pair-distance")->count() == 0) {
+      std::fputs("meshlod simplify: --absolute-error needs --max-error or --pair-distance\n", stderr);
+      return static_cast<int>(kUsageError);
+    }
     const std::string refused =
         inapplicable_option_error(method_options, options->out_of_core ? "out-of-core" : options->method);
     if (!refused.empty()) {

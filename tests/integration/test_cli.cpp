@@ -236,6 +236,7 @@ TEST_F(Cli, SimplifyRefusesOptionsTheMethodIgnores) {
       {"--method triangle-collapse --uv-weight 0", "--uv-weight is for --method qem or halfedge only"},
       {"--cluster-faces 100", "--cluster-faces is for --out-of-core only (got --method qem)"},
       {"--out-of-core --normal-weight 1", "--normal-weight is for --method qem or halfedge only (got --out-of-core)"},
+      {"--absolute-error", "--absolute-error needs --max-error or --pair-distance"},
   };
   for (const auto& [options, message] : refused) {
     const CliRun run = run_cli("simplify --ratio 0.5 " + options + " " + path("ball.ply") + " " + path("out.ply"));
@@ -271,8 +272,8 @@ TEST_F(Cli, SimplifyByPairContractionFusesNearbySpheres) {
   long long euler[2] = {0, 0};
   for (const bool fuse : {false, true}) {
     const std::string out = path(fuse ? "fused.ply" : "apart.ply");
-    const CliRun run = run_cli(std::string("simplify --json --measure --ratio 0.2 --method pair --absolute-error") +
-                               (fuse ? " --pair-distance 0.2 " : " ") + path("two.ply") + " " + out);
+    const CliRun run = run_cli(std::string("simplify --json --measure --ratio 0.2 --method pair") +
+                               (fuse ? " --absolute-error --pair-distance 0.2 " : " ") + path("two.ply") + " " + out);
     ASSERT_EQ(run.status, 0) << run.err;
     const nlohmann::json j = nlohmann::json::parse(run.out);
     EXPECT_EQ(j["method"], "pair");
