@@ -7,4 +7,5 @@ meshlod_add_test(test_metrics
   ${CMAKE_CURRENT_LIST_DIR}/metrics/test_mesh_info.cpp
   ${CMAKE_CURRENT_LIST_DIR}/metrics/test_attribute_error.cpp
   ${CMAKE_CURRENT_LIST_DIR}/metrics/test_self_intersections.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/metrics/test_hausdorff_certificate.cpp
 )

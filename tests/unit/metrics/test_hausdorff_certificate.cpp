@@ -1,0 +1,140 @@
+#include "meshlod/metrics/hausdorff_certificate.hpp"
+
+#include <cmath>
+#include <cstdlib>
+
+#include <gtest/gtest.h>
+
+#include "meshlod/core/error.hpp"
+#include "meshlod/core/generators.hpp"
+#include "meshlod/metrics/compare.hpp"
+#include "skip_under_sanitizers.hpp"
+
+namespace meshlod {
+namespace {
+
+IndexedMesh translated(IndexedMesh mesh, const Vec3& by) {
+  for (Vec3& p : mesh.positions) p += by;
+  return mesh;
+}
+
+/// The roof z = |x| + lift over [-1, 1] x [0, 1], nx columns (even, so one column of vertices lies on the crease).
+IndexedMesh roof(int nx, int ny, double lift) {
+  IndexedMesh mesh = translated(generate::grid(nx, ny, 2.0, 1.0), Vec3(-1, 0, 0));
+  for (Vec3& p : mesh.positions) p.z() = std::abs(p.x()) + lift;
+  return mesh;
+}
+
+// In a plane, a piece of A over an edge of B has a corner e off either face of B, at sqrt(d² + e²): it is proved
+// once split below e = d·sqrt(2m) for a margin m over the offset d, and never below d.
+TEST(HausdorffCertificate, PlaneAgainstItsOffsetIsProvedAboveTheOffsetOnly) {
+  const IndexedMesh a = generate::grid(12, 9, 2.0, 1.5);
+  const double d = 0.037;
+  const IndexedMesh b = translated(generate::grid(5, 7, 2.0, 1.5), Vec3(0, 0, d));  // another tessellation
+  const HausdorffCertificate above = certify_hausdorff_within(a, b, d * 1.01);
+  EXPECT_TRUE(above.is_within);
+  EXPECT_LE(above.upper_bound, d * 1.01);
+  EXPECT_GE(above.upper_bound, d);
+  EXPECT_NEAR(above.lower_bound, d, 1e-15);
+  EXPECT_EQ(above.a_to_b.unproved + above.b_to_a.unproved, 0u);
+  const HausdorffCertificate below = certify_hausdorff_within(a, b, d * (1 - 1e-9));
+  EXPECT_FALSE(below.is_within);
+  EXPECT_GT(below.a_to_b.unproved, 0u);
+  EXPECT_GT(below.b_to_a.unproved, 0u);
+  EXPECT_NEAR(below.lower_bound, d, 1e-15);
+}
+
+// A regular icosahedron P and the concentric copy scaled by s: every point of P lies (s - 1)·h from sP (h the
+// inradius: P's faces are parallel to sP's), and sP's vertices, at (s - 1)·R from P, are the farthest of sP.
+TEST(HausdorffCertificate, ScaledIcosahedronHasTheAnalyticDistancesBothWays) {
+  const double s = 1.1;
+  const IndexedMesh p = generate::icosphere(0, 1.0);
+  const IndexedMesh q = generate::icosphere(0, s);
+  const auto [i, j, k] = p.triangle(0);
+  const Vec3 normal = (p.positions[j] - p.positions[i]).cross(p.positions[k] - p.positions[i]).normalized();
+  const double inradius = std::abs(normal.dot(p.positions[i]));
+  const double hausdorff = s - 1;
+  const HausdorffCertificate c = certify_hausdorff_within(p, q, hausdorff * (1 + 1e-6));
+  EXPECT_TRUE(c.is_within);
+  EXPECT_GE(c.a_to_b.upper_bound, (s - 1) * inradius * (1 - 1e-12));
+  EXPECT_NEAR(c.a_to_b.lower_bound, (s - 1) * inradius, 1e-12);
+  EXPECT_NEAR(c.b_to_a.lower_bound, hausdorff, 1e-12);
+  // One-sided P -> sP is proved at its own value too (the parallel face covers each face of P).
+  const HausdorffCertificate inner = certify_hausdorff_within(p, q, (s - 1) * inradius * (1 + 1e-9));
+  EXPECT_EQ(inner.a_to_b.unproved, 0u);
+  EXPECT_LE(inner.a_to_b.upper_bound, (s - 1) * inradius * (1 + 1e-9));
+  EXPECT_FALSE(inner.is_within);  // sP's vertices are farther
+  EXPECT_FALSE(certify_hausdorff_within(p, q, hausdorff * (1 - 1e-6)).is_within);
+}
+
+// Two roofs d apart: A's crease is d from B's (the nearest point of B to it is B's crease line, not a face
+// interior), B's boundary is d from A's. Proving needs pieces of A near the crease split fine enough that one face
+// of B covers each.
+TEST(HausdorffCertificate, CreaseIsProvedWithAMarginAndNeverBelowItsDistance) {
+  const double d = 0.05;
+  const IndexedMesh a = roof(16, 6, 0.0);
+  const IndexedMesh b = roof(6, 4, d);
+  const HausdorffCertificate above = certify_hausdorff_within(a, b, 1.01 * d);
+  EXPECT_TRUE(above.is_within);
+  EXPECT_GE(above.a_to_b.upper_bound, d);
+  EXPECT_NEAR(above.a_to_b.lower_bound, d, 1e-15);
+  EXPECT_GT(above.a_to_b.evaluations, a.vertex_count() + a.face_count());  // the crease needed splits
+  EXPECT_FALSE(certify_hausdorff_within(a, b, 0.999 * d).is_within);
+}
+
+// Different tessellations of the same surfaces: the certified bound is never below compare()'s dense sampled
+// maximum, is proved 2 % above it, and is never proved below it.
+TEST(HausdorffCertificate, BoundsTheSampledMaximumOfCompareOnCurvedSurfaces) {
+  MESHLOD_SKIP_UNDER_SANITIZERS();
+  const std::pair<IndexedMesh, IndexedMesh> cases[] = {
+      {generate::icosphere(4), generate::icosphere(2)},
+      {generate::torus(64, 32, 1.0, 0.35), generate::torus(24, 10, 1.0, 0.35)},
+      {generate::trefoil(200, 24), generate::trefoil(90, 10)},
+  };
+  for (const auto& [fine, coarse] : cases) {
+    SCOPED_TRACE(fine.face_count());
+    const CompareResult sampled = compare(fine, coarse, {.samples = 400000, .threads = 0});
+    const HausdorffCertificate proved = certify_hausdorff_within(fine, coarse, 1.02 * sampled.hausdorff);
+    EXPECT_TRUE(proved.is_within);
+    EXPECT_GE(proved.upper_bound, sampled.hausdorff);
+    EXPECT_GE(proved.a_to_b.upper_bound, sampled.a_to_b.max);
+    EXPECT_GE(proved.b_to_a.upper_bound, sampled.b_to_a.max);
+    EXPECT_LE(proved.lower_bound, sampled.hausdorff * (1 + 1e-9));
+    const HausdorffCertificate below = certify_hausdorff_within(fine, coarse, 0.999 * sampled.hausdorff);
+    EXPECT_FALSE(below.is_within);
+    EXPECT_GE(below.upper_bound, sampled.hausdorff);
+  }
+}
+
+TEST(HausdorffCertificate, ResultDoesNotDependOnTheThreadCount) {
+  const IndexedMesh a = generate::torus(40, 16, 1.0, 0.35);
+  const IndexedMesh b = generate::torus(18, 8, 1.0, 0.35);
+  const HausdorffCertificate one = certify_hausdorff_within(a, b, 0.02, {.max_depth = 7, .threads = 1});
+  const HausdorffCertificate two = certify_hausdorff_within(a, b, 0.02, {.max_depth = 7, .threads = 2});
+  EXPECT_EQ(one.is_within, two.is_within);
+  EXPECT_EQ(one.upper_bound, two.upper_bound);
+  EXPECT_EQ(one.lower_bound, two.lower_bound);
+  EXPECT_EQ(one.a_to_b.evaluations + one.b_to_a.evaluations, two.a_to_b.evaluations + two.b_to_a.evaluations);
+}
+
+TEST(HausdorffCertificate, DepthZeroStillGivesAValidBound) {
+  const IndexedMesh a = generate::icosphere(3);
+  const IndexedMesh b = generate::icosphere(1);
+  const CompareResult sampled = compare(a, b, {.samples = 100000});
+  const HausdorffCertificate c = certify_hausdorff_within(a, b, 0.0, {.max_depth = 0, .threads = 1});
+  EXPECT_FALSE(c.is_within);
+  EXPECT_GE(c.upper_bound, sampled.hausdorff);
+  EXPECT_EQ(c.a_to_b.evaluations, a.vertex_count() + a.face_count());  // vertices and one centroid per face
+}
+
+TEST(HausdorffCertificate, RejectsBadArguments) {
+  const IndexedMesh a = generate::icosphere(1);
+  EXPECT_THROW((void)certify_hausdorff_within(a, IndexedMesh{}, 0.1), InvalidInput);
+  EXPECT_THROW((void)certify_hausdorff_within(a, a, -1.0), InvalidInput);
+  EXPECT_THROW((void)certify_hausdorff_within(a, a, std::nan("")), InvalidInput);
+  EXPECT_THROW((void)certify_hausdorff_within(a, a, 0.1, {.max_depth = 17, .threads = 1}), InvalidInput);
+  EXPECT_THROW((void)certify_hausdorff_within(a, a, 0.1, {.max_depth = 7, .threads = -1}), InvalidInput);
+}
+
+}  // namespace
+}  // namespace meshlod
