@@ -1,28 +1,100 @@
 #include "terrain/detail/vertex_removal.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <span>
 
 #include "meshlod/geometry/predicates.hpp"
 #include "terrain/detail/triangle_raster.hpp"
 
 namespace meshlod::terrain_detail {
 
+namespace {
+
+// The predicates on grid points, with the same signs as orient2d() and incircle() on the same points as doubles.
+// orient: each product is at most (width - 1) * (height - 1) < 2^32 in magnitude, so int64 is exact.
+std::int64_t orient(const GridVertex& a, const GridVertex& b, const GridVertex& c) {
+  return (a.x - c.x) * (b.y - c.y) - (a.y - c.y) * (b.x - c.x);
+}
+
+// incircle: the double evaluation with Shewchuk's static bound (the filter of incircle()); the rare undecided case
+// goes to the exact predicate. Only the sign is used.
+double in_circle(const GridVertex& a, const GridVertex& b, const GridVertex& c, const GridVertex& d) {
+  const auto adx = static_cast<double>(a.x - d.x), ady = static_cast<double>(a.y - d.y);
+  const auto bdx = static_cast<double>(b.x - d.x), bdy = static_cast<double>(b.y - d.y);
+  const auto cdx = static_cast<double>(c.x - d.x), cdy = static_cast<double>(c.y - d.y);
+  const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
+  const double cdxady = cdx * ady, adxcdy = adx * cdy;
+  const double adxbdy = adx * bdy, bdxady = bdx * ady;
+  const double alift = adx * adx + ady * ady, blift = bdx * bdx + bdy * bdy, clift = cdx * cdx + cdy * cdy;
+  const double det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) + clift * (adxbdy - bdxady);
+  const double permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * alift +
+                           (std::abs(cdxady) + std::abs(adxcdy)) * blift +
+                           (std::abs(adxbdy) + std::abs(bdxady)) * clift;
+  constexpr double kEpsilon = 0x1p-53;
+  const double bound = (10.0 + 96.0 * kEpsilon) * kEpsilon * permanent;
+  if (det > bound || -det > bound) return det;
+  auto point = [](const GridVertex& p) { return Vec2(static_cast<double>(p.x), static_cast<double>(p.y)); };
+  return incircle(point(a), point(b), point(c), point(d));
+}
+
+// Each vertex's incident triangles in one array: a vertex's list is a run of slots, moved to the end of the array
+// with twice the room when it outgrows them (a re-triangulated star can give a ring vertex more triangles).
+class IncidentLists {
+ public:
+  IncidentLists(std::size_t vertices, const std::vector<std::array<Index, 3>>& triangles)
+      : begin_(vertices + 1, 0), size_(vertices, 0), room_(vertices, 0) {
+    for (const auto& tri : triangles) {
+      for (Index v : tri) ++begin_[v + 1];
+    }
+    for (std::size_t v = 0; v < vertices; ++v) {
+      room_[v] = begin_[v + 1];
+      begin_[v + 1] += begin_[v];
+    }
+    begin_.pop_back();
+    slots_.resize(triangles.size() * 3);
+    for (Index t = 0; t < triangles.size(); ++t) {
+      for (Index v : triangles[t]) slots_[begin_[v] + size_[v]++] = t;
+    }
+  }
+
+  [[nodiscard]] std::span<const Index> of(Index v) const { return {slots_.data() + begin_[v], size_[v]}; }
+  void clear(Index v) { size_[v] = 0; }
+  void remove(Index v, Index t) {
+    Index* first = slots_.data() + begin_[v];
+    Index* last = first + size_[v];
+    size_[v] = static_cast<Index>(std::remove(first, last, t) - first);
+  }
+  void add(Index v, Index t) {
+    if (size_[v] == room_[v]) {
+      const auto moved = static_cast<Index>(slots_.size());
+      room_[v] = std::max<Index>(4, 2 * room_[v]);
+      slots_.resize(slots_.size() + room_[v]);
+      std::copy_n(slots_.begin() + begin_[v], size_[v], slots_.begin() + moved);
+      begin_[v] = moved;
+    }
+    slots_[begin_[v] + size_[v]++] = t;
+  }
+
+ private:
+  std::vector<Index> begin_, size_, room_;
+  std::vector<Index> slots_;
+};
+
+}  // namespace
+
 std::size_t remove_redundant_vertices(const HeightField& field, const std::vector<GridVertex>& vertices,
                                       std::vector<std::array<Index, 3>>& triangles, std::vector<double>& errors,
                                       double tolerance, const std::vector<Index>& order) {
-  const std::size_t nv = vertices.size();
-  std::vector<std::vector<Index>> incident(nv);
+  IncidentLists incident(vertices.size(), triangles);
   std::vector<std::uint8_t> alive(triangles.size(), 1);
-  for (Index t = 0; t < triangles.size(); ++t) {
-    for (Index v : triangles[t]) incident[v].push_back(t);
-  }
   const auto w = static_cast<std::int64_t>(field.width()), h = static_cast<std::int64_t>(field.height());
   const double* heights = field.heights().data();
   const std::uint8_t* valid = field.is_complete() ? nullptr : field.valid_mask().data();
-  auto point = [&](Index v) { return Vec2(static_cast<double>(vertices[v].x), static_cast<double>(vertices[v].y)); };
 
   std::size_t removed = 0;
-  std::vector<Index> ring, next_of, poly;
+  std::vector<Index> ring, poly;
+  std::vector<GridVertex> corner;  // poly's points, kept beside it: the ear tests read them over and over
   std::vector<std::pair<Index, Index>> links;  // the star's outer edges, reused from vertex to vertex
   std::vector<std::array<Index, 3>> fill;
   std::vector<double> fill_error;
@@ -30,7 +102,7 @@ std::size_t remove_redundant_vertices(const HeightField& field, const std::vecto
     const GridVertex& p = vertices[v];
     if (p.x == 0 || p.y == 0 || p.x == w - 1 || p.y == h - 1) continue;  // border vertices stay
     // The link of v, counter-clockwise: triangle (v, a, b) contributes a -> b.
-    const auto& star = incident[v];
+    const auto star = incident.of(v);
     if (star.size() < 3) continue;
     ring.clear();
     links.clear();
@@ -52,8 +124,24 @@ std::size_t remove_redundant_vertices(const HeightField& field, const std::vecto
     }
     if (!closed || cur != ring.front() || ring.size() != links.size()) continue;
 
+    // The removed vertex's own sample is checked first: it was once the worst sample of its triangle and often
+    // stays above the tolerance under the fill, and checking it is one plane evaluation instead of scans. The
+    // first fill triangle holding it (inside or on an edge) decides, as soon as it is clipped: its scan would meet
+    // the sample with the same bits, so a rejection here is that scan's, and the rest of the clipping is skipped.
+    bool vertex_checked = false;
+    const auto clip = [&](const std::array<Index, 3>& tri) {
+      fill.push_back(tri);
+      if (vertex_checked) return true;
+      const GridVertex &a = vertices[tri[0]], &b = vertices[tri[1]], &c = vertices[tri[2]];
+      if (orient(a, b, p) < 0 || orient(b, c, p) < 0 || orient(c, a, p) < 0) return true;
+      vertex_checked = true;
+      const TriangleRows rows(a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z);
+      return !(sample_error(heights[p.y * w + p.x], rows.base(p.y), p.x, rows.dzdx()) > tolerance);
+    };
     // Ear clipping, preferring ears whose circumcircle holds no other ring vertex (the Delaunay choice).
     poly = ring;
+    corner.clear();
+    for (Index u : poly) corner.push_back(vertices[u]);
     fill.clear();
     fill_error.clear();
     bool ok = true;
@@ -61,19 +149,19 @@ std::size_t remove_redundant_vertices(const HeightField& field, const std::vecto
       const std::size_t k = poly.size();
       std::size_t chosen = k, fallback = k;
       for (std::size_t i = 0; i < k && chosen == k; ++i) {
-        const Index a = poly[(i + k - 1) % k], b = poly[i], c = poly[(i + 1) % k];
-        if (orient2d(point(a), point(b), point(c)) <= 0) continue;
+        const std::size_t ia = (i + k - 1) % k, ic = (i + 1) % k;
+        const GridVertex &a = corner[ia], &b = corner[i], &c = corner[ic];
+        if (orient(a, b, c) <= 0) continue;
         bool empty_triangle = true, empty_circle = true;
         for (std::size_t j = 0; j < k; ++j) {
           const Index q = poly[j];
-          if (q == a || q == b || q == c) continue;
-          const Vec2 pq = point(q);
-          if (orient2d(point(a), point(b), pq) >= 0 && orient2d(point(b), point(c), pq) >= 0 &&
-              orient2d(point(c), point(a), pq) >= 0) {
+          if (q == poly[ia] || q == poly[i] || q == poly[ic]) continue;
+          const GridVertex& pq = corner[j];
+          if (orient(a, b, pq) >= 0 && orient(b, c, pq) >= 0 && orient(c, a, pq) >= 0) {
             empty_triangle = false;
             break;
           }
-          if (incircle(point(a), point(b), point(c), pq) > 0) empty_circle = false;
+          if (empty_circle && in_circle(a, b, c, pq) > 0) empty_circle = false;
         }
         if (!empty_triangle) continue;
         if (empty_circle) {
@@ -87,28 +175,11 @@ std::size_t remove_redundant_vertices(const HeightField& field, const std::vecto
         ok = false;
         break;
       }
-      fill.push_back({poly[(chosen + k - 1) % k], poly[chosen], poly[(chosen + 1) % k]});
+      ok = clip({poly[(chosen + k - 1) % k], poly[chosen], poly[(chosen + 1) % k]});
       poly.erase(poly.begin() + static_cast<std::ptrdiff_t>(chosen));
+      corner.erase(corner.begin() + static_cast<std::ptrdiff_t>(chosen));
     }
-    if (!ok) continue;
-    if (orient2d(point(poly[0]), point(poly[1]), point(poly[2])) <= 0) continue;
-    fill.push_back({poly[0], poly[1], poly[2]});
-    // The removed vertex's own sample first: it was once the worst sample of its triangle and often stays above
-    // the tolerance under the fill, and checking it is one plane evaluation instead of scans. It lies in (or on)
-    // some fill triangle, whose scan would meet it with the same bits, so a rejection here is that scan's.
-    const Vec2 pv = point(v);
-    bool vertex_fits = true;
-    for (const auto& tri : fill) {
-      if (orient2d(point(tri[0]), point(tri[1]), pv) < 0 || orient2d(point(tri[1]), point(tri[2]), pv) < 0 ||
-          orient2d(point(tri[2]), point(tri[0]), pv) < 0) {
-        continue;
-      }
-      const GridVertex &a = vertices[tri[0]], &b = vertices[tri[1]], &c = vertices[tri[2]];
-      const TriangleRows rows(a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z);
-      if (sample_error(heights[p.y * w + p.x], rows.base(p.y), p.x, rows.dzdx()) > tolerance) vertex_fits = false;
-      break;
-    }
-    if (!vertex_fits) continue;
+    if (!ok || orient(corner[0], corner[1], corner[2]) <= 0 || !clip({poly[0], poly[1], poly[2]})) continue;
     for (const auto& tri : fill) {
       const GridVertex &a = vertices[tri[0]], &b = vertices[tri[1]], &c = vertices[tri[2]];
       const TriangleScan scan = scan_triangle(heights, valid, w, a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z, tolerance);
@@ -123,19 +194,17 @@ std::size_t remove_redundant_vertices(const HeightField& field, const std::vecto
     for (Index t : star) {
       alive[t] = 0;
       for (Index u : triangles[t]) {
-        if (u == v) continue;
-        auto& list = incident[u];
-        list.erase(std::remove(list.begin(), list.end(), t), list.end());
+        if (u != v) incident.remove(u, t);
       }
     }
-    incident[v].clear();
+    incident.clear(v);
     for (std::size_t f = 0; f < fill.size(); ++f) {
       const auto& tri = fill[f];
       const auto t = static_cast<Index>(triangles.size());
       triangles.push_back(tri);
       errors.push_back(fill_error[f]);
       alive.push_back(1);
-      for (Index u : tri) incident[u].push_back(t);
+      for (Index u : tri) incident.add(u, t);
     }
     ++removed;
   }
