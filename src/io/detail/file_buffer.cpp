@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <string>
 
@@ -28,28 +29,35 @@ struct FdCloser {
 }  // namespace
 
 FileBuffer::FileBuffer(FileBuffer&& other) noexcept
-    : owned_(std::move(other.owned_)), data_(other.data_), size_(other.size_), mapping_(other.mapping_) {
+    : owned_(std::move(other.owned_)),
+      data_(other.data_),
+      size_(other.size_),
+      mapping_(other.mapping_),
+      mapping_size_(other.mapping_size_) {
   other.data_ = nullptr;
   other.size_ = 0;
   other.mapping_ = nullptr;
+  other.mapping_size_ = 0;
 }
 
 FileBuffer& FileBuffer::operator=(FileBuffer&& other) noexcept {
   if (this != &other) {
-    if (mapping_ != nullptr) ::munmap(mapping_, size_);
+    if (mapping_ != nullptr) ::munmap(mapping_, mapping_size_);
     owned_ = std::move(other.owned_);
     data_ = other.data_;
     size_ = other.size_;
     mapping_ = other.mapping_;
+    mapping_size_ = other.mapping_size_;
     other.data_ = nullptr;
     other.size_ = 0;
     other.mapping_ = nullptr;
+    other.mapping_size_ = 0;
   }
   return *this;
 }
 
 FileBuffer::~FileBuffer() {
-  if (mapping_ != nullptr) ::munmap(mapping_, size_);
+  if (mapping_ != nullptr) ::munmap(mapping_, mapping_size_);
 }
 
 FileBuffer FileBuffer::read(const std::filesystem::path& path) {
@@ -62,22 +70,30 @@ FileBuffer FileBuffer::read(const std::filesystem::path& path) {
   if (!S_ISREG(st.st_mode)) throw IoError(path.string(), {}, "is not a regular file");
 
   FileBuffer buffer;
-  buffer.size_ = static_cast<std::size_t>(st.st_size);
-  constexpr std::size_t kMapThreshold = std::size_t{1} << 20;
-  if (buffer.size_ >= kMapThreshold) {
-    void* mapping = ::mmap(nullptr, buffer.size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+  const auto size = static_cast<std::size_t>(st.st_size);
+  std::byte* target = nullptr;
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  if (size >= 2 * kHuge) {
+    // One huge page more than the file needs, so that the buffer can start on a huge-page boundary.
+    const std::size_t length = (size + kHuge - 1) / kHuge * kHuge + kHuge;
+    void* mapping = ::mmap(nullptr, length, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (mapping != MAP_FAILED) {
       buffer.mapping_ = mapping;
-      buffer.data_ = static_cast<const std::byte*>(mapping);
-      return buffer;
+      buffer.mapping_size_ = length;
+      const auto start = (reinterpret_cast<std::uintptr_t>(mapping) + kHuge - 1) & ~(kHuge - 1);
+      target = reinterpret_cast<std::byte*>(start);
+      ::madvise(target, length - (start - reinterpret_cast<std::uintptr_t>(mapping)), MADV_HUGEPAGE);
     }
   }
-  // new T[n] without () leaves the bytes uninitialised: no wasted memset of a large buffer.
-  buffer.owned_.reset(new std::byte[buffer.size_ == 0 ? 1 : buffer.size_]);
-  buffer.data_ = buffer.owned_.get();
+  if (target == nullptr) {
+    // new T[n] without () leaves the bytes uninitialised: no wasted memset of a large buffer.
+    buffer.owned_.reset(new std::byte[size == 0 ? 1 : size]);
+    target = buffer.owned_.get();
+  }
+  buffer.data_ = target;
   std::size_t done = 0;
-  while (done < buffer.size_) {
-    const ssize_t got = ::read(fd, buffer.owned_.get() + done, buffer.size_ - done);
+  while (done < size) {
+    const ssize_t got = ::read(fd, target + done, size - done);
     if (got < 0) {
       if (errno == EINTR) continue;
       fail(path, "cannot read file", errno);

@@ -8,10 +8,11 @@
 namespace meshlod::io_detail {
 
 /// The whole content of a file. This is the single file-reading primitive of the io module: every reader parses a
-/// span of bytes and never opens files itself. Files of 1 MiB and more are memory-mapped with MAP_POPULATE (no copy
-/// out of the page cache, pages faulted in one batch: a third of the load time of a large binary PLY); smaller ones,
-/// and files mmap refuses, are read with a read() loop into an uninitialised buffer.
-/// Caveat of the mapping: a file truncated by another process while it is parsed can raise SIGBUS.
+/// span of bytes and never opens files itself. The file is read with a read() loop into an uninitialised buffer;
+/// from 4 MiB on, the buffer is an anonymous mapping that starts on a 2 MiB boundary and is advised for transparent
+/// huge pages. Not a mapping of the file: on this project's virtual machine the first touch of each 4 KiB page of a
+/// file mapping costs microseconds even when MAP_POPULATE filled it, so a pass over a mapped 131 MB PLY took ~60 ms;
+/// the kernel copies the same bytes into huge pages in ~25 ms and a pass over them then takes ~5 ms.
 class FileBuffer {
  public:
   FileBuffer() = default;
@@ -30,7 +31,8 @@ class FileBuffer {
   std::unique_ptr<std::byte[]> owned_;
   const std::byte* data_ = nullptr;
   std::size_t size_ = 0;
-  void* mapping_ = nullptr;
+  void* mapping_ = nullptr;  ///< the huge-page buffer's mapping, when the file is read into one
+  std::size_t mapping_size_ = 0;
 };
 
 }  // namespace meshlod::io_detail
