@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "core/detail/populated_reserve.hpp"
 #include "meshlod/core/error.hpp"
 #include "meshlod/geometry/predicates.hpp"
 
@@ -55,14 +56,21 @@ Delaunay2D Delaunay2D::from_points(std::span<const Vec2> points) {
 }
 
 void Delaunay2D::reserve(std::size_t vertices) {
-  points_.reserve(vertices);
-  corners_.reserve(6 * vertices + 6);
-  twins_.reserve(6 * vertices + 6);
-  constrained_.reserve(6 * vertices + 6);
+  detail::grow_populated(points_, vertices);
+  reserve_triangles(2 * vertices + 2);
+}
+
+void Delaunay2D::reserve_triangles(std::size_t triangles) {
+  detail::grow_populated(corners_, 3 * triangles);
+  detail::grow_populated(twins_, 3 * triangles);
+  detail::grow_populated(constrained_, 3 * triangles);
+  detail::grow_populated(changed_stamp_, triangles);
 }
 
 Index Delaunay2D::add_triangle(Index a, Index b, Index c, Index ab, Index bc, Index ca) {
   const auto t = static_cast<Index>(corners_.size() / 3);
+  // Grown in populated buffers: first touches of fresh 4 KiB pages one at a time cost more than the insertions.
+  if (corners_.size() + 3 > corners_.capacity()) reserve_triangles(t + 1);
   corners_.insert(corners_.end(), {a, b, c});
   twins_.insert(twins_.end(), {kInvalidIndex, kInvalidIndex, kInvalidIndex});
   constrained_.insert(constrained_.end(), {0, 0, 0});
@@ -136,6 +144,7 @@ LocateResult Delaunay2D::locate(const Vec2& p, Index hint) const {
 Index Delaunay2D::insert(const Vec2& p, Index hint) {
   if (!std::isfinite(p.x()) || !std::isfinite(p.y())) throw InvalidInput("Delaunay2D: non-finite point");
   const auto v = static_cast<Index>(points_.size());
+  detail::grow_populated(points_, points_.size() + 1);
   points_.push_back(p);
   const Index result = insert_vertex(v, hint);
   if (result != v) points_.pop_back();

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/detail/populated_reserve.hpp"
 #include "meshlod/core/error.hpp"
 #include "meshlod/geometry/delaunay_2d.hpp"
 #include "terrain/detail/greedy_fixed_frame.hpp"
@@ -96,7 +97,8 @@ class GreedyBuilder {
     // Triangles holding a no-data sample are left out: the mesh has holes where the raster has no data.
     std::vector<std::array<Index, 3>> triangles;
     std::vector<double> errors;
-    triangles.reserve(dt_.triangle_count());
+    detail::reserve_populated(triangles, dt_.triangle_count());
+    detail::reserve_populated(errors, dt_.triangle_count());
     for (Index t = 0; t < dt_.triangle_count(); ++t) {
       if (has_nodata_[t]) continue;
       triangles.push_back(dt_.triangle(t));
@@ -105,9 +107,10 @@ class GreedyBuilder {
     result_.max_error = errors.empty() ? 0.0 : *std::max_element(errors.begin(), errors.end());
     if (settings_.remove_redundant_vertices && reason != TerrainStopReason::max_faces) {
       std::vector<terrain_detail::GridVertex> grid;
-      grid.reserve(seq.vertices.size());
+      detail::reserve_populated(grid, seq.vertices.size());
       for (const auto& v : seq.vertices) grid.push_back({v.column, v.row, v.height});
       std::vector<Index> order;
+      detail::reserve_populated(order, seq.vertices.size() - seq.base);
       for (auto v = static_cast<Index>(seq.vertices.size()); v-- > seq.base;) order.push_back(v);
       result_.removed_vertices =
           terrain_detail::remove_redundant_vertices(field_, grid, triangles, errors, settings_.max_error, order);
@@ -115,17 +118,20 @@ class GreedyBuilder {
     }
     IndexedMesh& mesh = result_.mesh;
     // Vertices keep their insertion order (mesh vertex i is sequence vertex i when nothing was removed).
-    std::vector<Index> remap(seq.vertices.size(), kInvalidIndex);
+    std::vector<Index> remap;
+    detail::reserve_populated(remap, seq.vertices.size());
+    remap.assign(seq.vertices.size(), kInvalidIndex);
     for (const auto& tri : triangles) {
       for (Index v : tri) remap[v] = 0;
     }
+    detail::reserve_populated(mesh.positions, seq.vertices.size());
     for (Index v = 0; v < seq.vertices.size(); ++v) {
       if (remap[v] == kInvalidIndex) continue;
       remap[v] = static_cast<Index>(mesh.positions.size());
       const auto& p = seq.vertices[v];
       mesh.positions.emplace_back(field_.geo.x(p.column), field_.geo.y(p.row), p.height);
     }
-    mesh.indices.reserve(triangles.size() * 3);
+    detail::reserve_populated(mesh.indices, triangles.size() * 3);
     for (auto tri : triangles) {
       if (flip) std::swap(tri[1], tri[2]);
       mesh.add_triangle(remap[tri[0]], remap[tri[1]], remap[tri[2]]);
@@ -137,6 +143,7 @@ class GreedyBuilder {
 
  private:
   void add_vertex(std::uint32_t x, std::uint32_t y, Index hint = kInvalidIndex) {
+    detail::grow_populated(result_.sequence.vertices, result_.sequence.vertices.size() + 1);
     const Index v = dt_.insert(Vec2(x, y), hint);
     if (v != static_cast<Index>(result_.sequence.vertices.size())) {
       throw InvalidInput("greedy_insertion: internal error (sample inserted twice)");
@@ -147,6 +154,12 @@ class GreedyBuilder {
   // Rescans triangle t (created or rewritten at `level`) and re-records its lifetime.
   void refresh(Index t, std::uint32_t level) {
     if (t >= errors_.size()) {
+      // Populated growth: these tables grow one triangle at a time (see populated_reserve.hpp).
+      const std::size_t n = static_cast<std::size_t>(t) + 1;
+      detail::grow_populated(errors_, n);
+      detail::grow_populated(candidate_, n);
+      detail::grow_populated(record_, n);
+      detail::grow_populated(has_nodata_, n);
       errors_.resize(static_cast<std::size_t>(t) + 1, 0.0);
       candidate_.resize(static_cast<std::size_t>(t) + 1, kInvalidIndex);
       record_.resize(static_cast<std::size_t>(t) + 1, kInvalidIndex);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <span>
 
+#include "core/detail/populated_reserve.hpp"
 #include "meshlod/geometry/predicates.hpp"
 #include "terrain/detail/triangle_raster.hpp"
 
@@ -44,6 +45,7 @@ class IncidentLists {
  public:
   IncidentLists(std::size_t vertices, const std::vector<std::array<Index, 3>>& triangles)
       : begin_(vertices + 1, 0), size_(vertices, 0), room_(vertices, 0) {
+    detail::reserve_populated(slots_, triangles.size() * 4);
     for (const auto& tri : triangles) {
       for (Index v : tri) ++begin_[v + 1];
     }
@@ -69,6 +71,7 @@ class IncidentLists {
     if (size_[v] == room_[v]) {
       const auto moved = static_cast<Index>(slots_.size());
       room_[v] = std::max<Index>(4, 2 * room_[v]);
+      detail::grow_populated(slots_, slots_.size() + room_[v]);
       slots_.resize(slots_.size() + room_[v]);
       std::copy_n(slots_.begin() + begin_[v], size_[v], slots_.begin() + moved);
       begin_[v] = moved;
@@ -88,6 +91,11 @@ std::size_t remove_redundant_vertices(const HeightField& field, const std::vecto
                                       double tolerance, const std::vector<Index>& order) {
   IncidentLists incident(vertices.size(), triangles);
   std::vector<std::uint8_t> alive(triangles.size(), 1);
+  // The fills are appended: room for them in populated buffers (see populated_reserve.hpp).
+  const std::size_t room = triangles.size() + triangles.size() / 2;
+  detail::grow_populated(triangles, room);
+  detail::grow_populated(errors, room);
+  detail::grow_populated(alive, room);
   const auto w = static_cast<std::int64_t>(field.width()), h = static_cast<std::int64_t>(field.height());
   const double* heights = field.heights().data();
   const std::uint8_t* valid = field.is_complete() ? nullptr : field.valid_mask().data();

@@ -99,6 +99,7 @@ class Delaunay2D {
 
  private:
   Index add_triangle(Index a, Index b, Index c, Index ab, Index bc, Index ca);
+  void reserve_triangles(std::size_t triangles);
   void link(Index e, Index f) {
     twins_[e] = f;
     if (f != kInvalidIndex) twins_[f] = e;

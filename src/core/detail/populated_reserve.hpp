@@ -7,8 +7,10 @@
 // kernels refuse the advice and the pages fault in as before). Both are hints: the contents are unaffected.
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <iterator>
 
 namespace meshlod::detail {
 
@@ -29,6 +31,18 @@ void reserve_populated(Vector& v, std::size_t n) {
 #ifdef MADV_POPULATE_WRITE
   advise(std::uintptr_t{4} << 10, MADV_POPULATE_WRITE);
 #endif
+  v.swap(fresh);
+}
+
+/// Gives `v` room for n elements, keeping them: one that must grow moves to a fresh populated buffer of at least
+/// twice its capacity (geometric growth like push_back's, for tables that grow element by element to sizes that are
+/// not known beforehand).
+template <typename Vector>
+void grow_populated(Vector& v, std::size_t n) {
+  if (v.capacity() >= n) return;
+  Vector fresh;
+  reserve_populated(fresh, std::max(n, 2 * v.capacity()));
+  fresh.insert(fresh.end(), std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
   v.swap(fresh);
 }
 

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/detail/populated_reserve.hpp"
 #include "meshlod/core/types.hpp"
 
 namespace meshlod::terrain_detail {
@@ -20,9 +21,13 @@ class TriangleHeap {
 
   /// Inserts id with `key`, or moves it to its place after its key changed to `key`.
   void update(Index id, double key) {
-    if (id >= position_.size()) position_.resize(static_cast<std::size_t>(id) + 1, kInvalidIndex);
+    if (id >= position_.size()) {
+      detail::grow_populated(position_, static_cast<std::size_t>(id) + 1);
+      position_.resize(static_cast<std::size_t>(id) + 1, kInvalidIndex);
+    }
     const Index p = position_[id];
     if (p == kInvalidIndex) {
+      detail::grow_populated(heap_, heap_.size() + 1);
       heap_.push_back({key, id});
       up(static_cast<Index>(heap_.size() - 1));
       return;
