@@ -7,8 +7,9 @@ meshlod_add_test(test_io
   ${CMAKE_CURRENT_LIST_DIR}/io/test_obj_pieces.cpp
   ${CMAKE_CURRENT_LIST_DIR}/io/test_decimal_parse.cpp
   ${CMAKE_CURRENT_LIST_DIR}/io/test_obj_fast_paths.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/io/test_piece_slot.cpp)
-# test_obj_pieces, test_obj_fast_paths, test_piece_slot and test_decimal_parse check the readers' private helpers (src/io/detail).
+  ${CMAKE_CURRENT_LIST_DIR}/io/test_piece_slot.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/io/test_file_buffer.cpp)
+# test_obj_pieces, test_obj_fast_paths, test_piece_slot, test_decimal_parse and test_file_buffer check the readers' private helpers (src/io/detail).
 target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 # Real-world data (scripts/fetch-data.sh); skipped when the cache is absent. Slow: ctest label `integration`.

@@ -5,10 +5,16 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <system_error>
+#include <thread>
 
 #include "meshlod/core/error.hpp"
 
@@ -24,6 +30,51 @@ struct FdCloser {
 
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& what, int err) {
   throw IoError(path.string(), {}, what + ": " + std::strerror(err));
+}
+
+/// Reads bytes [begin, end) of the file at their offsets into `target`; returns how many were read (fewer when the
+/// file shrank meanwhile) and sets `error` to the errno of a failed read.
+std::size_t read_range(int fd, std::byte* target, std::size_t begin, std::size_t end, int& error) {
+  std::size_t done = begin;
+  while (done < end) {
+    const ssize_t got = ::pread(fd, target + done, end - done, static_cast<off_t>(done));
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      error = errno;
+      break;
+    }
+    if (got == 0) break;  // the file shrank while we read it
+    done += static_cast<std::size_t>(got);
+  }
+  return done - begin;
+}
+
+/// Reads the first `size` bytes of the file into `target`; returns how many there were (the file may have shrunk:
+/// then what was read is parsed). A large file is read in two halves side by side when TBB may use two threads
+/// (a task_arena or global_control limits it): the copy out of the page cache and the first touch of the buffer's
+/// fresh pages are most of the read's time, and they go twice as fast on two cores.
+std::size_t read_into(int fd, std::byte* target, std::size_t size, const std::filesystem::path& path) {
+  constexpr std::size_t kHuge = std::size_t{2} << 20, kSplitFrom = std::size_t{32} << 20;
+  const auto threads = std::min(static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()),
+                                tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  std::size_t half = 0;  // where the second thread's part starts (0: no second thread)
+  if (size >= kSplitFrom && threads >= 2) half = size / 2 / kHuge * kHuge;
+  int error = 0, error_second = 0;
+  std::size_t got_second = 0;
+  std::jthread second;
+  if (half != 0) {
+    try {
+      second = std::jthread([&] { got_second = read_range(fd, target, half, size, error_second); });
+    } catch (const std::system_error&) {
+      half = 0;  // no thread to be had: read it all here
+    }
+  }
+  const std::size_t first_end = half != 0 ? half : size;
+  const std::size_t got = read_range(fd, target, 0, first_end, error);
+  if (second.joinable()) second.join();
+  if (error == 0 && got == first_end) error = error_second;
+  if (error != 0) fail(path, "cannot read file", error);
+  return got == first_end && half != 0 ? half + got_second : got;
 }
 
 }  // namespace
@@ -91,17 +142,7 @@ FileBuffer FileBuffer::read(const std::filesystem::path& path) {
     target = buffer.owned_.get();
   }
   buffer.data_ = target;
-  std::size_t done = 0;
-  while (done < size) {
-    const ssize_t got = ::read(fd, target + done, size - done);
-    if (got < 0) {
-      if (errno == EINTR) continue;
-      fail(path, "cannot read file", errno);
-    }
-    if (got == 0) break;  // the file shrank while we read it: parse what we got
-    done += static_cast<std::size_t>(got);
-  }
-  buffer.size_ = done;
+  buffer.size_ = read_into(fd, target, size, path);
   return buffer;
 }
 

@@ -12,7 +12,8 @@ namespace meshlod::io_detail {
 /// from 4 MiB on, the buffer is an anonymous mapping that starts on a 2 MiB boundary and is advised for transparent
 /// huge pages. Not a mapping of the file: on this project's virtual machine the first touch of each 4 KiB page of a
 /// file mapping costs microseconds even when MAP_POPULATE filled it, so a pass over a mapped 131 MB PLY took ~60 ms;
-/// the kernel copies the same bytes into huge pages in ~25 ms and a pass over them then takes ~5 ms.
+/// the kernel copies the same bytes into huge pages in ~25 ms and a pass over them then takes ~5 ms. From 32 MiB on,
+/// two threads read a half each when TBB may use two.
 class FileBuffer {
  public:
   FileBuffer() = default;
