@@ -1,6 +1,8 @@
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -10,6 +12,7 @@
 #include "commands.hpp"
 #include "meshlod/core/error.hpp"
 #include "meshlod/io/atomic_file.hpp"
+#include "meshlod/maps/chart_uvs.hpp"
 #include "meshlod/maps/dk_hierarchy.hpp"
 #include "meshlod/maps/orientation.hpp"
 #include "meshlod/maps/remesh.hpp"
@@ -64,7 +67,7 @@ std::string parameter_text(const maps::Hierarchy& h) {
 Action add_maps_command(CLI::App& app) {
   struct Options {
     CommonOptions common;
-    std::string input, output, features, base_output, param_output;
+    std::string input, output, features, base_output, param_output, param_uv_output;
     double tolerance = 0;
     int uniform_levels = -1;
     int max_level = 12;
@@ -98,6 +101,9 @@ Action add_maps_command(CLI::App& app) {
   command->add_option("--base", options->base_output, "Also write the base domain to this mesh file");
   command->add_option("--param", options->param_output,
                       "Also write the parameterization: one line per original vertex, base_face b0 b1 b2");
+  command->add_option("--param-uv", options->param_uv_output,
+                      "Also write the input mesh with corner UVs: each base triangle a chart of an atlas in the "
+                      "unit square (.obj, .gltf, .glb)");
   add_write_flags(*command, options->write);
   add_common_flags(*command, options->common);
   return [options, cone_option] {
@@ -105,6 +111,16 @@ Action add_maps_command(CLI::App& app) {
     if (!is_uniform && !(options->tolerance > 0)) {
       std::fputs("meshlod maps: give --tolerance EPS (adaptive) or --uniform-levels M\n", stderr);
       return static_cast<int>(kUsageError);
+    }
+    if (!options->param_uv_output.empty()) {
+      const FileFormat format = options->write.format != FileFormat::automatic
+                                    ? options->write.format
+                                    : format_from_path(options->param_uv_output);
+      if (format != FileFormat::obj && format != FileFormat::gltf && format != FileFormat::glb) {
+        std::fprintf(stderr, "meshlod maps: %s: --param-uv must be OBJ or glTF (the formats that store corner UVs)\n",
+                     options->param_uv_output.c_str());
+        return static_cast<int>(kUsageError);
+      }
     }
     const auto start = std::chrono::steady_clock::now();
     IndexedMesh mesh = read_input(options->input, options->common);
@@ -160,6 +176,11 @@ Action add_maps_command(CLI::App& app) {
     write_mesh(r.remesh.mesh, options->output, options->write);
     if (!options->base_output.empty()) write_mesh(h.base, options->base_output, options->write);
     if (!options->param_output.empty()) write_file_atomically(options->param_output, parameter_text(h));
+    std::optional<maps::ChartUvs> uvs;
+    if (!options->param_uv_output.empty()) {
+      uvs = maps::chart_uvs(mesh, h);
+      write_mesh(uvs->mesh, options->param_uv_output, options->write);
+    }
 
     // Measured, not estimated: Metro distances between the input and the remesh, relative to B.
     const CompareResult c = is_uniform ? compare(mesh, r.remesh.mesh, measure) : r.distances;
@@ -202,6 +223,13 @@ Action add_maps_command(CLI::App& app) {
       j["hausdorff"] = c.hausdorff;
       j["box_side"] = b;
       j["approximate_points"] = r.remesh.approximate_points;
+      if (uvs) {
+        j["uv_gutter"] = uvs->atlas.reach();
+        j["uv_straddling_faces"] = uvs->straddling_faces;
+        j["uv_overreaching_faces"] = uvs->overreaching_faces;
+        j["uv_unplaced_faces"] = uvs->unplaced_faces;
+        j["uv_flipped_faces"] = uvs->flipped_faces;
+      }
       j["hierarchy_ms"] = h.seconds * 1000;
       j["remesh_ms"] = r.remesh.seconds * 1000;
       j["time_ms"] = time_ms;

@@ -715,6 +715,31 @@ TEST_F(Cli, MapsUniformLevelsMultiplyTheBaseByFourPerLevel) {
   EXPECT_TRUE(j["tolerance"].is_null());
 }
 
+TEST_F(Cli, MapsParamUvWritesTheInputWithCornerUvsInTheUnitSquare) {
+  const IndexedMesh torus = generate::torus(32, 12);
+  write_mesh(torus, path("torus.ply"));
+  const CliRun run = run_cli("maps " + path("torus.ply") + " " + path("remesh.ply") + " --uniform-levels 1 --param-uv " +
+                             path("uv.obj") + " --json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["uv_flipped_faces"].get<std::size_t>(), 0u);
+  EXPECT_EQ(j["uv_unplaced_faces"].get<std::size_t>(), 0u);
+  EXPECT_GE(j["uv_gutter"].get<double>(), 0);
+  const IndexedMesh uv = read_mesh(path("uv.obj"));
+  ASSERT_EQ(uv.indices, torus.indices);
+  ASSERT_EQ(uv.corner_uvs.indices.size(), torus.indices.size());
+  for (std::size_t f = 0; f < uv.face_count(); ++f) {
+    const Vec2 a = uv.corner_uvs.at_corner(3 * f), b = uv.corner_uvs.at_corner(3 * f + 1),
+               c = uv.corner_uvs.at_corner(3 * f + 2);
+    for (const Vec2& q : {a, b, c}) EXPECT_TRUE(q.x() >= 0 && q.x() <= 1 && q.y() >= 0 && q.y() <= 1) << f;
+    EXPECT_GT((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x(), 0) << "face " << f << " flipped";
+  }
+  // Only the formats that store corner UVs; refused before anything is computed or written.
+  EXPECT_EQ(run_cli("maps " + path("torus.ply") + " " + path("x.ply") + " --uniform-levels 1 --param-uv " +
+                    path("uv.ply")).status, 2);
+  EXPECT_FALSE(fs::exists(path("x.ply")));
+}
+
 TEST_F(Cli, MapsReorientsShuffledWindingsAndRefusesNonManifoldInput) {
   IndexedMesh sphere = generate::icosphere(3);
   for (std::size_t f = 0; f < sphere.face_count(); f += 3) std::swap(sphere.indices[3 * f + 1], sphere.indices[3 * f + 2]);

@@ -1,0 +1,232 @@
+#include "meshlod/maps/chart_uvs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "detail/base_charts.hpp"
+#include "meshlod/core/connectivity.hpp"
+#include "meshlod/core/error.hpp"
+#include "meshlod/geometry/predicates.hpp"
+
+namespace meshlod::maps {
+
+namespace {
+
+// A corner this far out of its chart's base triangle (in barycentrics) is rounding, not a straddling triangle.
+constexpr double kRounding = 1e-12;
+
+// Space around each region, as a fraction of a cell: keeps regions apart (also for bilinear texture lookups).
+constexpr double kCellPad = 0.02;
+
+// How the corners of one original triangle lie in one candidate chart.
+struct Placement {
+  Index chart = kInvalidIndex;
+  std::array<Vec3, 3> barycentric{};
+  double reach = std::numeric_limits<double>::infinity();
+  bool is_positive = false;
+};
+
+// Unfolds the neighbourhood of base triangle t into t's barycentric coordinates (see chart_uvs.hpp).
+class ChartUnfolding {
+ public:
+  ChartUnfolding(const Hierarchy& hierarchy, const detail::BaseCharts& charts)
+      : hierarchy_(hierarchy), charts_(charts), topology_(hierarchy.base) {
+    const IndexedMesh& base = hierarchy.base;
+    // Per half-edge h of t: the apex of the triangle across it, unfolded into t's plane, in t's barycentrics.
+    apex_.assign(base.indices.size(), Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
+    for (Index h = 0; h < topology_.halfedge_count(); ++h) {
+      const Index o = topology_.opposite(h);
+      if (o == kInvalidIndex) continue;
+      const auto t = base.triangle(h / 3);
+      const Vec3 p0 = base.positions[t[0]], e1 = base.positions[t[1]] - p0, e2 = base.positions[t[2]] - p0;
+      // t's plane in 2D: p0 at the origin, e1 along x.
+      const double l1 = e1.norm();
+      const Vec3 x = e1 / l1, y3 = e2 - e2.dot(x) * x;
+      if (!(l1 > 0) || !(y3.norm() > 0)) continue;  // a degenerate base triangle: the star charts instead
+      const Vec3 y = y3 / y3.norm();
+      auto flat = [&](const Vec3& p) { return Vec2((p - p0).dot(x), (p - p0).dot(y)); };
+      const Vec2 a = flat(base.positions[topology_.source(h)]), b = flat(base.positions[topology_.target(h)]);
+      const Vec3 a3 = base.positions[topology_.source(h)], e3 = base.positions[topology_.target(h)] - a3;
+      const Vec3 d3 = base.positions[topology_.source(Connectivity::prev(o))] - a3;
+      const double along = d3.dot(e3) / e3.squaredNorm();
+      const double across = (d3 - along * e3).norm() / e3.norm();
+      const Vec2 edge = b - a;
+      // Right of a -> b is outside t (t is counter-clockwise in its plane).
+      const Vec2 apex = a + along * edge + across * Vec2(edge.y(), -edge.x());
+      apex_[h] = detail::barycentric_2d(apex, flat(p0), flat(base.positions[t[1]]), flat(base.positions[t[2]]));
+    }
+  }
+
+  // d in t's barycentrics; false when no unfolding of t's neighbourhood holds it.
+  bool express(Index t, const DomainPoint& d, Vec3& out) const {
+    const IndexedMesh& base = hierarchy_.base;
+    const auto corners = base.triangle(t);
+    const auto u = base.triangle(d.face);
+    auto slot = [&](Index v) {
+      return corners[0] == v ? 0 : corners[1] == v ? 1 : corners[2] == v ? 2 : -1;
+    };
+    // In t's closure: the nonzero barycentrics belong to corners of t.
+    out = Vec3::Zero();
+    bool is_closed = true;
+    for (int k = 0; k < 3 && is_closed; ++k) {
+      if (d.barycentric[k] == 0) continue;
+      const int s = slot(u[static_cast<std::size_t>(k)]);
+      is_closed = s >= 0;
+      if (is_closed) out[s] += d.barycentric[k];
+    }
+    if (is_closed) return true;
+    // Across an edge of t: the hinge map.
+    for (int k = 0; k < 3; ++k) {
+      const Index h = 3 * t + static_cast<Index>(k);
+      const Index o = topology_.opposite(h);
+      if (o == kInvalidIndex || Connectivity::face(o) != d.face || std::isnan(apex_[h][0])) continue;
+      out = Vec3::Zero();
+      for (int j = 0; j < 3; ++j) {
+        const int s = slot(u[static_cast<std::size_t>(j)]);
+        out += d.barycentric[j] * (s >= 0 ? Vec3::Unit(s) : apex_[h]);
+      }
+      return true;
+    }
+    // Around one corner of t: that corner's star chart, then the extended charts.
+    for (const bool is_extended : {false, true}) {
+      for (const Index x : corners) {
+        Vec2 q;
+        const bool is_held = is_extended ? charts_.extended_point(x, d, q) : charts_.domain_point_in(x, d, q);
+        if (!is_held) continue;
+        out = detail::barycentric_2d(q, *charts_.base_point(x, corners[0]), *charts_.base_point(x, corners[1]),
+                                     *charts_.base_point(x, corners[2]));
+        return true;
+      }
+    }
+    return false;
+  }
+
+ private:
+  const Hierarchy& hierarchy_;
+  const detail::BaseCharts& charts_;
+  Connectivity topology_;
+  std::vector<Vec3> apex_;
+};
+
+double reach_of(const std::array<Vec3, 3>& b) {
+  double lowest = 0;
+  for (const Vec3& w : b) lowest = std::min(lowest, w.minCoeff());
+  return -lowest;
+}
+
+}  // namespace
+
+ChartAtlas::ChartAtlas(std::size_t charts, double reach)
+    : side_(std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>((charts + 1) / 2)))))),
+      reach_(reach) {
+  if (!(reach >= 0 && reach <= kMaxChartReach)) throw InvalidInput("chart atlas: the reach must be in [0, 1]");
+}
+
+std::array<Vec2, 3> ChartAtlas::triangle(Index t) const {
+  const double cell = 1.0 / static_cast<double>(side_);
+  const std::size_t k = t / 2;
+  const Vec2 origin(static_cast<double>(k % side_) * cell, static_cast<double>(k / side_) * cell);
+  // The region: a right triangle of leg `region` at origin + pad; the base triangle's leg s inside it, r·s in.
+  const double region = cell * (1 - 3 * kCellPad);
+  const double s = region / (1 + 3 * reach_);
+  const Vec2 a = origin + Vec2::Constant(cell * kCellPad + reach_ * s);
+  std::array<Vec2, 3> corners{a, a + Vec2(s, 0), a + Vec2(0, s)};
+  if (t % 2 == 1) {  // the upper half of the cell: point-reflected through its centre (orientation kept)
+    const Vec2 centre = origin + Vec2::Constant(cell / 2);
+    for (Vec2& p : corners) p = 2 * centre - p;
+  }
+  return corners;
+}
+
+Vec2 ChartAtlas::uv(Index t, const Vec3& b) const {
+  const auto c = triangle(t);
+  return b[0] * c[0] + b[1] * c[1] + b[2] * c[2];
+}
+
+Vec3 ChartAtlas::barycentric(Index t, const Vec2& q) const {
+  const auto c = triangle(t);
+  return detail::barycentric_2d(q, c[0], c[1], c[2]);
+}
+
+ChartUvs chart_uvs(const IndexedMesh& original, const Hierarchy& hierarchy) {
+  if (!original.is_triangle_mesh()) throw InvalidInput("chart_uvs: the mesh must be a triangle mesh");
+  const detail::BaseCharts charts(hierarchy);
+  const ChartUnfolding unfolding(hierarchy, charts);
+  ChartUvs out;
+  const std::size_t faces = original.face_count();
+  std::vector<Placement> placed(faces);
+  double reach = 0;
+  for (Index f = 0; f < faces; ++f) {
+    const auto t = original.triangle(f);
+    std::array<DomainPoint, 3> d;
+    for (int k = 0; k < 3; ++k) {
+      d[static_cast<std::size_t>(k)] = hierarchy.parameter[t[static_cast<std::size_t>(k)]];
+      if (d[static_cast<std::size_t>(k)].face == kInvalidIndex) {
+        throw std::logic_error("chart_uvs: a vertex of a face is not mapped by the hierarchy");
+      }
+    }
+    // Candidates: the base triangles Π names for the corners. The best holds all three, positive, nearest.
+    Placement& best = placed[f];
+    for (const DomainPoint& candidate : d) {
+      Placement p;
+      p.chart = candidate.face;
+      bool is_held = true;
+      for (std::size_t k = 0; k < 3 && is_held; ++k) is_held = unfolding.express(p.chart, d[k], p.barycentric[k]);
+      if (!is_held) continue;
+      p.reach = reach_of(p.barycentric);
+      p.is_positive = orient2d_fast(Vec2(p.barycentric[0][1], p.barycentric[0][2]),
+                                    Vec2(p.barycentric[1][1], p.barycentric[1][2]),
+                                    Vec2(p.barycentric[2][1], p.barycentric[2][2])) > 0;
+      if (best.chart == kInvalidIndex || (p.is_positive && !best.is_positive) ||
+          (p.is_positive == best.is_positive && p.reach < best.reach)) {
+        best = p;
+      }
+    }
+    if (best.chart == kInvalidIndex) {
+      ++out.unplaced_faces;
+      continue;
+    }
+    if (best.reach > kRounding) ++out.straddling_faces;
+    if (best.reach > kMaxChartReach) {
+      ++out.overreaching_faces;
+    } else {
+      reach = std::max(reach, best.reach);
+    }
+  }
+  out.atlas = ChartAtlas(hierarchy.base.face_count(), reach);
+
+  out.mesh = original;
+  out.mesh.uvs.clear();
+  CornerAttribute<Vec2>& uvs = out.mesh.corner_uvs;
+  uvs.values.clear();
+  uvs.indices.assign(original.indices.size(), 0);
+  out.face_chart.assign(faces, kInvalidIndex);
+  // One UV per (vertex, chart): corners of the same vertex in the same chart share it.
+  std::unordered_map<std::uint64_t, Index> shared;
+  auto add_uv = [&](Index v, Index chart, const Vec2& uv) {
+    const auto [it, is_new] = shared.try_emplace((std::uint64_t{v} << 32) | chart, static_cast<Index>(uvs.values.size()));
+    if (is_new) uvs.values.push_back(uv);
+    return it->second;
+  };
+  for (Index f = 0; f < faces; ++f) {
+    const auto t = original.triangle(f);
+    const Placement& p = placed[f];
+    std::array<Vec2, 3> corner;
+    for (std::size_t k = 0; k < 3; ++k) {
+      // An unplaced triangle: each corner at Π in its own base triangle (reported; none on a sound hierarchy).
+      const Index chart = p.chart != kInvalidIndex ? p.chart : hierarchy.parameter[t[k]].face;
+      const Vec3 b = p.chart != kInvalidIndex ? p.barycentric[k] : hierarchy.parameter[t[k]].barycentric;
+      corner[k] = out.atlas.uv(chart, b);
+      uvs.indices[3 * f + k] = add_uv(t[k], chart, corner[k]);
+    }
+    out.face_chart[f] = p.chart;
+    out.flipped_faces += !(orient2d_fast(corner[0], corner[1], corner[2]) > 0);
+  }
+  return out;
+}
+
+}  // namespace meshlod::maps
