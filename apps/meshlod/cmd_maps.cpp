@@ -142,8 +142,12 @@ Action add_maps_command(CLI::App& app) {
     // tighter internal tolerance while its distance exceeds the bound (maps::verified_adaptive_remesh). The check
     // samples each surface twice per input face, from 25,000 up to an eighth of compare()'s default 10^6; a
     // remesh that passes it is measured at the default, which is also the measurement reported below.
+    // A remesh the check passes is then proved within the bound (certify_hausdorff_within()), and measured at
+    // compare()'s default only where that proof fails. The check measures every input vertex exactly
+    // (max_vertex_error) since it is the measurement kept with a certified remesh.
     const CompareSettings check{.samples = std::clamp<std::size_t>(2 * mesh.face_count(), 25000, 125000),
-                                .threads = 0};
+                                .threads = 0,
+                                .per_vertex_error = true};
     const CompareSettings measure{.threads = 0, .per_vertex_error = true};
     maps::Hierarchy h;
     maps::VerifiedRemeshResult r;
@@ -162,7 +166,8 @@ Action add_maps_command(CLI::App& app) {
             mesh, hierarchy,
             {.remesh = {.tolerance = options->tolerance, .max_level = options->max_level},
              .check = check,
-             .confirm = measure});
+             .confirm = measure,
+             .certificate = {.threads = 0}});
       }
       if (&attempt == &attempts.front() || remesh.distances.hausdorff < r.distances.hausdorff) {
         h = std::move(hierarchy);
@@ -187,7 +192,8 @@ Action add_maps_command(CLI::App& app) {
     const double b = maps::largest_box_side(mesh);
     float vertex_max = 0;
     for (const float d : c.a_vertex_distance) vertex_max = std::max(vertex_max, d);
-    const double max_error = b > 0 ? c.hausdorff / b : 0;
+    const double measured = is_uniform ? c.hausdorff : r.measured_distance();
+    const double max_error = b > 0 ? measured / b : 0;
     const double vertex_error = b > 0 ? vertex_max / b : 0;
     if (options->common.json) {
       Json j;
@@ -217,10 +223,16 @@ Action add_maps_command(CLI::App& app) {
         j["remesh_tolerance"] = r.remesh_tolerance;
         j["bound_met"] = r.is_verified;
       }
+      j["bound_certified"] = r.is_certified;
+      if (r.is_certified) {
+        j["max_error_bound"] = b > 0 ? r.certificate.upper_bound / b : 0;
+      } else {
+        j["max_error_bound"] = nullptr;
+      }
       j["remesh_rounds"] = r.rounds;
       j["max_error"] = max_error;
       j["max_vertex_error"] = vertex_error;
-      j["hausdorff"] = c.hausdorff;
+      j["hausdorff"] = measured;
       j["box_side"] = b;
       j["approximate_points"] = r.remesh.approximate_points;
       if (uvs) {

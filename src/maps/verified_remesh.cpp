@@ -20,11 +20,17 @@ VerifiedRemeshResult verified_adaptive_remesh(const IndexedMesh& original, const
     const bool is_estimate_met = remesh.is_bound_met;
     CompareResult distances = compare(original, remesh.mesh, settings.check);
     bool is_confirmed = false;
-    if (distances.hausdorff <= bound) {
+    bool is_certified = false;
+    HausdorffCertificate certificate;
+    if (distances.hausdorff <= bound && settings.certify) {
+      certificate = certify_hausdorff_within(original, remesh.mesh, bound, settings.certificate);
+      is_certified = is_confirmed = certificate.is_within;
+    }
+    if (distances.hausdorff <= bound && !is_certified) {
       distances = compare(original, remesh.mesh, settings.confirm);
       is_confirmed = true;
     }
-    const double measured = distances.hausdorff;
+    const double measured = is_certified ? std::max(distances.hausdorff, certificate.lower_bound) : distances.hausdorff;
     // A full measurement outranks a light one: a remesh only the light check measured replaces a confirmed one
     // never, an unconfirmed one when it measures nearer.
     const bool is_better = is_confirmed == is_kept_confirmed ? measured < kept_distance : is_confirmed;
@@ -34,9 +40,11 @@ VerifiedRemeshResult verified_adaptive_remesh(const IndexedMesh& original, const
       kept.remesh_tolerance = round_settings.tolerance;
       kept_distance = measured;
       is_kept_confirmed = is_confirmed;
+      kept.is_certified = is_certified;
+      kept.certificate = certificate;
     }
     kept.rounds = round;
-    if (is_confirmed && measured <= bound) {
+    if (is_certified || (is_confirmed && measured <= bound)) {
       kept.is_verified = true;
       break;
     }

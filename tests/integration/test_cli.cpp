@@ -105,6 +105,27 @@ TEST_F(Cli, CompareOfAPlaneAndItsOffsetGivesTheOffset) {
             1);
 }
 
+TEST_F(Cli, CompareCertifyProvesTheOffsetWithAMarginAndFailsBelowIt) {
+  write_mesh(generate::grid(10, 10), path("a.ply"));
+  auto coarse = generate::grid(3, 7);  // another tessellation of the unit square, 0.125 above
+  for (Vec3& p : coarse.positions) p.z() += 0.125;
+  write_mesh(coarse, path("b.ply"));
+  const double offset = 0.125 / std::sqrt(2.0);  // relative to A's diagonal
+  const std::string pair = path("a.ply") + " " + path("b.ply");
+  const CliRun run = run_cli("compare --json --samples 2000 --certify " + std::to_string(1.01 * offset) + " " + pair);
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  EXPECT_NEAR(j["hausdorff"].get<double>(), 0.125, 1e-9);  // the old keys are unchanged
+  const auto& c = j["certificate"];
+  EXPECT_TRUE(c["within"].get<bool>());
+  EXPECT_GE(c["upper_bound"].get<double>(), 0.125);
+  EXPECT_LE(c["upper_bound"].get<double>(), c["threshold"].get<double>());
+  EXPECT_NEAR(c["lower_bound"].get<double>(), 0.125, 1e-12);
+  EXPECT_NEAR(c["threshold_relative"].get<double>(), 1.01 * offset, 1e-6);
+  EXPECT_EQ(c["a_to_b"]["unproved"], 0);
+  EXPECT_EQ(run_cli("compare -q --samples 2000 --certify " + std::to_string(0.999 * offset) + " " + pair).status, 1);
+}
+
 TEST_F(Cli, SimplifyJsonReportsTheContractKeys) {
   write_mesh(generate::icosphere(4), path("sphere.ply"));
   const CliRun run = run_cli("simplify --json --ratio 0.1 --measure " + path("sphere.ply") + " " + path("out.obj"));
@@ -697,6 +718,10 @@ TEST_F(Cli, MapsAdaptiveJsonBaseAndParameterization) {
   EXPECT_EQ(read_mesh(path("base.obj")).face_count(), j["base_faces"].get<std::size_t>());
   // The guarantee holds for the original vertices, measured by the command itself with compare().
   EXPECT_LE(j["max_vertex_error"].get<double>(), 0.01 * (1 + 1e-6));
+  // And for the whole surfaces, proved: the measured distance lies under the certified bound, under ε.
+  EXPECT_TRUE(j["bound_certified"].get<bool>());
+  EXPECT_LE(j["max_error"].get<double>(), j["max_error_bound"].get<double>());
+  EXPECT_LE(j["max_error_bound"].get<double>(), 0.01);
   std::ifstream param(path("torus.param"));
   std::string line;
   std::size_t lines = 0;

@@ -42,11 +42,30 @@ TEST(VerifiedRemesh, TheConfirmingMeasurementOverrulesALightCheck) {
   const TorusCase t;
   const CompareSettings blind{.samples = 64, .include_vertices = false, .refine_max = false};
   const VerifiedRemeshResult r = verified_adaptive_remesh(
-      t.mesh, t.hierarchy, {.remesh = {.tolerance = 0.01}, .check = blind, .confirm = t.measure});
+      t.mesh, t.hierarchy, {.remesh = {.tolerance = 0.01}, .check = blind, .confirm = t.measure, .certify = false});
   EXPECT_TRUE(r.is_verified);
+  EXPECT_FALSE(r.is_certified);
   EXPECT_GT(r.rounds, 1);
   EXPECT_EQ(r.distances.samples, t.measure.samples);
   EXPECT_LE(r.distances.hausdorff, t.bound);
+}
+
+TEST(VerifiedRemesh, ACertificateProvesTheBoundWithoutTheFullMeasurement) {
+  const TorusCase t;
+  const RemeshResult plain = adaptive_remesh(t.mesh, t.hierarchy, {.tolerance = 0.01});
+  EXPECT_FALSE(certify_hausdorff_within(t.mesh, plain.mesh, t.bound).is_within) << "proved a remesh measured over";
+
+  const VerifiedRemeshResult r = verified_adaptive_remesh(t.mesh, t.hierarchy, {.remesh = {.tolerance = 0.01}, .check = t.check, .confirm = t.measure});
+  ASSERT_TRUE(r.is_certified);
+  EXPECT_TRUE(r.is_verified);
+  EXPECT_EQ(r.distances.samples, t.check.samples);  // the light check is what was measured
+  EXPECT_LE(r.certificate.upper_bound, t.bound);
+  EXPECT_LE(r.measured_distance(), r.certificate.upper_bound);
+  EXPECT_GE(r.measured_distance(), r.distances.hausdorff);
+  // A denser measurement with other samples never exceeds the proved bound.
+  CompareSettings other = t.measure;
+  other.seed = 7;
+  EXPECT_LE(compare(t.mesh, r.remesh.mesh, other).hausdorff, r.certificate.upper_bound);
 }
 
 TEST(VerifiedRemesh, KeepsTheFirstRemeshWhenItIsAlreadyWithin) {
