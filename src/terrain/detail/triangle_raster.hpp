@@ -61,12 +61,7 @@ class TriangleRows {
     z0_ = z0;
     degenerate_ = area == 0;
     if (degenerate_) return;
-    // Plane z = z0 + (x - x0) * dzdx + (y - y0) * dzdy through the three vertices (Cramer's rule).
-    const double inv = 1.0 / static_cast<double>(area);
-    const double e1x = static_cast<double>(x1 - x0), e1y = static_cast<double>(y1 - y0), e1z = z1 - z0;
-    const double e2x = static_cast<double>(x2 - x0), e2y = static_cast<double>(y2 - y0), e2z = z2 - z0;
-    dzdx_ = (e1z * e2y - e2z * e1y) * inv;
-    dzdy_ = (e2z * e1x - e1z * e2x) * inv;
+    slopes(x0, y0, z0, x1, y1, z1, x2, y2, z2, area, dzdx_, dzdy_);
     ymin_ = std::min({y0, y1, y2}), ymax_ = std::max({y0, y1, y2});
     xmin_ = std::min({x0, x1, x2}), xmax_ = std::max({x0, x1, x2});
     // Inside edge a->b: (bx - ax) * (y - ay) - (by - ay) * (x - ax) >= 0, i.e. dy * (x - ax) <= dx * (y - ay).
@@ -99,6 +94,17 @@ class TriangleRows {
       e.step_f = floor_div(dx, e.d);
       e.step_r = dx - e.step_f * e.d;
     }
+  }
+
+  /// The plane z = z0 + (x - x0) * dzdx + (y - y0) * dzdy through three vertices, counter-clockwise with twice
+  /// the area `area` > 0 (Cramer's rule). Every builder's plane comes from here, so they agree to the bit.
+  static void slopes(std::int64_t x0, std::int64_t y0, double z0, std::int64_t x1, std::int64_t y1, double z1,
+                     std::int64_t x2, std::int64_t y2, double z2, std::int64_t area, double& dzdx, double& dzdy) {
+    const double inv = 1.0 / static_cast<double>(area);
+    const double e1x = static_cast<double>(x1 - x0), e1y = static_cast<double>(y1 - y0), e1z = z1 - z0;
+    const double e2x = static_cast<double>(x2 - x0), e2y = static_cast<double>(y2 - y0), e2z = z2 - z0;
+    dzdx = (e1z * e2y - e2z * e1y) * inv;
+    dzdy = (e2z * e1x - e1z * e2x) * inv;
   }
 
   /// Zero area: no rows.
@@ -251,6 +257,56 @@ TriangleScan scan_triangle(const Height* heights, const std::uint8_t* valid, std
     best.x = locate_error(heights + best.y * stride, best_lo, best_hi, best_base, dzdx, best.error);
   }
   clear_if_corner(rows, best);
+  return best;
+}
+
+/// scan_triangle(heights, nullptr, stride, ..., infinity, skip_frame) for a triangle with a small bounding box, to
+/// the bit (error, sample, tie-breaking): every sample of the box is tested against the three edges, whose integer
+/// edge functions are stepped along the row. The many triangles of a few samples each of a fine level then pay
+/// neither the rows' exact divisions nor a set-up per row.
+template <typename Height>
+TriangleScan scan_small_triangle(const Height* heights, std::int64_t stride, std::int64_t x0, std::int64_t y0,
+                                 double z0, std::int64_t x1, std::int64_t y1, double z1, std::int64_t x2,
+                                 std::int64_t y2, double z2, const ScanFrame* skip_frame = nullptr) {
+  TriangleScan best;
+  std::int64_t area = (x1 - x0) * (y2 - y0) - (y1 - y0) * (x2 - x0);
+  if (area < 0) {  // counter-clockwise, as TriangleRows makes it
+    std::swap(x1, x2);
+    std::swap(y1, y2);
+    std::swap(z1, z2);
+    area = -area;
+  }
+  if (area == 0) return best;
+  double dzdx = 0.0, dzdy = 0.0;
+  TriangleRows::slopes(x0, y0, z0, x1, y1, z1, x2, y2, z2, area, dzdx, dzdy);
+  std::int64_t xmin = std::min({x0, x1, x2}), xmax = std::max({x0, x1, x2});
+  std::int64_t ymin = std::min({y0, y1, y2}), ymax = std::max({y0, y1, y2});
+  if (skip_frame != nullptr) {
+    xmin = std::max<std::int64_t>(xmin, 1), xmax = std::min(xmax, skip_frame->xmax - 1);
+    ymin = std::max<std::int64_t>(ymin, 1), ymax = std::min(ymax, skip_frame->ymax - 1);
+  }
+  // Inside or on edge a -> b: (bx - ax) * (y - ay) - (by - ay) * (x - ax) >= 0 (exact: each product is below
+  // width * height < 2^32), the condition the rows' spans solve exactly.
+  const std::int64_t dx0 = x1 - x0, dy0 = y1 - y0, dx1 = x2 - x1, dy1 = y2 - y1, dx2 = x0 - x2, dy2 = y0 - y2;
+  for (std::int64_t y = ymin; y <= ymax; ++y) {
+    std::int64_t e0 = dx0 * (y - y0) - dy0 * (xmin - x0);
+    std::int64_t e1 = dx1 * (y - y1) - dy1 * (xmin - x1);
+    std::int64_t e2 = dx2 * (y - y2) - dy2 * (xmin - x2);
+    const Height* row = heights + y * stride;
+    const double base = TriangleRows::plane_base(z0, y - y0, x0, dzdx, dzdy);
+    for (std::int64_t x = xmin; x <= xmax; ++x, e0 -= dy0, e1 -= dy1, e2 -= dy2) {
+      if ((e0 | e1 | e2) < 0) continue;
+      const double err = sample_error(row[x], base, x, dzdx);
+      if (err > best.error) {
+        best.error = err;
+        best.x = x;
+        best.y = y;
+      }
+    }
+  }
+  for (const auto& [cx, cy] : {std::pair{x0, y0}, {x1, y1}, {x2, y2}}) {
+    if (best.x == cx && best.y == cy) return {};  // as clear_if_corner()
+  }
   return best;
 }
 

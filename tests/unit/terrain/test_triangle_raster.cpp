@@ -251,5 +251,47 @@ TEST(TriangleRaster, PrunedScanGivesThePlainScansResult) {
   }
 }
 
+TEST(TriangleRaster, SmallTriangleScanGivesThePlainScansResult) {
+  // Triangles within boxes of up to 9 x 9 samples, degenerate and axis-aligned ones included, anywhere on the grid
+  // (the frame too): on noisy hills, on 0/1 steps where many samples tie (the first in row-major order must win),
+  // and with NaN samples (never reported).
+  const std::int64_t w = 61, h = 47;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> noise(-0.5, 0.5);
+  std::vector<double> hills(static_cast<std::size_t>(w * h)), steps(hills.size()), holes(hills.size());
+  for (std::int64_t y = 0; y < h; ++y) {
+    for (std::int64_t x = 0; x < w; ++x) {
+      const auto i = static_cast<std::size_t>(y * w + x);
+      hills[i] = 30.0 * std::sin(0.2 * static_cast<double>(x)) * std::cos(0.15 * static_cast<double>(y)) + noise(rng);
+      steps[i] = hills[i] > 5.0 ? 1.0 : 0.0;
+      holes[i] = i % 7 == 3 ? std::nan("") : hills[i];
+    }
+  }
+  const ScanFrame frame{w - 1, h - 1};
+  std::uniform_int_distribution<std::int64_t> col(0, w - 9), row(0, h - 9), offset(0, 8);
+  for (const std::vector<double>* grid : {&hills, &steps, &holes}) {
+    for (int trial = 0; trial < 3000; ++trial) {
+      const std::int64_t left = col(rng), top = row(rng);
+      std::int64_t xs[3], ys[3];
+      double zs[3];
+      for (int i = 0; i < 3; ++i) {
+        xs[i] = left + offset(rng);
+        ys[i] = top + (trial % 5 == 0 && i == 2 ? ys[1] - top : offset(rng));  // a horizontal edge
+        zs[i] = grid == &steps ? 0.0 : hills[static_cast<std::size_t>(ys[i] * w + xs[i])];
+      }
+      const ScanFrame* skip = trial % 3 == 0 ? &frame : nullptr;
+      const TriangleScan plain = scan_triangle(grid->data(), nullptr, w, xs[0], ys[0], zs[0], xs[1], ys[1], zs[1],
+                                               xs[2], ys[2], zs[2], std::numeric_limits<double>::infinity(), skip);
+      const TriangleScan small = scan_small_triangle(grid->data(), w, xs[0], ys[0], zs[0], xs[1], ys[1], zs[1], xs[2],
+                                                     ys[2], zs[2], skip);
+      SCOPED_TRACE(testing::Message() << (grid == &steps ? "steps" : grid == &holes ? "holes" : "hills") << " trial "
+                                      << trial);
+      EXPECT_EQ(bits(small.error), bits(plain.error));
+      EXPECT_EQ(small.x, plain.x);
+      EXPECT_EQ(small.y, plain.y);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace meshlod::terrain_detail
