@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numeric>
 #include <vector>
 
 #include <tbb/blocked_range.h>
@@ -149,12 +150,35 @@ class Engine {
                        ClassifyScratch& scratch);
   void generate_candidates();
   void sort_candidates();
+  // What one run of collapses gathers: the serial loop's, or one block's in the block phase (run()). A block owns
+  // the vertices [lo, hi) and collapses only candidates whose closed neighbourhood lies inside them; its slots grow
+  // into a region of the pool of its own, and it takes two mark stamps per link check from a range of its own.
+  struct Worker {
+    Index lo = 0, hi = 0;  // hi == 0: not a block
+    bool live = false;     // a block run one after another that keeps face_count_ and stops at the target
+    std::uint32_t stamp = 0;
+    std::size_t pool_next = 0, pool_end = 0;
+    std::vector<Index> changed;
+    std::size_t faces_removed = 0;
+    std::size_t collapses = 0;
+    double max_applied = 0;
+    bool over_bound = false;
+    std::array<std::size_t, static_cast<std::size_t>(RejectReason::count_)> rejected{};
+    [[nodiscard]] bool in_block() const { return hi != 0; }
+  };
+  enum class Outcome { applied, skipped, over_bound, deferred, target };
+  [[nodiscard]] Outcome collapse(const Candidate& top, Worker& w);
+  [[nodiscard]] bool block_phase(const std::vector<Index>& ranks, std::size_t shift, bool to_target,
+                                 std::vector<Index>& deferred, Worker& pass);
+  [[nodiscard]] bool fan_within(Index v, Index lo, Index hi) const;
+  void prefetch_candidate(const Candidate& c, bool face_lists) const;
   [[nodiscard]] bool has_halfedge(Index from, Index to) const;
 
   [[nodiscard]] bool choose(Index a, Index b, Choice& choice, RejectReason& why) const;
   [[nodiscard]] Vec3 optimal_position(const Quadric& q, const Vec3& pa, const Vec3& pb) const;
   [[nodiscard]] Vec3 volume_preserving_position(const Quadric& q, Index a, Index b, const Vec3& start) const;
-  [[nodiscard]] bool check_link(Index r, Index k, std::array<Index, 2>& removed_faces, int& removed_count);
+  [[nodiscard]] bool check_link(Index r, Index k, std::array<Index, 2>& removed_faces, int& removed_count,
+                                std::uint32_t s1, std::uint32_t s2);
   [[nodiscard]] bool check_faces(Index moving, Index replacement, const Vec3& p, Index skip_vertex,
                                  RejectReason& why) const;
   [[nodiscard]] bool seam_allows(Index r, Index k) const;
@@ -163,11 +187,10 @@ class Engine {
   [[nodiscard]] bool plan_wedges(const Choice& c, const std::array<Index, 2>& removed_faces, int removed_count,
                                  RejectReason& why);
   void commit_wedges(const Choice& c);
-  void apply(const Choice& c, const std::array<Index, 2>& removed_faces, int removed_count);
+  void apply(const Choice& c, const std::array<Index, 2>& removed_faces, int removed_count, Worker& worker);
   void erase_face(Index v, Index f);
   void compact_pool(std::size_t extra);
   std::uint32_t next_stamp();
-  void refuse(RejectReason why) { ++result_.rejected[static_cast<std::size_t>(why)]; }
   void prefetch_vertex(Index v) const;
   void prefetch_ahead(std::size_t n) const;
 
@@ -215,6 +238,10 @@ class Engine {
   std::vector<Candidate> sorted_;  // the chunks' candidates in cost order: the collapse loop reads them in sequence
   std::vector<Index> bucket_start_;
   std::vector<Index> ring_;
+  double max_cost_ = 0;  // squared max_error_absolute
+  // The block phase's candidate lists (ranks into sorted_) and per rank whether it was deferred.
+  std::vector<Index> ranks_, deferred_, block_order_;
+  std::vector<std::uint8_t> deferred_flag_;
 
   Wedges wedges_;
   AttributeQuadrics attributes_;  // active only with a positive attribute weight
@@ -250,6 +277,9 @@ constexpr std::size_t kPrefetchFaceList = 8;  // candidates ahead: their face li
 // The edge sweep runs on several threads above kParallelFaces faces, in runs of kChunkFaces faces.
 constexpr std::size_t kParallelFaces = 16384;
 constexpr std::size_t kChunkFaces = 2048;
+// The collapse loop's blocks of vertex ids (Morton order: a block is a compact patch of the surface).
+constexpr int kBlockBits = 14;
+constexpr std::size_t kBlockVertices = std::size_t{1} << kBlockBits;
 
 void Engine::prefetch_vertex(Index v) const {
   if (v == kInvalidIndex) return;
@@ -258,19 +288,21 @@ void Engine::prefetch_vertex(Index v) const {
   __builtin_prefetch(state + 64);
 }
 
-void Engine::prefetch_ahead(std::size_t n) const {
-  if (n + kPrefetchVertex < sorted_.size()) {
-    const Candidate& c = sorted_[n + kPrefetchVertex];
-    prefetch_vertex(c.removed);
-    prefetch_vertex(c.kept);
-    __builtin_prefetch(&slot_[c.removed]);
-    __builtin_prefetch(&slot_[c.kept]);
-  }
-  if (n + kPrefetchFaceList < sorted_.size()) {
-    const Candidate& c = sorted_[n + kPrefetchFaceList];
+void Engine::prefetch_candidate(const Candidate& c, bool face_lists) const {
+  if (face_lists) {
     __builtin_prefetch(pool_.data() + slot_[c.removed].begin);
     __builtin_prefetch(pool_.data() + slot_[c.kept].begin);
+    return;
   }
+  prefetch_vertex(c.removed);
+  prefetch_vertex(c.kept);
+  __builtin_prefetch(&slot_[c.removed]);
+  __builtin_prefetch(&slot_[c.kept]);
+}
+
+void Engine::prefetch_ahead(std::size_t n) const {
+  if (n + kPrefetchVertex < sorted_.size()) prefetch_candidate(sorted_[n + kPrefetchVertex], false);
+  if (n + kPrefetchFaceList < sorted_.size()) prefetch_candidate(sorted_[n + kPrefetchFaceList], true);
 }
 
 std::uint32_t spread_bits(std::uint32_t x) {  // 10 bits → every third bit
@@ -870,9 +902,8 @@ void Engine::sort_candidates() {
 
 // Link condition (Dey et al.) with a virtual vertex joined to all boundary vertices:
 // |Lk(r) ∩ Lk(k)| == |Lk(rk)|, plus the tetrahedron exception (both valences 3 would leave two coincident faces).
-bool Engine::check_link(Index r, Index k, std::array<Index, 2>& removed_faces, int& removed_count) {
-  const std::uint32_t s1 = next_stamp();
-  const std::uint32_t s2 = next_stamp();
+bool Engine::check_link(Index r, Index k, std::array<Index, 2>& removed_faces, int& removed_count,
+                        std::uint32_t s1, std::uint32_t s2) {
   for (const Index f : faces_of(k)) {
     vx_[tri_[3 * f]].mark = s1, vx_[tri_[3 * f + 1]].mark = s1, vx_[tri_[3 * f + 2]].mark = s1;
   }
@@ -966,7 +997,7 @@ void Engine::compact_pool(std::size_t extra) {
   pool_.swap(fresh);
 }
 
-void Engine::apply(const Choice& c, const std::array<Index, 2>& removed_faces, int removed_count) {
+void Engine::apply(const Choice& c, const std::array<Index, 2>& removed_faces, int removed_count, Worker& worker) {
   const Index r = c.removed, k = c.kept;
   if (wedges_.has_values()) commit_wedges(c);
   for (int i = 0; i < removed_count; ++i) {
@@ -1004,10 +1035,16 @@ void Engine::apply(const Choice& c, const std::array<Index, 2>& removed_faces, i
   const std::uint32_t merged = slot_[k].size + extra;
   if (merged > slot_[k].capacity) {
     const std::size_t capacity = merged + 4;
-    if (pool_.size() + capacity > pool_.capacity()) compact_pool(capacity);
+    Index begin;
+    if (worker.in_block()) {  // collapse() made sure the block's region holds it
+      begin = static_cast<Index>(worker.pool_next);
+      worker.pool_next += capacity;
+    } else {
+      if (pool_.size() + capacity > pool_.capacity()) compact_pool(capacity);
+      begin = static_cast<Index>(pool_.size());
+      pool_.resize(pool_.size() + capacity);
+    }
     Slot& s = slot_[k];
-    const Index begin = static_cast<Index>(pool_.size());
-    pool_.resize(pool_.size() + capacity);
     std::copy(pool_.begin() + s.begin, pool_.begin() + s.begin + s.size, pool_.begin() + begin);
     s.begin = begin;
     s.capacity = static_cast<std::uint32_t>(capacity);
@@ -1028,9 +1065,169 @@ void Engine::apply(const Choice& c, const std::array<Index, 2>& removed_faces, i
     attributes_.merge(k, r);
     if (c.optimal) attributes_.set_optimal(k, c.position, vx_[k].q.weight);
   }
-  if (!(vx_[k].flags & kChanged)) changed_.push_back(k);
+  if (!(vx_[k].flags & kChanged)) (worker.in_block() ? worker.changed : changed_).push_back(k);
   vx_[k].flags |= kChanged;
-  face_count_ -= static_cast<std::size_t>(removed_count);
+  if (worker.in_block() && !worker.live) {
+    worker.faces_removed += static_cast<std::size_t>(removed_count);
+  } else {
+    face_count_ -= static_cast<std::size_t>(removed_count);
+  }
+  ++worker.collapses;
+  worker.max_applied = std::max(worker.max_applied, c.cost);
+}
+
+bool Engine::fan_within(Index v, Index lo, Index hi) const {
+  for (const Index f : faces_of(v)) {
+    const Index* t = &tri_[3 * f];
+    if (t[0] - lo >= hi - lo || t[1] - lo >= hi - lo || t[2] - lo >= hi - lo) return false;
+  }
+  return true;
+}
+
+// One candidate of a pass: stale (an endpoint was kept by a collapse of this pass, or removed), illegal, over the
+// error bound, deferred (in a block: its closed neighbourhood reaches out of the block, or k's face list would
+// outgrow the block's pool region), or applied. Both fans are inside the block before anything is written, so a
+// block reads and writes only its own vertices, the faces made of them and its own region: blocks cannot see one
+// another, whatever runs beside them.
+Engine::Outcome Engine::collapse(const Candidate& top, Worker& w) {
+  if ((vx_[top.removed].flags | vx_[top.kept].flags) & (kDead | kChanged)) return Outcome::skipped;
+  Choice c;
+  RejectReason why;
+  if (!choose(top.removed, top.kept, c, why)) return Outcome::skipped;
+  if (c.cost > max_cost_) return Outcome::over_bound;
+  const auto refuse = [&w](RejectReason reason) {
+    ++w.rejected[static_cast<std::size_t>(reason)];
+    return Outcome::skipped;
+  };
+  if (w.in_block() && !(fan_within(c.removed, w.lo, w.hi) && fan_within(c.kept, w.lo, w.hi))) {
+    return Outcome::deferred;
+  }
+  std::uint32_t s1, s2;
+  if (w.in_block()) {
+    s1 = ++w.stamp;
+    s2 = ++w.stamp;
+  } else {
+    s1 = next_stamp();
+    s2 = next_stamp();
+  }
+  std::array<Index, 2> removed_faces{};
+  int removed_count = 0;
+  if (!check_link(c.removed, c.kept, removed_faces, removed_count, s1, s2)) return refuse(RejectReason::link_condition);
+  if (w.in_block()) {
+    const std::size_t merged = std::size_t{slot_[c.kept].size} + slot_[c.removed].size - 2 * removed_count;
+    if (merged > slot_[c.kept].capacity && w.pool_next + merged + 4 > w.pool_end) return Outcome::deferred;
+  }
+  if ((!w.in_block() || w.live) && face_count_ - static_cast<std::size_t>(removed_count) < stop_.target_faces) {
+    return Outcome::target;  // a two-face collapse would overshoot a target one face away
+  }
+  if (!check_faces(c.removed, c.kept, c.position, c.kept, why) ||
+      (c.position != vx_[c.kept].p && !check_faces(c.kept, c.kept, c.position, c.removed, why))) {
+    return refuse(why);
+  }
+  if (wedges_.is_active() && !plan_wedges(c, removed_faces, removed_count, why)) return refuse(why);
+  if (observer_ && !observer_->allow_collapse(vertex_old_[c.kept], vertex_old_[c.removed], c.position)) {
+    return refuse(RejectReason::observer);
+  }
+  apply(c, removed_faces, removed_count, w);
+  return Outcome::applied;
+}
+
+// Block phase over the candidates `ranks` (indices into sorted_, ascending). The vertices (Morton order) are cut
+// into blocks of kBlockVertices ids, offset by `shift`; each block takes, in cost order, the candidates with both
+// endpoints in it. Blocks are independent (collapse()), so they run on several threads, and the result is that of
+// running them one after the other in any order: it depends on neither the thread count nor the timing. What a
+// block defers is returned in cost order. The counts of the blocks go into `pass`. `to_target`: the blocks run one
+// after the other in block order and stop at the target face count; returns whether it was reached.
+bool Engine::block_phase(const std::vector<Index>& ranks, std::size_t shift, bool to_target,
+                         std::vector<Index>& deferred, Worker& pass) {
+  const std::size_t block_count = ((vertex_count_ + shift) >> kBlockBits) + 1;
+  const auto block_of = [shift](Index v) { return (std::size_t{v} + shift) >> kBlockBits; };
+  std::vector<std::size_t> start(block_count + 1, 0);
+  for (const Index n : ranks) {
+    const std::size_t b = block_of(sorted_[n].removed);
+    if (b == block_of(sorted_[n].kept)) ++start[b + 1];
+  }
+  for (std::size_t b = 0; b < block_count; ++b) start[b + 1] += start[b];
+  block_order_.resize(start[block_count]);
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  for (const Index n : ranks) {
+    deferred_flag_[n] = 1;  // cleared by its block unless it defers it; set for good when it spans two blocks
+    const std::size_t b = block_of(sorted_[n].removed);
+    if (b == block_of(sorted_[n].kept)) block_order_[fill[b]++] = n;
+  }
+  const std::size_t count = block_order_.size();
+  // Each block's slots grow into a region of its own, 2 entries per candidate: on a3 (1.66 M vertices) the blocks
+  // used none in the first pass and 0.03-0.5 per candidate later; the rest is wasted until the pool is compacted.
+  std::vector<std::size_t> region(block_count + 1, 0);
+  for (std::size_t b = 0; b < block_count; ++b) {
+    const std::size_t n = start[b + 1] - start[b];
+    region[b + 1] = region[b] + (n > 0 ? 2 * n + 64 : 0);
+  }
+  if (pool_.size() + region[block_count] > pool_.capacity()) compact_pool(region[block_count]);
+  const std::size_t pool_base = pool_.size();
+  pool_.resize(pool_base + region[block_count]);
+  // Two mark stamps per candidate, a disjoint range per block.
+  if (stamp_ > std::numeric_limits<std::uint32_t>::max() - 2 * count - 2) {
+    for (VertexState& v : vx_) v.mark = 0;
+    stamp_ = 0;
+  }
+  std::vector<Worker> workers(block_count);
+  for (std::size_t b = 0; b < block_count; ++b) {
+    Worker& w = workers[b];
+    w.lo = static_cast<Index>((b << kBlockBits) > shift ? (b << kBlockBits) - shift : 0);
+    w.hi = static_cast<Index>(((b + 1) << kBlockBits) - shift);
+    w.stamp = stamp_ + static_cast<std::uint32_t>(2 * start[b]);
+    w.pool_next = pool_base + region[b];
+    w.pool_end = pool_base + region[b + 1];
+    w.live = to_target;
+  }
+  stamp_ += static_cast<std::uint32_t>(2 * count);
+  bool reached = false;  // only when to_target
+  const auto run_block = [&](std::size_t b) {
+    Worker& w = workers[b];
+    const std::size_t end = start[b + 1];
+    for (std::size_t i = start[b]; i < end; ++i) {
+      if (i + kPrefetchVertex < end) prefetch_candidate(sorted_[block_order_[i + kPrefetchVertex]], false);
+      if (i + kPrefetchFaceList < end) prefetch_candidate(sorted_[block_order_[i + kPrefetchFaceList]], true);
+      const Index n = block_order_[i];
+      const Outcome outcome = to_target && face_count_ <= stop_.target_faces ? Outcome::target
+                                                                             : collapse(sorted_[n], w);
+      if (outcome == Outcome::target) {
+        reached = true;
+        return;
+      }
+      if (outcome == Outcome::over_bound) w.over_bound = true;
+      if (outcome != Outcome::deferred) deferred_flag_[n] = 0;
+    }
+  };
+  // The wedge plan is one per engine, and the observer hears the collapses in block order.
+  const bool parallel = !to_target && settings_.threads != 1 && face_count_ >= kParallelFaces && !observer_ &&
+                        !wedges_.is_active();
+  if (!parallel) {
+    for (std::size_t b = 0; b < block_count && !reached; ++b) run_block(b);
+  } else {
+    tbb::task_arena arena(settings_.threads > 0 ? settings_.threads : tbb::task_arena::automatic);
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, block_count, 1),
+                        [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t b = r.begin(); b < r.end(); ++b) run_block(b);
+                        });
+    });
+  }
+  for (Worker& w : workers) {
+    face_count_ -= w.faces_removed;
+    changed_.insert(changed_.end(), w.changed.begin(), w.changed.end());
+    pass.collapses += w.collapses;
+    pass.max_applied = std::max(pass.max_applied, w.max_applied);
+    pass.over_bound = pass.over_bound || w.over_bound;
+    for (std::size_t r = 0; r < pass.rejected.size(); ++r) pass.rejected[r] += w.rejected[r];
+  }
+  deferred.clear();
+  if (reached) return true;
+  for (const Index n : ranks) {
+    if (deferred_flag_[n]) deferred.push_back(n);
+  }
+  return false;
 }
 
 // Passes of collapses in cost order (meshoptimizer's scheme, applied here to an exact incremental adjacency):
@@ -1040,6 +1237,13 @@ void Engine::apply(const Choice& c, const std::array<Index, 2>& removed_faces, i
 // collapse this trades ~3 re-evaluations per edge for sequential memory access (measured on bunny00: the binary
 // heap spent 45 % of the run in cache misses, the bucket queue that replaced it still ran at a third of
 // meshopt_simplify's rate because of the random re-evaluations).
+// On a mesh of more than one block, the first candidates of a pass, as many as cannot reach the target face count
+// even if each removed two faces, go through the block phase (block_phase(): cost order inside each block of
+// vertices), then what reached across a block border through blocks shifted by half a block, then what is left
+// one by one in cost order; the rest of the pass runs one by one as above. Nothing in it depends on the thread count.
+// With target_independent_order, a pass that could reach the target sends all its candidates within the limit
+// through the same phases, run one block after the other up to the target, so a run to N faces is the prefix of
+// a longer one.
 void Engine::run() {
   build_adjacency();
   classify_and_build_quadrics();
@@ -1050,11 +1254,18 @@ void Engine::run() {
   const std::size_t work = initial_faces > target ? initial_faces - target : 0;
   const std::size_t progress_step = std::max<std::size_t>(1, work / 100);
   std::size_t next_progress = initial_faces > progress_step ? initial_faces - progress_step : 0;
-  const double max_cost = stop_.max_error_absolute * stop_.max_error_absolute;
+  max_cost_ = stop_.max_error_absolute * stop_.max_error_absolute;
   double max_applied = 0;
+  const bool blocks = vertex_count_ > kBlockVertices;
+  // False when the callback cancels.
+  const auto report_progress = [&] {
+    if (!settings_.progress || face_count_ > next_progress) return true;
+    next_progress = face_count_ > progress_step ? face_count_ - progress_step : 0;
+    const double done = work > 0 ? static_cast<double>(initial_faces - face_count_) / static_cast<double>(work) : 1;
+    return settings_.progress(std::min(1.0, done));
+  };
 
   StopReason reason = StopReason::no_legal_collapse;
-  std::array<Index, 2> removed_faces{};
   bool unlimited = false;  // the previous pass was cut by its limit without applying anything
   bool finished = false;
   while (!finished) {
@@ -1070,13 +1281,38 @@ void Engine::run() {
     // target_independent_order the collapses are counted as if the run went on to no faces (F / 2), so the order
     // does not depend on the target.
     const std::size_t goal = settings_.target_independent_order ? face_count_ / 2 : (face_count_ - target) / 2;
-    double limit = max_cost;
+    double limit = max_cost_;
     if (!unlimited && goal / 2 < sorted_.size()) {
       limit = std::min(limit, 1.5 * static_cast<double>(sorted_[goal / 2].cost));
     }
-    std::size_t applied = 0;
-    bool over_bound = false, cut = false;
-    for (std::size_t n = 0; n < sorted_.size(); ++n) {
+    Worker pass;
+    bool cut = false;
+    std::size_t first_serial = 0;
+    if (blocks) {
+      std::size_t within = 0;
+      while (within < sorted_.size() && static_cast<double>(sorted_[within].cost) <= limit) ++within;
+      const std::size_t safe = face_count_ > target ? (face_count_ - target - 1) / 2 : 0;
+      const bool to_target = within > safe && settings_.target_independent_order;
+      first_serial = to_target ? within : std::min(within, safe);
+      ranks_.resize(first_serial);
+      std::iota(ranks_.begin(), ranks_.end(), Index{0});
+      deferred_flag_.resize(std::max(deferred_flag_.size(), first_serial));
+      finished = block_phase(ranks_, 0, to_target, deferred_, pass) ||
+                 block_phase(deferred_, kBlockVertices / 2, to_target, ranks_, pass);
+      for (std::size_t i = 0; i < ranks_.size() && !finished; ++i) {
+        if (i + kPrefetchVertex < ranks_.size()) prefetch_candidate(sorted_[ranks_[i + kPrefetchVertex]], false);
+        const Outcome outcome = face_count_ <= target ? Outcome::target : collapse(sorted_[ranks_[i]], pass);
+        if (outcome == Outcome::target) finished = true;
+        if (outcome == Outcome::over_bound) pass.over_bound = true;
+      }
+      if (finished) {
+        reason = stop_.target_reason;
+      } else if (!report_progress()) {
+        reason = StopReason::cancelled;
+        finished = true;
+      }
+    }
+    for (std::size_t n = first_serial; n < sorted_.size() && !finished; ++n) {
       prefetch_ahead(n);
       const Candidate& top = sorted_[n];
       if (face_count_ <= target) {
@@ -1085,64 +1321,30 @@ void Engine::run() {
         break;
       }
       if (static_cast<double>(top.cost) > limit) {
-        (static_cast<double>(top.cost) > max_cost ? over_bound : cut) = true;
+        (static_cast<double>(top.cost) > max_cost_ ? pass.over_bound : cut) = true;
         break;
       }
-      if ((vx_[top.removed].flags | vx_[top.kept].flags) & (kDead | kChanged)) continue;  // stale
-
-      Choice c;
-      RejectReason why;
-      if (!choose(top.removed, top.kept, c, why)) continue;
-      if (c.cost > max_cost) {
-        over_bound = true;
-        continue;
-      }
-      int removed_count = 0;
-      if (!check_link(c.removed, c.kept, removed_faces, removed_count)) {
-        refuse(RejectReason::link_condition);
-        continue;
-      }
-      if (face_count_ - static_cast<std::size_t>(removed_count) < target) {
-        reason = stop_.target_reason;  // a two-face collapse would overshoot a target one face away
+      const Outcome outcome = collapse(top, pass);
+      if (outcome == Outcome::target) {
+        reason = stop_.target_reason;
         finished = true;
-        break;
-      }
-      if (!check_faces(c.removed, c.kept, c.position, c.kept, why) ||
-          (c.position != vx_[c.kept].p && !check_faces(c.kept, c.kept, c.position, c.removed, why))) {
-        refuse(why);
-        continue;
-      }
-      if (wedges_.is_active() && !plan_wedges(c, removed_faces, removed_count, why)) {
-        refuse(why);
-        continue;
-      }
-      if (observer_ && !observer_->allow_collapse(vertex_old_[c.kept], vertex_old_[c.removed], c.position)) {
-        refuse(RejectReason::observer);
-        continue;
-      }
-
-      apply(c, removed_faces, removed_count);
-      ++result_.collapses;
-      ++applied;
-      max_applied = std::max(max_applied, c.cost);
-
-      if (settings_.progress && face_count_ <= next_progress) {
-        next_progress = face_count_ > progress_step ? face_count_ - progress_step : 0;
-        const double done = work > 0 ? static_cast<double>(initial_faces - face_count_) / static_cast<double>(work) : 1;
-        if (!settings_.progress(std::min(1.0, done))) {
-          reason = StopReason::cancelled;
-          finished = true;
-          break;
-        }
+      } else if (outcome == Outcome::over_bound) {
+        pass.over_bound = true;
+      } else if (outcome == Outcome::applied && !report_progress()) {
+        reason = StopReason::cancelled;
+        finished = true;
       }
     }
+    result_.collapses += pass.collapses;
+    for (std::size_t r = 0; r < pass.rejected.size(); ++r) result_.rejected[r] += pass.rejected[r];
+    max_applied = std::max(max_applied, pass.max_applied);
     if (finished) break;
-    if (applied == 0) {
+    if (pass.collapses == 0) {
       if (cut && !unlimited) {
         unlimited = true;
         continue;
       }
-      reason = over_bound ? StopReason::max_error : StopReason::no_legal_collapse;
+      reason = pass.over_bound ? StopReason::max_error : StopReason::no_legal_collapse;
       break;
     }
     unlimited = false;

@@ -229,6 +229,60 @@ TEST(Simplify, DeterministicAcrossRunsAndThreadCounts) {
   }
 }
 
+// More than one block of 16 384 vertices: the collapse loop's block phase (several threads) is in the run.
+IndexedMesh blocks_mesh() { return generate::trefoil(512, 80); }  // 40 960 vertices, 3 blocks
+
+TEST(Simplify, BlockPhaseGivesTheSameBytesForEveryThreadCount) {
+  const KnownMesh known{"trefoil", blocks_mesh(), 0, 1, 0, 1};
+  for (const SimplifyMethod method : {SimplifyMethod::qem, SimplifyMethod::halfedge}) {
+    for (const double ratio : {0.1, 0.01}) {
+      SCOPED_TRACE(std::string(method_name(method)) + " " + std::to_string(ratio));
+      IndexedMesh one = known.mesh;
+      const SimplifyResult r1 = simplify(one, {.method = method, .target_ratio = ratio, .threads = 1});
+      const auto target = static_cast<std::size_t>(std::llround(ratio * static_cast<double>(r1.input_faces)));
+      EXPECT_EQ(r1.output_faces, target + target % 2);  // a closed mesh has an even face count: one above if odd
+      EXPECT_EQ(r1.stop_reason, StopReason::target_ratio);
+      test::expect_valid_simplification(known, one, r1.vertex_origin);
+      for (const int threads : {2, 4, 0}) {
+        IndexedMesh many = known.mesh;
+        const SimplifyResult rn = simplify(many, {.method = method, .target_ratio = ratio, .threads = threads});
+        EXPECT_TRUE(same_bytes(one, many)) << threads;
+        EXPECT_EQ(r1.vertex_origin, rn.vertex_origin) << threads;
+        EXPECT_EQ(r1.error, rn.error) << threads;
+        EXPECT_EQ(r1.collapses, rn.collapses) << threads;
+        EXPECT_EQ(r1.rejected, rn.rejected) << threads;
+      }
+    }
+  }
+}
+
+TEST(Simplify, BlockPhaseHonoursTheErrorBoundForEveryThreadCount) {
+  IndexedMesh one = blocks_mesh(), two = one;
+  const double bound = 2e-3;
+  const SimplifyResult r1 = simplify(one, {.max_error = bound, .threads = 1});
+  const SimplifyResult r2 = simplify(two, {.max_error = bound, .threads = 2});
+  EXPECT_EQ(r1.stop_reason, StopReason::max_error);
+  EXPECT_LE(r1.error, bound);
+  EXPECT_GT(r1.collapses, 0u);
+  EXPECT_TRUE(same_bytes(one, two));
+  EXPECT_EQ(r1.error, r2.error);
+}
+
+// The observer runs the blocks one after the other (it hears them in block order): the same collapses as blocks
+// on two threads without it.
+TEST(Simplify, BlockPhaseWithAnObserverGivesTheSameBytes) {
+  IndexedMesh watched = blocks_mesh(), parallel = watched;
+  struct Counter : SimplifyObserver {
+    std::size_t collapses = 0;
+    void on_collapse(const CollapseRecord&) override { ++collapses; }
+  } counter;
+  const SimplifyResult rw = simplify(watched, {.target_ratio = 0.05, .threads = 2}, &counter);
+  const SimplifyResult rp = simplify(parallel, {.target_ratio = 0.05, .threads = 2});
+  EXPECT_TRUE(same_bytes(watched, parallel));
+  EXPECT_EQ(counter.collapses, rw.collapses);
+  EXPECT_EQ(rw.collapses, rp.collapses);
+}
+
 // A golden record of the first collapses on a tiny mesh: catches accidental changes of order or placement.
 struct Recorder : SimplifyObserver {
   std::vector<CollapseRecord> records;
@@ -314,10 +368,10 @@ TEST(Simplify, GoldenCollapseSequenceOnIcosphere) {
 // With target_independent_order a run to N faces applies exactly the first collapses of a run to fewer (so a
 // progressive mesh's prefix is what simplify() gives for that face count).
 TEST(Simplify, RunToNFacesIsThePrefixOfALongerRun) {
-  for (const std::string name : {"trefoil", "torus"}) {
+  for (const std::string name : {"trefoil", "torus", "blocks"}) {
     for (const SimplifyMethod method : {SimplifyMethod::qem, SimplifyMethod::halfedge}) {
       SCOPED_TRACE(name + " " + method_name(method));
-      IndexedMesh longer = suite_mesh(name).mesh, shorter = longer;
+      IndexedMesh longer = name == "blocks" ? blocks_mesh() : suite_mesh(name).mesh, shorter = longer;
       Recorder full, part;
       simplify(longer, {.method = method, .target_ratio = 0.02, .target_independent_order = true}, &full);
       simplify(shorter, {.method = method, .target_ratio = 0.3, .target_independent_order = true}, &part);
