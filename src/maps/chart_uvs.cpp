@@ -61,6 +61,24 @@ class ChartUnfolding {
     }
   }
 
+  // Appends the base triangles whose closure holds d: d's own, or all around the base vertex or edge d lies on.
+  void add_holding_faces(const DomainPoint& d, std::vector<Index>& out) const {
+    const auto u = hierarchy_.base.triangle(d.face);
+    std::array<Index, 3> support{};
+    int used = 0;
+    for (int k = 0; k < 3; ++k) {
+      if (d.barycentric[k] != 0) support[static_cast<std::size_t>(used++)] = u[static_cast<std::size_t>(k)];
+    }
+    if (used == 3) {
+      out.push_back(d.face);
+      return;
+    }
+    for (const Index g : topology_.vertex_faces(support[0])) {
+      const auto w = hierarchy_.base.triangle(g);
+      if (used == 1 || std::find(w.begin(), w.end(), support[1]) != w.end()) out.push_back(g);
+    }
+  }
+
   // d in t's barycentrics; false when no unfolding of t's neighbourhood holds it.
   bool express(Index t, const DomainPoint& d, Vec3& out) const {
     const IndexedMesh& base = hierarchy_.base;
@@ -160,6 +178,7 @@ ChartUvs chart_uvs(const IndexedMesh& original, const Hierarchy& hierarchy) {
   const std::size_t faces = original.face_count();
   std::vector<Placement> placed(faces);
   double reach = 0;
+  std::vector<Index> candidates;
   for (Index f = 0; f < faces; ++f) {
     const auto t = original.triangle(f);
     std::array<DomainPoint, 3> d;
@@ -169,11 +188,15 @@ ChartUvs chart_uvs(const IndexedMesh& original, const Hierarchy& hierarchy) {
         throw std::logic_error("chart_uvs: a vertex of a face is not mapped by the hierarchy");
       }
     }
-    // Candidates: the base triangles Π names for the corners. The best holds all three, positive, nearest.
+    // Candidates: the base triangles holding a corner. The best holds all three, positive, nearest.
+    candidates.clear();
+    for (const DomainPoint& corner : d) unfolding.add_holding_faces(corner, candidates);
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
     Placement& best = placed[f];
-    for (const DomainPoint& candidate : d) {
+    for (const Index candidate : candidates) {
       Placement p;
-      p.chart = candidate.face;
+      p.chart = candidate;
       bool is_held = true;
       for (std::size_t k = 0; k < 3 && is_held; ++k) is_held = unfolding.express(p.chart, d[k], p.barycentric[k]);
       if (!is_held) continue;
