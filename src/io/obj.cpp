@@ -8,9 +8,6 @@
 
 #include <fmt/format.h>
 
-#include <oneapi/tbb/global_control.h>
-#include <oneapi/tbb/task_arena.h>
-
 #include <algorithm>
 #include <exception>
 #include <system_error>
@@ -687,10 +684,8 @@ IndexedMesh read_obj(std::span<const std::byte> data, const std::string& name, c
   // Below a few MiB the second thread's start costs about what it saves.
   constexpr std::size_t kBytesPerPart = std::size_t{4} << 20;
   // As many pieces as the caller lets TBB use threads (a task_arena or a global_control limits it).
-  const auto threads = std::min(
-      static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()),
-      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-  return io_detail::read_obj_in_parts(data, name, options, std::min(threads, data.size() / kBytesPerPart));
+  return io_detail::read_obj_in_parts(data, name, options,
+                                      std::min(io_detail::allowed_threads(), data.size() / kBytesPerPart));
 }
 
 std::string write_obj(const IndexedMesh& mesh, const WriteOptions& options) {

@@ -11,8 +11,11 @@
 #include <algorithm>
 #include <bit>
 #include <cstring>
+#include <exception>
 #include <limits>
 #include <optional>
+#include <system_error>
+#include <thread>
 
 #include "io/detail/common.hpp"
 #include "io/detail/ply_header.hpp"
@@ -77,6 +80,7 @@ class PlyReader {
   IndexedMesh read() {
     parse_header();
     for (Element& e : elements_) prepare(e);
+    if (read_vertices_beside_faces()) return finish();
     for (const Element& e : elements_) {
       if (encoding_ == Encoding::ascii) {
         read_ascii(e);
@@ -420,13 +424,16 @@ class PlyReader {
 
   /// The common face layout (one `list uchar int|uint vertex_indices`): decoded without the generic machinery.
   /// Returns false when the element has another layout.
-  bool read_simple_faces(const Element& e, std::size_t& pos, bool swap) {
+  static bool has_simple_faces(const Element& e) {
     if (e.name != "face" || e.properties.size() != 1) return false;
     const Property& p = e.properties[0];
-    if (p.role != Role::indices || type_size(p.count_type) != 1 ||
-        (p.type != PlyType::int32 && p.type != PlyType::uint32)) {
-      return false;
-    }
+    return p.role == Role::indices && type_size(p.count_type) == 1 &&
+           (p.type == PlyType::int32 || p.type == PlyType::uint32);
+  }
+
+  bool read_simple_faces(const Element& e, std::size_t& pos, bool swap) {
+    if (!has_simple_faces(e)) return false;
+    const Property& p = e.properties[0];
     const auto* bytes = reinterpret_cast<const unsigned char*>(data_.data());
     const std::size_t size = data_.size();
     const std::uint64_t nv = vertex_element_ ? vertex_element_->count : 0;
@@ -482,6 +489,73 @@ class PlyReader {
   }
 
 
+  /// Decodes the vertex element of fixed size whose bytes start at `pos` (checked to be in the file); touches the
+  /// vertex arrays only, so that it may run beside the faces' decoding.
+  void decode_fixed_vertices(const Element& e, std::size_t pos, bool swap) {
+    if (e.count == 0) return;
+    const auto* bytes = reinterpret_cast<const unsigned char*>(data_.data());
+    const std::size_t stride = e.min_binary_size();
+    // Column by column: the type switch is outside the loops, which then compile to tight conversions.
+    std::size_t offset = 0, first = 0;
+    if (decode_positions(e, bytes + pos, stride, swap)) {
+      first = 3;
+      offset = 3 * type_size(e.properties[0].type);
+    }
+    for (std::size_t k = first; k < e.properties.size(); ++k) {
+      const Property& p = e.properties[k];
+      if (p.role != Role::skip) decode_column(p, bytes + pos + offset, stride, static_cast<std::size_t>(e.count), swap);
+      offset += type_size(p.type);
+    }
+    const std::vector<Vec3>& positions = b_.mesh.positions;
+    for (std::size_t v = 0; v < positions.size(); ++v) {
+      if (!positions[v].allFinite()) {
+        fail_at_byte(pos + v * stride, fmt::format("vertex {} has a non-finite coordinate", v));
+      }
+    }
+  }
+
+  /// The layout of almost every large binary file (a vertex element of fixed size, then the common face layout, and
+  /// nothing else): the vertices are decoded on a thread of their own beside the faces, when TBB may use two
+  /// threads. The halves write disjoint arrays. When both fail, the vertices' error is the one a serial read meets
+  /// first. Returns false, having read nothing, for any other file.
+  bool read_vertices_beside_faces() {
+    constexpr std::uint64_t kMinVertexBytes = std::uint64_t{8} << 20;  // below it a thread's start costs what it saves
+    if (encoding_ == Encoding::ascii || elements_.size() != 2 || vertex_element_ != &elements_[0] ||
+        !elements_[0].is_fixed_size() || !has_simple_faces(elements_[1]) || io_detail::allowed_threads() < 2) {
+      return false;
+    }
+    const Element& vertices = elements_[0];
+    const std::uint64_t vertex_bytes = vertices.min_binary_size() * vertices.count;  // bounded by prepare()
+    if (vertex_bytes < kMinVertexBytes || vertex_bytes > data_.size() - body_offset_) return false;
+    const bool swap = (encoding_ == Encoding::big) != (std::endian::native == std::endian::big);
+    std::exception_ptr vertex_error;
+    {
+      std::jthread decoder;
+      try {
+        decoder = std::jthread([&] {
+          try {
+            decode_fixed_vertices(vertices, body_offset_, swap);
+          } catch (...) {
+            vertex_error = std::current_exception();
+          }
+        });
+      } catch (const std::system_error&) {
+        return false;  // no thread to be had: the serial read
+      }
+      std::size_t pos = body_offset_ + static_cast<std::size_t>(vertex_bytes);
+      try {
+        read_simple_faces(elements_[1], pos, swap);
+      } catch (...) {
+        decoder.join();
+        if (vertex_error) std::rethrow_exception(vertex_error);
+        throw;
+      }
+      binary_pos_ = pos - body_offset_;
+    }
+    if (vertex_error) std::rethrow_exception(vertex_error);
+    return true;
+  }
+
   void read_binary(const Element& e) {
     const bool swap = (encoding_ == Encoding::big) != (std::endian::native == std::endian::big);
     const auto* bytes = reinterpret_cast<const unsigned char*>(data_.data());
@@ -497,25 +571,7 @@ class PlyReader {
     if (e.is_fixed_size()) {
       const std::size_t stride = e.min_binary_size();
       need(stride * e.count, 0);  // cannot overflow: prepare() bounded count by the file size
-      if (is_vertex && e.count != 0) {
-        // Column by column: the type switch is outside the loops, which then compile to tight conversions.
-        std::size_t offset = 0, first = 0;
-        if (decode_positions(e, bytes + pos, stride, swap)) {
-          first = 3;
-          offset = 3 * type_size(e.properties[0].type);
-        }
-        for (std::size_t k = first; k < e.properties.size(); ++k) {
-          const Property& p = e.properties[k];
-          if (p.role != Role::skip) decode_column(p, bytes + pos + offset, stride, static_cast<std::size_t>(e.count), swap);
-          offset += type_size(p.type);
-        }
-        const std::vector<Vec3>& positions = b_.mesh.positions;
-        for (std::size_t v = 0; v < positions.size(); ++v) {
-          if (!positions[v].allFinite()) {
-            fail_at_byte(pos + v * stride, fmt::format("vertex {} has a non-finite coordinate", v));
-          }
-        }
-      }
+      if (is_vertex) decode_fixed_vertices(e, pos, swap);
       pos += stride * e.count;
       binary_pos_ = pos - body_offset_;
       return;

@@ -8,7 +8,8 @@ meshlod_add_test(test_io
   ${CMAKE_CURRENT_LIST_DIR}/io/test_decimal_parse.cpp
   ${CMAKE_CURRENT_LIST_DIR}/io/test_obj_fast_paths.cpp
   ${CMAKE_CURRENT_LIST_DIR}/io/test_piece_slot.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/io/test_file_buffer.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/io/test_file_buffer.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/io/test_ply_halves.cpp)
 # test_obj_pieces, test_obj_fast_paths, test_piece_slot, test_decimal_parse and test_file_buffer check the readers' private helpers (src/io/detail).
 target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
 

@@ -36,6 +36,9 @@ void reserve_in_huge_pages(std::vector<T>& v, std::size_t count) {
   advise_huge_pages(v);
 }
 
+/// How many threads a reader may use: the calling task arena's concurrency, or less under a tbb::global_control.
+[[nodiscard]] std::size_t allowed_threads();
+
 /// Sends a warning to options.warn when set.
 void warn(const ReadOptions& options, const std::string& name, const std::string& message);
 

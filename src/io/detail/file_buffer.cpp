@@ -5,10 +5,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <oneapi/tbb/global_control.h>
-#include <oneapi/tbb/task_arena.h>
-
-#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -16,6 +12,7 @@
 #include <system_error>
 #include <thread>
 
+#include "io/detail/common.hpp"
 #include "meshlod/core/error.hpp"
 
 namespace meshlod::io_detail {
@@ -55,10 +52,8 @@ std::size_t read_range(int fd, std::byte* target, std::size_t begin, std::size_t
 /// fresh pages are most of the read's time, and they go twice as fast on two cores.
 std::size_t read_into(int fd, std::byte* target, std::size_t size, const std::filesystem::path& path) {
   constexpr std::size_t kHuge = std::size_t{2} << 20, kSplitFrom = std::size_t{32} << 20;
-  const auto threads = std::min(static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()),
-                                tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
   std::size_t half = 0;  // where the second thread's part starts (0: no second thread)
-  if (size >= kSplitFrom && threads >= 2) half = size / 2 / kHuge * kHuge;
+  if (size >= kSplitFrom && allowed_threads() >= 2) half = size / 2 / kHuge * kHuge;
   int error = 0, error_second = 0;
   std::size_t got_second = 0;
   std::jthread second;
