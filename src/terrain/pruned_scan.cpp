@@ -51,7 +51,9 @@ TriangleScan scan_triangle_pruned(const double* heights, const HeightBlocks& blo
   // Decided from the corners alone: the many small triangles of a fine level pay nothing for the pruning.
   const std::int64_t box = (std::max({x0, x1, x2}) - std::min({x0, x1, x2}) + 1) *
                            (std::max({y0, y1, y2}) - std::min({y0, y1, y2}) + 1);
-  if (box <= kSmallBoxSamples) return scan_small_triangle(heights, stride, x0, y0, z0, x1, y1, z1, x2, y2, z2, skip_frame);
+  if (box <= kSmallBoxSamples) {
+    return scan_small_triangle(heights, stride, x0, y0, z0, x1, y1, z1, x2, y2, z2, skip_frame);
+  }
   if (box < kPruneFromSamples) {
     return scan_triangle(heights, nullptr, stride, x0, y0, z0, x1, y1, z1, x2, y2, z2,
                          std::numeric_limits<double>::infinity(), skip_frame);

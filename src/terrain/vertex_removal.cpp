@@ -5,7 +5,7 @@
 #include <span>
 
 #include "core/detail/populated_reserve.hpp"
-#include "meshlod/geometry/predicates.hpp"
+#include "geometry/filtered_predicates.hpp"
 #include "terrain/detail/triangle_raster.hpp"
 
 namespace meshlod::terrain_detail {
@@ -18,25 +18,10 @@ std::int64_t orient(const GridVertex& a, const GridVertex& b, const GridVertex& 
   return (a.x - c.x) * (b.y - c.y) - (a.y - c.y) * (b.x - c.x);
 }
 
-// incircle: the double evaluation with Shewchuk's static bound (the filter of incircle()); the rare undecided case
-// goes to the exact predicate. Only the sign is used.
+// incircle: the inline-filtered predicate (only the sign is used).
 double in_circle(const GridVertex& a, const GridVertex& b, const GridVertex& c, const GridVertex& d) {
-  const auto adx = static_cast<double>(a.x - d.x), ady = static_cast<double>(a.y - d.y);
-  const auto bdx = static_cast<double>(b.x - d.x), bdy = static_cast<double>(b.y - d.y);
-  const auto cdx = static_cast<double>(c.x - d.x), cdy = static_cast<double>(c.y - d.y);
-  const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
-  const double cdxady = cdx * ady, adxcdy = adx * cdy;
-  const double adxbdy = adx * bdy, bdxady = bdx * ady;
-  const double alift = adx * adx + ady * ady, blift = bdx * bdx + bdy * bdy, clift = cdx * cdx + cdy * cdy;
-  const double det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) + clift * (adxbdy - bdxady);
-  const double permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * alift +
-                           (std::abs(cdxady) + std::abs(adxcdy)) * blift +
-                           (std::abs(adxbdy) + std::abs(bdxady)) * clift;
-  constexpr double kEpsilon = 0x1p-53;
-  const double bound = (10.0 + 96.0 * kEpsilon) * kEpsilon * permanent;
-  if (det > bound || -det > bound) return det;
   auto point = [](const GridVertex& p) { return Vec2(static_cast<double>(p.x), static_cast<double>(p.y)); };
-  return incircle(point(a), point(b), point(c), point(d));
+  return geometry_detail::incircle_filtered(point(a), point(b), point(c), point(d));
 }
 
 // Each vertex's incident triangles in one array: a vertex's list is a run of slots, moved to the end of the array
