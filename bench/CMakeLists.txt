@@ -51,6 +51,9 @@ meshlod_add_bench(meshlod_bench_cluster SOURCES cluster_bench.cpp LIBS meshoptim
 
 # multires: .pm bits per vertex and refinement rate beside OpenMesh-mkbalancedpm (run in the same process).
 meshlod_add_bench(meshlod_bench_multires SOURCES multires_bench.cpp)
+# MAPS: verifying an adaptive remesh by the certificate against the full compare(), interleaved in one process.
+add_executable(meshlod_bench_maps_verify maps_verify_bench.cpp)
+target_link_libraries(meshlod_bench_maps_verify PRIVATE meshlod::meshlod meshlod_warnings)
 # multi-triangulation: build vs plain simplify, .mt bytes vs PLY, extraction rate of a ~1 M-triangle cut.
 meshlod_add_bench(meshlod_bench_mt SOURCES mt_bench.cpp)
 

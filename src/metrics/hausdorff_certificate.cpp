@@ -29,6 +29,9 @@ struct Target {
   TriangleBvh bvh;
   std::vector<std::size_t> first_face;  ///< per vertex, into faces_around; size V + 1
   std::vector<Index> faces_around;
+  std::vector<Vec3> face_centre;     ///< per face: its centroid ...
+  std::vector<double> face_radius;   ///< ... and the largest corner distance from it (a ball holding the face)
+  double largest_radius = 0;
 
   Target(const IndexedMesh& input, const char* name) {
     if (input.vertex_count() == 0 || input.face_count() == 0)
@@ -47,6 +50,15 @@ struct Target {
     faces_around.resize(mesh->indices.size());
     std::vector<std::size_t> next(first_face.begin(), first_face.end() - 1);
     for (std::size_t c = 0; c < mesh->indices.size(); ++c) faces_around[next[mesh->indices[c]]++] = Index(c / 3);
+    face_centre.resize(mesh->face_count());
+    face_radius.resize(mesh->face_count());
+    for (std::size_t f = 0; f < mesh->face_count(); ++f) {
+      const std::array<Vec3, 3> t = corners(Index(f));
+      face_centre[f] = (t[0] + t[1] + t[2]) / 3.0;
+      face_radius[f] = std::max({(t[0] - face_centre[f]).norm(), (t[1] - face_centre[f]).norm(),
+                                 (t[2] - face_centre[f]).norm()});
+      largest_radius = std::max(largest_radius, face_radius[f]);
+    }
   }
 
   [[nodiscard]] std::array<Vec3, 3> corners(Index face) const {
@@ -91,29 +103,50 @@ class DirectionBounder {
   /// Bounds triangle (c0, c1, c2) at `depth` splits below its source triangle; adds to `out`, returns its bound.
   double bound(const Corner& c0, const Corner& c1, const Corner& c2, int depth, PieceBounds& out) const {
     const std::array<Vec3, 3> p = {c0.p, c1.p, c2.p};
+    const Vec3 centre = (p[0] + p[1] + p[2]) / 3.0;
+    const double reach = std::max({(p[0] - centre).norm(), (p[1] - centre).norm(), (p[2] - centre).norm()});
+    const double corner_largest = std::max({c0.distance, c1.distance, c2.distance});
+    // The corners of a piece some face covers lie in a ball of radius face radius + threshold, and reach is at most
+    // 4/3 of the smallest ball's radius (2/3 of a median, a median at most the longest edge): a larger piece can
+    // be proved neither by a face nor by the Lipschitz bound (reach > threshold), so it is split at once.
+    if (reach > 4.0 / 3.0 * (target_.largest_radius + threshold_) && depth < max_depth_ &&
+        corner_largest + slack_ <= threshold_)
+      return split(c0, c1, c2, depth, std::numeric_limits<double>::infinity(), out);
+
     double best = std::numeric_limits<double>::infinity();
     for (const Corner* c : {&c0, &c1, &c2}) best = std::min(best, covering_distance(p, c->face, best));
     if (is_proved(best)) return best + slack_;
 
-    const Vec3 centre = (p[0] + p[1] + p[2]) / 3.0;
     const Corner mid = locate(centre, c0.face);
     ++out.evaluations;
     out.lower = std::max(out.lower, mid.distance);
-    const double reach = std::max({(p[0] - centre).norm(), (p[1] - centre).norm(), (p[2] - centre).norm()});
     best = std::min(best, mid.distance + reach);
-    best = std::min(best, covering_distance(p, mid.face, best));
-    for (Index v : target_.mesh->triangle(mid.face)) {
-      for (std::size_t i = target_.first_face[v]; i < target_.first_face[v + 1] && !is_proved(best); ++i)
-        best = std::min(best, covering_distance(p, target_.faces_around[i], best));
+    const std::array<Index, 4> tested = {c0.face, c1.face, c2.face, mid.face};
+    if (mid.face != c0.face && mid.face != c1.face && mid.face != c2.face)
+      best = std::min(best, covering_distance(p, mid.face, best));
+    // The faces around f(c): each once (a face is in the fans of up to three of its corners), and none tested above.
+    const std::array<Index, 3> hub = target_.mesh->triangle(mid.face);
+    for (int k = 0; k < 3 && !is_proved(best); ++k) {
+      for (std::size_t i = target_.first_face[hub[k]]; i < target_.first_face[hub[k] + 1] && !is_proved(best); ++i) {
+        const Index f = target_.faces_around[i];
+        if (std::find(tested.begin(), tested.end(), f) != tested.end() || is_in_earlier_fan(f, hub, k)) continue;
+        best = std::min(best, covering_distance(p, f, best));
+      }
     }
     if (is_proved(best)) return best + slack_;
 
     // Disproved here (a distance over the threshold was evaluated) or out of depth: refining cannot prove it.
-    const double largest = std::max({c0.distance, c1.distance, c2.distance, mid.distance});
-    if (largest + slack_ > threshold_ || depth == max_depth_) {
+    if (std::max(corner_largest, mid.distance) + slack_ > threshold_ || depth == max_depth_) {
       ++out.unproved;
       return best + slack_;
     }
+    return split(c0, c1, c2, depth, best, out);
+  }
+
+ private:
+  /// The bound of a piece as the largest of its four 1:4 children's, or `best` (already a bound) if smaller.
+  double split(const Corner& c0, const Corner& c1, const Corner& c2, int depth, double best, PieceBounds& out) const {
+    const std::array<Vec3, 3> p = {c0.p, c1.p, c2.p};
     const Corner m01 = locate((p[0] + p[1]) * 0.5, c0.face);
     const Corner m12 = locate((p[1] + p[2]) * 0.5, c1.face);
     const Corner m20 = locate((p[2] + p[0]) * 0.5, c2.face);
@@ -124,12 +157,22 @@ class DirectionBounder {
     return std::min(best + slack_, children);
   }
 
- private:
   [[nodiscard]] bool is_proved(double bound) const { return bound + slack_ <= threshold_; }
+
+  /// Whether `face` uses one of hub[0 .. k-1], so it was in an earlier fan.
+  [[nodiscard]] bool is_in_earlier_fan(Index face, const std::array<Index, 3>& hub, int k) const {
+    const std::array<Index, 3> t = target_.mesh->triangle(face);
+    for (int e = 0; e < k; ++e)
+      if (t[0] == hub[e] || t[1] == hub[e] || t[2] == hub[e]) return true;
+    return false;
+  }
 
   /// max_i d(p_i, face): every point of the triangle p lies within it of `face` (convexity). Stops early, returning
   /// at least `enough`, once it reaches `enough`.
   [[nodiscard]] double covering_distance(const std::array<Vec3, 3>& p, Index face, double enough) const {
+    // |q - centre| - radius is at most d(q, face): a cheap refusal of the faces that are clearly too far.
+    for (const Vec3& q : p)
+      if ((q - target_.face_centre[face]).norm() - target_.face_radius[face] >= enough) return enough;
     const std::array<Vec3, 3> t = target_.corners(face);
     double largest2 = 0;
     const double enough2 = enough * enough;
