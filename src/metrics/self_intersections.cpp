@@ -73,28 +73,6 @@ bool segments_meet(const Vec3& p, const Vec3& q, const Vec3& r, const Vec3& s) {
   return true;
 }
 
-/// Two triangles with area meet iff an edge of one meets the other: the ends of their common part lie on such edges
-/// (or, coplanar and nested, every edge of the inner one lies in the outer one). A zero-area triangle lies in every
-/// plane through its line, so its own plane says nothing: it is the union of its edges (one of them spans the other
-/// two), and is tested as those segments.
-bool triangles_meet(const std::array<Vec3, 3>& s, const std::array<Vec3, 3>& t) {
-  const Vec3 s_areas = shadow_areas(s[0], s[1], s[2]), t_areas = shadow_areas(t[0], t[1], t[2]);
-  int s_axis = 0, t_axis = 0;  // the axis along which the shadow is largest; zero only for a zero-area triangle
-  const bool s_flat = s_areas.cwiseAbs().maxCoeff(&s_axis) == 0, t_flat = t_areas.cwiseAbs().maxCoeff(&t_axis) == 0;
-  for (int e = 0; e < 3; ++e) {
-    const Vec3 &p = s[e], &q = s[(e + 1) % 3], &r = t[e], &u = t[(e + 1) % 3];
-    if (s_flat && t_flat) {
-      for (int f = 0; f < 3; ++f) {
-        if (segments_meet(p, q, t[f], t[(f + 1) % 3])) return true;
-      }
-      continue;
-    }
-    if (!t_flat && segment_meets_triangle(p, q, t[0], t[1], t[2], t_axis)) return true;
-    if (!s_flat && segment_meets_triangle(r, u, s[0], s[1], s[2], s_axis)) return true;
-  }
-  return false;
-}
-
 struct Box {
   Vec3 lo, hi;
   [[nodiscard]] bool meets(const Box& other) const {
@@ -171,6 +149,28 @@ class BoxTree {
 };
 
 }  // namespace
+
+/// Two triangles with area meet iff an edge of one meets the other: the ends of their common part lie on such edges
+/// (or, coplanar and nested, every edge of the inner one lies in the outer one). A zero-area triangle lies in every
+/// plane through its line, so its own plane says nothing: it is the union of its edges (one of them spans the other
+/// two), and is tested as those segments.
+bool triangles_meet(const std::array<Vec3, 3>& s, const std::array<Vec3, 3>& t) {
+  const Vec3 s_areas = shadow_areas(s[0], s[1], s[2]), t_areas = shadow_areas(t[0], t[1], t[2]);
+  int s_axis = 0, t_axis = 0;  // the axis along which the shadow is largest; zero only for a zero-area triangle
+  const bool s_flat = s_areas.cwiseAbs().maxCoeff(&s_axis) == 0, t_flat = t_areas.cwiseAbs().maxCoeff(&t_axis) == 0;
+  for (int e = 0; e < 3; ++e) {
+    const Vec3 &p = s[e], &q = s[(e + 1) % 3], &r = t[e], &u = t[(e + 1) % 3];
+    if (s_flat && t_flat) {
+      for (int f = 0; f < 3; ++f) {
+        if (segments_meet(p, q, t[f], t[(f + 1) % 3])) return true;
+      }
+      continue;
+    }
+    if (!t_flat && segment_meets_triangle(p, q, t[0], t[1], t[2], t_axis)) return true;
+    if (!s_flat && segment_meets_triangle(r, u, s[0], s[1], s[2], s_axis)) return true;
+  }
+  return false;
+}
 
 SelfIntersections find_self_intersections(const IndexedMesh& mesh, std::size_t max_examples) {
   IndexedMesh storage;

@@ -1,10 +1,13 @@
 #include "solid/detail/feasible_simplification.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <unordered_map>
 
+#include "meshlod/metrics/self_intersections.hpp"
 #include "meshlod/simplify/simplify.hpp"
 #include "solid/detail/triangle_box_overlap.hpp"
 
@@ -15,13 +18,14 @@ namespace {
 /// uniform cell's face stays feasible, and one that only touches a grey cell's face does not count as entering it.
 double shrunk_half(const LevelSurface& surface) { return 0.5 * surface.cell_side * (1 - 1e-7); }
 
-/// Visits the cells of depth surface.level that the triangle (a, b, c) enters: visit(grey index, or kInvalidIndex
-/// for a uniform cell or one outside the root); stops when visit returns false. Cells are scanned in columns along
-/// the axis w nearest the triangle's normal, each column only over the range its plane crosses there (the whole
-/// bounding box for a degenerate triangle), so the work follows the triangle's area rather than its box's volume.
+/// Visits the cells of depth surface.level that the triangle (a, b, c) meets when each is taken as the box of half
+/// side `half` around its centre: visit(cell coordinates, which may lie outside the root); stops when visit returns
+/// false. Cells are scanned in columns along the axis w nearest the triangle's normal, each column only over the
+/// range its plane crosses there (the whole bounding box for a degenerate triangle), so the work follows the
+/// triangle's area rather than its box's volume.
 template <class Visit>
-bool for_each_entered_cell(const SolidOctree& octree, const LevelSurface& surface, const Vec3& a, const Vec3& b,
-                           const Vec3& c, Visit&& visit) {
+bool for_each_cell_met(const LevelSurface& surface, const Vec3& a, const Vec3& b, const Vec3& c, double half,
+                       Visit&& visit) {
   const double side = surface.cell_side;
   const Vec3 lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
   const Vec3 normal = (b - a).cross(c - a);
@@ -30,10 +34,7 @@ bool for_each_entered_cell(const SolidOctree& octree, const LevelSurface& surfac
   const int u = (w + 1) % 3, v = (w + 2) % 3;
   const bool flat = std::abs(normal[w]) > 1e-12 * (hi - lo).squaredNorm();
   const double margin = 1e-6 * side;
-  const std::vector<std::uint64_t>& grey = octree.grey_cells(surface.level);
-  const std::int64_t cells = std::int64_t{1} << surface.level;
-  const double half = shrunk_half(surface);
-  const double inset = 0.5 * side - half;  // how far the shrunk cell's faces lie inside the cell's
+  const double inset = 0.5 * side - half;  // how far the visited box's faces lie inside the cell's
   const auto cell_of = [&](double x) { return static_cast<std::int64_t>(std::floor(x / side)); };
   // The plane's w over the rectangle [u0, u1] x [v0, v1]: its range is reached at the corners.
   const auto plane_range = [&](double u0, double u1, double v0, double v1) {
@@ -87,45 +88,100 @@ bool for_each_entered_cell(const SolidOctree& octree, const LevelSurface& surfac
         const Vec3 centre = (Vec3(static_cast<double>(cell[0]), static_cast<double>(cell[1]),
                                   static_cast<double>(cell[2])) + Vec3::Constant(0.5)) * side;
         if (!interior && !triangle_overlaps_box(centre, half, a, b, c)) continue;
-        Index index = kInvalidIndex;
-        if (std::min({cell[0], cell[1], cell[2]}) >= 0 && std::max({cell[0], cell[1], cell[2]}) < cells) {
-          const std::uint64_t key = SolidOctree::key(static_cast<std::uint64_t>(cell[0]),
-                                                     static_cast<std::uint64_t>(cell[1]),
-                                                     static_cast<std::uint64_t>(cell[2]));
-          const auto it = std::lower_bound(grey.begin(), grey.end(), key);
-          if (it != grey.end() && *it == key) index = static_cast<Index>(it - grey.begin());
-        }
-        if (!visit(index)) return false;
+        if (!visit(cell)) return false;
       }
     }
   }
   return true;
 }
 
+/// Visits the cells of depth surface.level that the triangle (a, b, c) enters (meets beyond their shrunk_half()
+/// boxes): visit(grey index, or kInvalidIndex for a uniform cell or one outside the root); stops when visit returns
+/// false.
+template <class Visit>
+bool for_each_entered_cell(const SolidOctree& octree, const LevelSurface& surface, const Vec3& a, const Vec3& b,
+                           const Vec3& c, Visit&& visit) {
+  const std::vector<std::uint64_t>& grey = octree.grey_cells(surface.level);
+  const std::int64_t cells = std::int64_t{1} << surface.level;
+  return for_each_cell_met(surface, a, b, c, shrunk_half(surface), [&](const std::int64_t* cell) {
+    Index index = kInvalidIndex;
+    if (std::min({cell[0], cell[1], cell[2]}) >= 0 && std::max({cell[0], cell[1], cell[2]}) < cells) {
+      const std::uint64_t key = SolidOctree::key(static_cast<std::uint64_t>(cell[0]), static_cast<std::uint64_t>(cell[1]),
+                                                 static_cast<std::uint64_t>(cell[2]));
+      const auto it = std::lower_bound(grey.begin(), grey.end(), key);
+      if (it != grey.end() && *it == key) index = static_cast<Index>(it - grey.begin());
+    }
+    return visit(index);
+  });
+}
+
+/// The triangles meeting each cell of depth surface.level (its closed box widened by a rounding margin, so the
+/// cells outside the root and uniform ones count too). Two triangles that meet share a point, which lies in some
+/// closed cell, so both are listed in that cell: the candidates for a crossing are the triangles of the cells met.
+class FacesByCell {
+ public:
+  explicit FacesByCell(const LevelSurface& surface) : surface_(surface) {}
+
+  /// The keys of the cells triangle (a, b, c) meets, in `keys` (cleared first).
+  void cells_met(const Vec3& a, const Vec3& b, const Vec3& c, std::vector<std::uint64_t>& keys) const {
+    keys.clear();
+    (void)for_each_cell_met(surface_, a, b, c, 0.5 * surface_.cell_side * (1 + 1e-7), [&](const std::int64_t* cell) {
+      std::uint64_t key = 0;
+      for (int axis = 0; axis < 3; ++axis) key = (key << 21) | static_cast<std::uint64_t>(cell[axis] + 2);
+      keys.push_back(key);
+      return true;
+    });
+  }
+  void add(Index face, const std::vector<std::uint64_t>& keys) {
+    for (const std::uint64_t key : keys) faces_[key].push_back(face);
+  }
+  void remove(Index face, const std::vector<std::uint64_t>& keys) {
+    for (const std::uint64_t key : keys) std::erase(faces_[key], face);
+  }
+  /// Triangles listed in the cell `key`, or none.
+  [[nodiscard]] const std::vector<Index>& in_cell(std::uint64_t key) const {
+    const auto it = faces_.find(key);
+    return it == faces_.end() ? none_ : it->second;
+  }
+
+ private:
+  const LevelSurface& surface_;
+  std::unordered_map<std::uint64_t, std::vector<Index>> faces_;
+  std::vector<Index> none_;
+};
+
 /// The per-collapse test of simplify_feasibly() as a simplify() observer. It keeps its own copy of the triangles
 /// (input indices are stable during simplify()) and, per grey cell, how many triangles enter it.
 class FeasibleCollapses final : public SimplifyObserver {
  public:
-  FeasibleCollapses(const SolidOctree& octree, const LevelSurface& surface) : octree_(octree), surface_(surface) {}
+  FeasibleCollapses(const SolidOctree& octree, const LevelSurface& surface, bool refuse_crossings)
+      : octree_(octree), surface_(surface), refuse_crossings_(refuse_crossings) {}
 
   void on_start(const IndexedMesh& input) override {
     positions_ = input.positions;
     corners_ = input.indices;
     faces_of_.assign(positions_.size(), {});
     entering_.assign(octree_.grey_cells(surface_.level).size(), 0);
+    cells_of_face_.assign(corners_.size() / 3, {});
+    visited_.assign(corners_.size() / 3, 0);
     for (Index f = 0; 3 * f < corners_.size(); ++f) {
       for (int k = 0; k < 3; ++k) faces_of_[corners_[3 * f + k]].push_back(f);
-      (void)for_each_entered_cell(octree_, surface_, positions_[corners_[3 * f]], positions_[corners_[3 * f + 1]],
-                                  positions_[corners_[3 * f + 2]], [&](Index cell) {
-                                    if (cell != kInvalidIndex) ++entering_[cell];
-                                    return true;
-                                  });
+      const Vec3 &a = positions_[corners_[3 * f]], &b = positions_[corners_[3 * f + 1]],
+                 &c = positions_[corners_[3 * f + 2]];
+      (void)for_each_entered_cell(octree_, surface_, a, b, c, [&](Index cell) {
+        if (cell != kInvalidIndex) ++entering_[cell];
+        return true;
+      });
+      if (!refuse_crossings_) continue;
+      by_cell_.cells_met(a, b, c, cells_of_face_[f]);
+      by_cell_.add(f, cells_of_face_[f]);
     }
   }
 
   bool allow_collapse(Index kept, Index removed, const Vec3& new_position) override {
     pending_ = {kept, removed};
     delta_.clear();
+    changed_.clear();
     // New triangles first: a refused collapse (the usual case late in the run) then costs no old ones.
     for (const bool after : {true, false}) {
       for (const Index v : {kept, removed}) {
@@ -137,8 +193,13 @@ class FeasibleCollapses final : public SimplifyObserver {
             continue;
           }
           if (v == kept && (t[0] == removed || t[1] == removed || t[2] == removed)) continue;  // deleted face
-          Vec3 p[3];
-          for (int k = 0; k < 3; ++k) p[k] = t[k] == kept || t[k] == removed ? new_position : positions_[t[k]];
+          Changed& changed = changed_.emplace_back();
+          changed.face = f;
+          for (int k = 0; k < 3; ++k) {
+            changed.corners[k] = t[k] == removed ? kept : t[k];
+            changed.points[k] = changed.corners[k] == kept ? new_position : positions_[t[k]];
+          }
+          const auto& p = changed.points;
           if (!count(p[0], p[1], p[2], +1)) return false;
         }
       }
@@ -150,7 +211,7 @@ class FeasibleCollapses final : public SimplifyObserver {
       for (; n < delta_.size() && delta_[n].first == cell; ++n) change += delta_[n].second;
       if (static_cast<long long>(entering_[cell]) + change <= 0) return false;  // the surface would leave it
     }
-    return true;
+    return !refuse_crossings_ || !crosses_others(kept, removed);
   }
 
   void on_collapse(const CollapseRecord& record) override {
@@ -160,7 +221,16 @@ class FeasibleCollapses final : public SimplifyObserver {
     for (const auto& [cell, change] : delta_) {
       entering_[cell] = static_cast<Index>(static_cast<long long>(entering_[cell]) + change);
     }
-    for (const Index f : record.removed_faces) std::fill_n(&corners_[3 * f], 3, kInvalidIndex);
+    for (const Index f : record.removed_faces) {
+      std::fill_n(&corners_[3 * f], 3, kInvalidIndex);
+      by_cell_.remove(f, cells_of_face_[f]);
+      cells_of_face_[f] = {};
+    }
+    for (Changed& changed : changed_) {
+      by_cell_.remove(changed.face, cells_of_face_[changed.face]);
+      cells_of_face_[changed.face] = std::move(changed.cells);
+      by_cell_.add(changed.face, cells_of_face_[changed.face]);
+    }
     std::vector<Index>& kept_faces = faces_of_[record.kept];
     std::erase_if(kept_faces, [&](Index f) { return corners_[3 * f] == kInvalidIndex; });
     for (const Index f : faces_of_[record.removed]) {
@@ -174,6 +244,43 @@ class FeasibleCollapses final : public SimplifyObserver {
   }
 
  private:
+  /// A triangle as the pending collapse leaves it.
+  struct Changed {
+    Index face = kInvalidIndex;
+    std::array<Index, 3> corners{};
+    std::array<Vec3, 3> points;
+    std::vector<std::uint64_t> cells;  ///< keys of the cells it meets
+  };
+
+  /// Whether a triangle of the pending collapse meets one that shares no vertex with it (the collapse would make
+  /// the surface pass through itself). The triangles around `kept` and `removed` are those being replaced.
+  bool crosses_others(Index kept, Index removed) {
+    for (Changed& changed : changed_) {
+      const auto& p = changed.points;
+      const Vec3 lo = p[0].cwiseMin(p[1]).cwiseMin(p[2]), hi = p[0].cwiseMax(p[1]).cwiseMax(p[2]);
+      by_cell_.cells_met(p[0], p[1], p[2], changed.cells);
+      ++stamp_;
+      for (const std::uint64_t key : changed.cells) {
+        for (const Index g : by_cell_.in_cell(key)) {
+          if (visited_[g] == stamp_) continue;
+          visited_[g] = stamp_;
+          const Index* t = &corners_[3 * g];
+          if (std::any_of(t, t + 3, [&](Index v) {
+                return v == kept || v == removed || std::find(changed.corners.begin(), changed.corners.end(), v) !=
+                                                        changed.corners.end();
+              })) {
+            continue;
+          }
+          const std::array<Vec3, 3> q{positions_[t[0]], positions_[t[1]], positions_[t[2]]};
+          const Vec3 q_lo = q[0].cwiseMin(q[1]).cwiseMin(q[2]), q_hi = q[0].cwiseMax(q[1]).cwiseMax(q[2]);
+          if ((q_lo.array() > hi.array()).any() || (lo.array() > q_hi.array()).any()) continue;
+          if (triangles_meet(p, q)) return true;
+        }
+      }
+    }
+    return false;
+  }
+
   /// Adds `change` to every grey cell the triangle enters; false (and stops) when it enters a uniform cell.
   bool count(const Vec3& a, const Vec3& b, const Vec3& c, int change) {
     return for_each_entered_cell(octree_, surface_, a, b, c, [&](Index cell) {
@@ -185,11 +292,17 @@ class FeasibleCollapses final : public SimplifyObserver {
 
   const SolidOctree& octree_;
   const LevelSurface& surface_;
+  bool refuse_crossings_;
   std::vector<Vec3> positions_;
   std::vector<Index> corners_;                 ///< 3 per face; kInvalidIndex once deleted
   std::vector<std::vector<Index>> faces_of_;   ///< faces around each vertex (may list deleted ones)
   std::vector<Index> entering_;                ///< per grey cell of the level: triangles entering it
   std::vector<std::pair<Index, int>> delta_;   ///< the allowed collapse's changes to entering_
+  std::vector<Changed> changed_;               ///< the allowed collapse's new triangles
+  FacesByCell by_cell_{surface_};
+  std::vector<std::vector<std::uint64_t>> cells_of_face_;  ///< per face: the cells it is listed in
+  std::vector<Index> visited_;                 ///< per face: the stamp of the last crossing query that met it
+  Index stamp_ = 0;
   std::array<Index, 2> pending_{kInvalidIndex, kInvalidIndex};
 };
 
@@ -201,8 +314,8 @@ bool in_grey_cells(const SolidOctree& octree, const LevelSurface& surface, const
 }
 
 void simplify_feasibly(const SolidOctree& octree, const LevelSurface& surface, std::vector<bool> locked,
-                       IndexedMesh& mesh) {
-  FeasibleCollapses feasible(octree, surface);
+                       bool refuse_crossings, IndexedMesh& mesh) {
+  FeasibleCollapses feasible(octree, surface, refuse_crossings);
   (void)simplify(mesh, {.method = SimplifyMethod::qem, .target_faces = 4, .locked_vertices = std::move(locked),
                         .threads = 0},
                  &feasible);

@@ -5,6 +5,7 @@
 
 #include "meshlod/core/connectivity.hpp"
 #include "meshlod/core/mesh_measures.hpp"
+#include "meshlod/metrics/self_intersections.hpp"
 #include "solid/detail/feasible_simplification.hpp"
 #include "solid/detail/reconstructions.hpp"
 
@@ -101,7 +102,7 @@ Vec3 solve_in_box(const Qef& q, const Vec3& mass_point, const Vec3& lo, const Ve
 /// `corner`: its crossings' planes span three directions (a corner of the input in or beside the cell), which the
 /// simplification keeps (an axis-aligned box then keeps its 8 corners and 6 faces even when all cells are grey).
 struct VertexChoices {
-  std::vector<Vec3> in_cell, preferred;
+  std::vector<Vec3> in_cell, preferred, mass_point;
   std::vector<bool> corner;
 };
 
@@ -110,6 +111,7 @@ VertexChoices vertex_choices(const LevelSurface& surface) {
   choices.in_cell.resize(surface.loop_count());
   choices.preferred.resize(surface.loop_count());
   choices.corner.resize(surface.loop_count());
+  choices.mass_point.resize(surface.loop_count());
   for (std::size_t l = 0; l < surface.loop_count(); ++l) {
     Qef q;
     Vec3 mass_point = Vec3::Zero();
@@ -119,6 +121,7 @@ VertexChoices vertex_choices(const LevelSurface& surface) {
       mass_point += surface.crossings[v];
     }
     mass_point /= static_cast<double>(surface.loop_offsets[l + 1] - surface.loop_offsets[l]);
+    choices.mass_point[l] = mass_point;
     const Vec3& lo = surface.loop_cell_lo[l];
     const Vec3 hi = lo + Vec3::Constant(surface.loop_cell_side[l]);
     choices.in_cell[l] = solve_in_box(q, mass_point, lo, hi);
@@ -156,6 +159,49 @@ void make_feasible(const SolidOctree& octree, const LevelSurface& surface, const
       mesh.positions[v] = choices.in_cell[v];
       pending.insert(pending.end(), faces_of[v].begin(), faces_of[v].end());
     }
+  }
+}
+
+/// Rounds of untangle() at most: each moves every vertex of a crossing pair, and on real inputs fewer than 10 end
+/// with none (a vertex moves at most twice, so this only bounds inputs whose loops themselves cross).
+constexpr int kMaxUntangleRounds = 64;
+
+/// Moves the vertices of the dual's crossing triangles (pairs that share no vertex and meet) until none cross: each
+/// round, every such vertex still at its preferred place goes into its cell (in_cell); when all of them are there
+/// already, each goes to its loop's mass point (the centroid of its crossings, also in its cell, away from the
+/// cell's corners where in-cell minimisers of neighbouring loops crowd). Feasibility is restored after each round.
+/// Stops when no vertex of a crossing pair is left to move (where the loops themselves cross, as marching cubes'
+/// surface does on inputs that pass through themselves), or after kMaxUntangleRounds rounds.
+void untangle(const SolidOctree& octree, const LevelSurface& surface, VertexChoices& choices, IndexedMesh& mesh) {
+  std::vector<Index> involved;
+  for (int round = 0; round < kMaxUntangleRounds; ++round) {
+    const SelfIntersections crossing = find_self_intersections(mesh, mesh.face_count() * mesh.face_count());
+    if (crossing.pairs == 0) return;
+    involved.clear();
+    for (const auto& [s, t] : crossing.examples) {
+      for (const Index f : {s, t}) {
+        for (const Index v : mesh.triangle(f)) {
+          if (v < choices.mass_point.size()) involved.push_back(v);  // split vertices have their one place
+        }
+      }
+    }
+    std::sort(involved.begin(), involved.end());
+    involved.erase(std::unique(involved.begin(), involved.end()), involved.end());
+    bool moved = false;
+    for (const Index v : involved) {
+      if (mesh.positions[v] == choices.in_cell[v]) continue;
+      mesh.positions[v] = choices.in_cell[v];
+      moved = true;
+    }
+    if (!moved) {
+      for (const Index v : involved) {
+        if (choices.in_cell[v] == choices.mass_point[v]) continue;
+        mesh.positions[v] = choices.in_cell[v] = choices.mass_point[v];
+        moved = true;
+      }
+    }
+    if (!moved) return;
+    make_feasible(octree, surface, choices, mesh);
   }
 }
 
@@ -464,20 +510,41 @@ std::vector<bool> drop_straight_vertices(const std::vector<Vec3>& positions, std
   return to_split;
 }
 
-}  // namespace
+/// Tries of restart_crossing_polygons(): the corners a polygon can start at, up to this many.
+constexpr std::size_t kMaxRestarts = 32;
 
-IndexedMesh planar_mesh(const SolidOctree& octree, const LevelSurface& surface, bool simplify) {
-  VertexChoices choices = vertex_choices(surface);
-  IndexedMesh triangles = dual_triangles(surface, choices.preferred);
-  // The split vertices lie on their cell face already: their only place.
-  const auto loops = static_cast<std::ptrdiff_t>(choices.in_cell.size());
-  choices.in_cell.insert(choices.in_cell.end(), triangles.positions.begin() + loops, triangles.positions.end());
-  choices.corner.resize(triangles.vertex_count(), false);
-  make_feasible(octree, surface, choices, triangles);
-  if (signed_volume(triangles) < 0) {
-    for (std::size_t t = 0; t < triangles.face_count(); ++t) std::swap(triangles.indices[3 * t + 1], triangles.indices[3 * t + 2]);
+/// Core's triangulate() (a fan from the first corner, or ear clipping from it) can lay a diagonal of a merged
+/// polygon along one of its straight edges past a corner that neighbouring polygons share there (a vertex of three
+/// polygons cannot be dropped); the nearly collinear diagonal then crosses their triangles, though the polygons do
+/// not cross. Every polygon whose triangles cross another's is started at its next corner, which changes its
+/// triangulation, until nothing crosses or kMaxRestarts tries are used.
+void restart_crossing_polygons(IndexedMesh& mesh) {
+  std::vector<Index> polygon_of;  // per triangle of the triangulation: its polygon (n - 2 triangles per n corners)
+  for (Index f = 0; f < mesh.face_count(); ++f) polygon_of.insert(polygon_of.end(), mesh.face(f).size() - 2, f);
+  std::vector<Index> involved;
+  for (std::size_t attempt = 0; attempt < kMaxRestarts; ++attempt) {
+    const SelfIntersections crossing = find_self_intersections(mesh, polygon_of.size() * polygon_of.size());
+    if (crossing.pairs == 0) return;
+    involved.clear();
+    for (const auto& [s, t] : crossing.examples) {
+      involved.push_back(polygon_of[s]);
+      involved.push_back(polygon_of[t]);
+    }
+    std::sort(involved.begin(), involved.end());
+    involved.erase(std::unique(involved.begin(), involved.end()), involved.end());
+    for (const Index f : involved) {
+      const auto begin = mesh.indices.begin() + mesh.face_offsets[f];
+      std::rotate(begin, begin + 1, mesh.indices.begin() + mesh.face_offsets[f + 1]);
+    }
   }
-  if (simplify) simplify_feasibly(octree, surface, choices.corner, triangles);
+}
+
+/// P_k's polygons (mesh units) from the dual's triangles (grid units): the feasible simplification (when `simplify`; with
+/// `refuse_crossings`, no collapse may make two triangles that share no vertex meet), coplanar regions merged,
+/// straight vertices dropped, polygons restarted where their triangulation crosses a neighbour.
+IndexedMesh polygons_of(const SolidOctree& octree, const LevelSurface& surface, const std::vector<bool>& corner,
+                        IndexedMesh triangles, bool simplify, bool refuse_crossings) {
+  if (simplify) simplify_feasibly(octree, surface, corner, refuse_crossings, triangles);
   const double tolerance = 1e-7 * surface.cell_side;
   CoplanarMerger merger(triangles, tolerance);
   std::vector<Region> regions = merger.regions();
@@ -504,7 +571,32 @@ IndexedMesh planar_mesh(const SolidOctree& octree, const LevelSurface& surface, 
     }
     mesh.face_offsets.push_back(static_cast<Index>(mesh.indices.size()));
   }
+  // In mesh units from here: rounding can make a nearly collinear diagonal cross where it did not in grid units.
+  for (Vec3& p : mesh.positions) p = octree.to_mesh_units(p);
+  restart_crossing_polygons(mesh);
   return mesh;
+}
+
+}  // namespace
+
+IndexedMesh planar_mesh(const SolidOctree& octree, const LevelSurface& surface, bool simplify) {
+  VertexChoices choices = vertex_choices(surface);
+  IndexedMesh triangles = dual_triangles(surface, choices.preferred);
+  // The split vertices lie on their cell face already: their only place.
+  const auto loops = static_cast<std::ptrdiff_t>(choices.in_cell.size());
+  choices.in_cell.insert(choices.in_cell.end(), triangles.positions.begin() + loops, triangles.positions.end());
+  choices.corner.resize(triangles.vertex_count(), false);
+  make_feasible(octree, surface, choices, triangles);
+  if (signed_volume(triangles) < 0) {
+    for (std::size_t t = 0; t < triangles.face_count(); ++t) std::swap(triangles.indices[3 * t + 1], triangles.indices[3 * t + 2]);
+  }
+  // Sharp features placed a cell out can make the dual cross itself where the simplification then folds it flat
+  // (a rotated box: 6 faces). Only when the result still crosses itself is the dual untangled and simplified again
+  // with every collapse that would make it cross refused.
+  IndexedMesh mesh = polygons_of(octree, surface, choices.corner, triangles, simplify, /*refuse_crossings=*/false);
+  if (find_self_intersections(mesh, 0).pairs == 0) return mesh;
+  untangle(octree, surface, choices, triangles);
+  return polygons_of(octree, surface, choices.corner, std::move(triangles), simplify, /*refuse_crossings=*/true);
 }
 
 }  // namespace meshlod::solid::detail

@@ -20,10 +20,13 @@ SolidLevel reconstruct_solid(const SolidOctree& octree, int level, const Reconst
   arena.execute([&] {
     const bool planar = settings.method == SolidMethod::planar;
     const detail::LevelSurface surface = detail::build_level_surface(octree, level, planar);
-    result.mesh =
-        planar ? detail::planar_mesh(octree, surface, settings.simplify) : detail::marching_cubes_mesh(surface);
+    if (planar) {
+      result.mesh = detail::planar_mesh(octree, surface, settings.simplify);
+      return;
+    }
+    result.mesh = detail::marching_cubes_mesh(surface);
+    for (Vec3& p : result.mesh.positions) p = octree.to_mesh_units(p);
   });
-  for (Vec3& p : result.mesh.positions) p = octree.to_mesh_units(p);
   const OctreeLevelCounts counts = octree.counts(level);
   result.level = level;
   result.octree_nodes = counts.nodes;

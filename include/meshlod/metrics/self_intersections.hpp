@@ -10,6 +10,7 @@
 // Two faces of a closed 2-manifold that share no vertex meet only where the surface passes through itself, so the
 // count is 0 for an embedded surface. Pairs sharing a vertex or an edge are not tested (a fold there is a flipped
 // face, which mesh_info() and the simplifiers' flip checks see).
+#include <array>
 #include <cstddef>
 #include <utility>
 #include <vector>
@@ -23,6 +24,10 @@ struct SelfIntersections {
   std::size_t pairs = 0;                          ///< pairs of vertex-disjoint triangles that meet
   std::vector<std::pair<Index, Index>> examples;  ///< up to `max_examples` of them (triangle indices, first < second)
 };
+
+/// Whether the closed triangles s and t meet (touching included), exactly for the given doubles; a zero-area
+/// triangle counts as the union of its edges. The pair test of find_self_intersections().
+[[nodiscard]] bool triangles_meet(const std::array<Vec3, 3>& s, const std::array<Vec3, 3>& t);
 
 /// The vertex-disjoint triangle pairs of `mesh` (polygons triangulated as core's triangulate() does) that meet,
 /// touching included. Exact for the given doubles (orient3d and orient2d with exact signs). O(T log T) for a

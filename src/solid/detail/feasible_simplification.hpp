@@ -18,8 +18,10 @@ namespace meshlod::solid::detail {
 
 /// Collapses edges of the closed triangle mesh `mesh` (grid units, every triangle in the grey cells of depth
 /// surface.level) while both conditions above hold, until no collapse is accepted; `locked` vertices (one entry per
-/// vertex) keep their place. Positions stay in grid units.
+/// vertex) keep their place. With `refuse_crossings`, a collapse is also refused when one of its new triangles
+/// meets a triangle that shares no vertex with it (exact test; candidates from the cells each triangle meets), so
+/// a mesh that crossed nothing still crosses nothing. Positions stay in grid units.
 void simplify_feasibly(const SolidOctree& octree, const LevelSurface& surface, std::vector<bool> locked,
-                       IndexedMesh& mesh);
+                       bool refuse_crossings, IndexedMesh& mesh);
 
 }  // namespace meshlod::solid::detail

@@ -9,7 +9,7 @@ namespace meshlod::solid::detail {
 [[nodiscard]] IndexedMesh marching_cubes_mesh(const LevelSurface& surface);
 
 /// Dual contouring over the loops of one level, simplified while feasible when `simplify`, coplanar faces merged:
-/// polygons, positions in grid units.
+/// polygons, positions in mesh units (whose rounding the last crossing check must see).
 [[nodiscard]] IndexedMesh planar_mesh(const SolidOctree& octree, const LevelSurface& surface, bool simplify);
 
 }  // namespace meshlod::solid::detail

@@ -104,17 +104,17 @@ TEST_P(ReconstructSolid, IsAFeasibleClosedManifoldWithinTheBound) {
   }
 }
 
-// No two faces that share no vertex meet, on the solids whose surface crosses no grid corner. Known exceptions,
-// left out: two_boxes with marching cubes (box edges along grid lines: crossings at grid corners are moved 1 % of
-// a side along their edges, and the segments of two cells' loops on the common face then cross) and plate3 at
-// level 5 with planar (triangulate()'s ear clipping puts a diagonal through a collinear corner of a merged polygon).
+// No two faces that share no vertex meet, on the solids whose surface crosses no grid corner. Known exception, left
+// out: two_boxes with marching cubes (box edges along grid lines: crossings at grid corners are moved 1 % of a side
+// along their edges, and the segments of two cells' loops on the common face then cross). plate3 at level 5 with
+// planar had 12 pairs: triangulate() laid a diagonal of a merged polygon past a corner its neighbours share there,
+// now avoided by starting that polygon at another corner.
 TEST_P(ReconstructSolid, HasNoSelfIntersections) {
   for (const Solid& solid : solids()) {
     const bool planar = GetParam() == SolidMethod::planar;
     if (solid.name == "two_boxes" && !planar) continue;
     const SolidOctree octree(solid.mesh, {.depth = 5});
     for (int level = 3; level <= 5; ++level) {
-      if (solid.name == "plate3" && planar && level == 5) continue;
       SCOPED_TRACE(solid.name + " level " + std::to_string(level));
       EXPECT_EQ(find_self_intersections(reconstruct_solid(octree, level, {.method = GetParam()}).mesh).pairs, 0u);
     }
@@ -227,6 +227,32 @@ TEST(ReconstructSolidPlanar, AxisAlignedBoxHasSixFacesAtEveryLevel) {
         }
       }
       EXPECT_NEAR(*mesh_info(p.mesh).volume, 1.0 * 1.5 * 0.5, 1e-9);
+    }
+  }
+}
+
+// Rotated boxes whose sharp edges lie within a cell of each other (an L of two slabs) or across few cells (a thin
+// slab): the dual's vertices placed at those edges a cell out of their own cells made quads cross (5, 1 and 1 pairs
+// on the L at levels 2 / 2 / 3, 7 on the slab at level 3), and the simplification never removed them. The dual is
+// now untangled (those vertices moved into their cells, then to their loops' mass points) and collapses that would
+// make triangles cross are refused.
+TEST(ReconstructSolidPlanar, RotatedSharpEdgesDoNotCrossThemselves) {
+  std::vector<std::pair<std::string, IndexedMesh>> solids;
+  for (const double angle : {0.3, 0.7, 1.1}) {
+    solids.emplace_back("L " + std::to_string(angle),
+                        rotated(combined(box(Vec3(0, 0, 0), Vec3(1, 0.2, 1)), box(Vec3(0, 0.25, 0), Vec3(0.2, 1, 1))),
+                                angle));
+  }
+  solids.emplace_back("slab", rotated(box(Vec3(0, 0, 0), Vec3(1, 1, 0.15)), 1.1));
+  for (const auto& [name, mesh] : solids) {
+    const SolidOctree octree(mesh, {.depth = 3});
+    for (int level = 2; level <= 3; ++level) {
+      SCOPED_TRACE(name + " level " + std::to_string(level));
+      const SolidLevel p = reconstruct_solid(octree, level, {.method = SolidMethod::planar});
+      EXPECT_EQ(find_self_intersections(p.mesh).pairs, 0u);
+      const MeshInfo info = mesh_info(p.mesh);
+      EXPECT_TRUE(info.closed && info.manifold && info.oriented);
+      ASSERT_TRUE(faces_in_grey_cells(octree, level, p.mesh));
     }
   }
 }
