@@ -143,12 +143,11 @@ class TriangleRows {
       } else {
         lo = std::max(lo, e.ax - e.f);
       }
-      e.f += e.step_f;
+      // The carry without a branch: it follows the edge's slope, which the branch predictor cannot.
       e.r += e.step_r;
-      if (e.r >= e.d) {
-        ++e.f;
-        e.r -= e.d;
-      }
+      const std::int64_t carry = e.r >= e.d ? 1 : 0;
+      e.f += e.step_f + carry;
+      e.r -= carry * e.d;
     }
   }
 
