@@ -14,6 +14,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "core/detail/populated_reserve.hpp"
 #include "meshlod/metrics/point_triangle_distance.hpp"
 #include "meshlod/simplify/quadric.hpp"
 #include "simplify/detail/attribute_quadrics.hpp"
@@ -258,6 +259,15 @@ class Engine {
   std::vector<Index> sector_;
 };
 
+// The engine's arrays are large and fresh (a3: about 700 MB over the run), and a first touch of a 4 KiB page costs
+// ~14 µs on the virtual machines measured: they are filled in populated huge pages (populated_reserve.hpp), which
+// took about a fifth of the one-thread time on a3 off.
+template <typename Vector, typename T>
+void fill_populated(Vector& v, std::size_t n, const T& value) {
+  reserve_populated(v, n);
+  v.assign(n, value);
+}
+
 std::uint32_t Engine::next_stamp() {
   if (++stamp_ == 0) {
     for (VertexState& v : vx_) v.mark = 0;
@@ -320,7 +330,8 @@ void Engine::reorder() {
   for (const Vec3& p : pos_) box.add(p);
   const double extent = box.is_empty() ? 0.0 : (box.max - box.min).maxCoeff();
   const double scale = extent > 0 ? 1023.0 / extent : 0.0;
-  std::vector<std::uint64_t> keys(vertex_count_);
+  std::vector<std::uint64_t> keys;
+  fill_populated(keys, vertex_count_, std::uint64_t{0});
   for (std::size_t v = 0; v < vertex_count_; ++v) {
     const Vec3 q = (pos_[v] - box.min) * scale;
     const std::uint32_t code = spread_bits(static_cast<std::uint32_t>(q.x())) |
@@ -329,9 +340,10 @@ void Engine::reorder() {
     keys[v] = (std::uint64_t{code} << 32) | v;
   }
   std::sort(keys.begin(), keys.end());
-  std::vector<Index> new_of_old(vertex_count_);
-  vertex_old_.resize(vertex_count_);
-  vx_.assign(vertex_count_, VertexState{});
+  std::vector<Index> new_of_old;
+  fill_populated(new_of_old, vertex_count_, Index{0});
+  fill_populated(vertex_old_, vertex_count_, Index{0});
+  fill_populated(vx_, vertex_count_, VertexState{});
   for (std::size_t n = 0; n < vertex_count_; ++n) {
     const auto old = static_cast<Index>(keys[n] & 0xffffffffu);
     vertex_old_[n] = old;
@@ -346,8 +358,8 @@ void Engine::reorder() {
   };
   for (std::size_t f = 0; f < nf; ++f) ++start[first_vertex(f) + 1];
   for (std::size_t v = 0; v < vertex_count_; ++v) start[v + 1] += start[v];
-  face_old_.resize(nf);
-  tri_.resize(3 * nf);
+  fill_populated(face_old_, nf, Index{0});
+  fill_populated(tri_, 3 * nf, Index{0});
   for (std::size_t f = 0; f < nf; ++f) {
     const Index n = start[first_vertex(f)]++;
     face_old_[n] = static_cast<Index>(f);
@@ -374,7 +386,7 @@ void Engine::build_adjacency() {
   wedges_.build(mesh_, face_old_);
   attributes_.build(mesh_, settings_, vertex_old_, stop_.diagonal);
   const std::size_t nf = tri_.size() / 3;
-  slot_.assign(vertex_count_, Slot{});
+  fill_populated(slot_, vertex_count_, Slot{});
   // Faces that repeat a vertex carry no surface: drop them up front.
   face_count_ = 0;
   for (std::size_t f = 0; f < nf; ++f) {
@@ -395,7 +407,7 @@ void Engine::build_adjacency() {
     offset += s.capacity;
     s.size = 0;
   }
-  pool_.reserve(static_cast<std::size_t>(offset) * 3 / 2 + 16);
+  reserve_populated(pool_, static_cast<std::size_t>(offset) * 3 / 2 + 16);
   pool_.resize(offset);
   for (std::size_t f = 0; f < nf; ++f) {
     if (tri_[3 * f] == kInvalidIndex) continue;
@@ -416,8 +428,10 @@ void Engine::build_adjacency() {
 // vertices are shared out in runs, each thread with its own scratch: the result does not depend on the split.
 void Engine::classify_and_build_quadrics() {
   const std::size_t nf = tri_.size() / 3;
-  std::vector<Vec3> face_normal(nf, Vec3::Zero());  // unit
-  std::vector<double> face_area(nf, 0.0);
+  std::vector<Vec3> face_normal;  // unit
+  std::vector<double> face_area;
+  fill_populated(face_normal, nf, Vec3(Vec3::Zero()));
+  fill_populated(face_area, nf, 0.0);
   const bool parallel = settings_.threads != 1 && face_count_ >= kParallelFaces;
   tbb::task_arena arena(parallel ? (settings_.threads > 0 ? settings_.threads : tbb::task_arena::automatic) : 1);
   const auto for_runs = [&](std::size_t n, const auto& body) {
@@ -437,7 +451,7 @@ void Engine::classify_and_build_quadrics() {
     }
   });
 
-  reference_normal_.assign(vertex_count_, Vec3::Zero());
+  fill_populated(reference_normal_, vertex_count_, Vec3(Vec3::Zero()));
   tbb::enumerable_thread_specific<ClassifyScratch> scratch;
   for_runs(vertex_count_, [&](std::size_t begin, std::size_t end) {
     ClassifyScratch& s = scratch.local();
@@ -894,6 +908,7 @@ void Engine::sort_candidates() {
     for (const Candidate& c : chunk.candidates) ++bucket_start_[bucket_of(c.cost) + 1];
   }
   for (std::size_t b = 0; b < kBuckets; ++b) bucket_start_[b + 1] += bucket_start_[b];
+  reserve_populated(sorted_, candidate_count_);
   sorted_.resize(candidate_count_);
   for (const Chunk& chunk : chunks_) {
     for (const Candidate& c : chunk.candidates) sorted_[bucket_start_[bucket_of(c.cost)]++] = c;
@@ -981,7 +996,7 @@ void Engine::compact_pool(std::size_t extra) {
     if (!(vx_[v].flags & kDead)) total += slot_[v].size + 2;
   }
   std::vector<Index> fresh;
-  fresh.reserve(total * 3 / 2 + 16);
+  reserve_populated(fresh, total * 3 / 2 + 16);
   for (Index v = 0; v < vertex_count_; ++v) {
     Slot& s = slot_[v];
     if (vx_[v].flags & kDead) {
