@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <exception>
 #include <system_error>
 #include <thread>
@@ -545,31 +546,36 @@ IndexedMesh finish(ObjPiece& file, ObjArrays& arrays, const std::string& name, c
   return mesh;
 }
 
-/// Runs f(0) … f(n−1), f(0) on the calling thread and each other on a thread of its own, then rethrows the first
-/// exception in piece order. Plain threads rather than TBB tasks: a thread that finishes first blocks in join()
-/// where a TBB worker spins for more work, and on a busy machine that spinning took CPU time from the piece still
-/// being parsed.
+/// Runs f(0) … f(n−1) on the calling thread and up to `threads` − 1 others, each taking the next piece not yet
+/// taken, then rethrows the first exception in piece order. Pieces taken in turn rather than one per thread: the
+/// vertex lines at a file's start parse ~1.5× slower per byte than face lines, so with one piece per thread the
+/// first finished ~25 % after the second. Plain threads rather than TBB tasks: a thread that finishes first blocks
+/// in join() where a TBB worker spins for more work, and on a busy machine that spinning took CPU time from the
+/// piece still being parsed.
 template <typename F>
-void for_each_piece(std::size_t n, const F& f) {
+void for_each_piece(std::size_t n, std::size_t threads, const F& f) {
   std::vector<std::exception_ptr> errors(n);
-  const auto run = [&](std::size_t k) {
-    try {
-      f(k);
-    } catch (...) {
-      errors[k] = std::current_exception();
+  std::atomic<std::size_t> next{0};
+  const auto run = [&] {
+    for (std::size_t k = next++; k < n; k = next++) {
+      try {
+        f(k);
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
     }
   };
-  std::vector<std::jthread> threads;  // joined however this function is left
-  threads.reserve(n);
-  for (std::size_t k = 1; k < n; ++k) {
+  std::vector<std::jthread> others;  // joined however this function is left
+  others.reserve(n);
+  for (std::size_t t = 1; t < std::min(n, threads); ++t) {
     try {
-      threads.emplace_back(run, k);
+      others.emplace_back(run);
     } catch (const std::system_error&) {
-      run(k);  // no thread to be had: parse it here
+      break;  // no more threads to be had: the ones running take the rest
     }
   }
-  run(0);
-  for (std::jthread& t : threads) t.join();
+  run();
+  for (std::jthread& t : others) t.join();
   for (const std::exception_ptr& e : errors) {
     if (e) std::rethrow_exception(e);
   }
@@ -594,9 +600,9 @@ void join_arrays(ObjArrays& arrays, std::vector<ObjPiece>& pieces) {
 /// Parses the pieces side by side and joins them; throws PieceNeedsItsPredecessors or the first piece's error
 /// when the pieces cannot stand for the file.
 IndexedMesh read_pieces(const std::vector<std::span<const char>>& texts, const std::string& name,
-                        const ReadOptions& options) {
+                        const ReadOptions& options, std::size_t threads) {
   std::vector<io_detail::ObjLineCounts> counts(texts.size());
-  for_each_piece(texts.size(), [&](std::size_t k) { counts[k] = io_detail::count_obj_lines(texts[k]); });
+  for_each_piece(texts.size(), threads, [&](std::size_t k) { counts[k] = io_detail::count_obj_lines(texts[k]); });
   io_detail::ObjLineCounts total;
   for (const auto& c : counts) total += c;
 
@@ -629,7 +635,7 @@ IndexedMesh read_pieces(const std::vector<std::span<const char>>& texts, const s
     }
     before += counts[k];
   }
-  for_each_piece(texts.size(), [&](std::size_t k) {
+  for_each_piece(texts.size(), threads, [&](std::size_t k) {
     ObjPiece& piece = pieces[k];
     piece.first = k == 0;
     if (!piece.first) piece.current_material = kMaterialFromPreviousPiece;
@@ -669,7 +675,7 @@ IndexedMesh io_detail::read_obj_in_parts(std::span<const std::byte> data, const 
     const auto texts = split_obj_lines(text, parts);
     if (texts.size() > 1) {
       try {
-        return read_pieces(texts, name, options);
+        return read_pieces(texts, name, options, std::min(parts, allowed_threads()));
       } catch (const PieceNeedsItsPredecessors&) {
       } catch (const IoError&) {
         // A later piece may have failed first: one serial pass names the file's first error.
@@ -677,15 +683,18 @@ IndexedMesh io_detail::read_obj_in_parts(std::span<const std::byte> data, const 
     }
   }
   if (parsed_serially != nullptr) *parsed_serially = true;
-  return read_pieces(std::vector<std::span<const char>>{text}, name, options);
+  return read_pieces(std::vector<std::span<const char>>{text}, name, options, 1);
 }
 
 IndexedMesh read_obj(std::span<const std::byte> data, const std::string& name, const ReadOptions& options) {
   // Below a few MiB the second thread's start costs about what it saves.
   constexpr std::size_t kBytesPerPart = std::size_t{4} << 20;
-  // As many pieces as the caller lets TBB use threads (a task_arena or a global_control limits it).
-  return io_detail::read_obj_in_parts(data, name, options,
-                                      std::min(io_detail::allowed_threads(), data.size() / kBytesPerPart));
+  // Pieces for the threads the caller lets TBB use (a task_arena or a global_control limits it), several per
+  // thread so that they even out; one piece, the serial parse, on one thread.
+  constexpr std::size_t kPiecesPerThread = 4;
+  const std::size_t threads = io_detail::allowed_threads();
+  const std::size_t parts = threads < 2 ? 1 : std::min(kPiecesPerThread * threads, data.size() / kBytesPerPart);
+  return io_detail::read_obj_in_parts(data, name, options, parts);
 }
 
 std::string write_obj(const IndexedMesh& mesh, const WriteOptions& options) {

@@ -30,7 +30,8 @@ struct ObjLineCounts {
 /// line that ends in a continuation backslash, so every piece parses on its own.
 [[nodiscard]] std::vector<std::span<const char>> split_obj_lines(std::span<const char> text, std::size_t parts);
 
-/// read_obj() with the text split into at most `parts` pieces parsed in parallel and joined in order. The result
+/// read_obj() with the text split into at most `parts` pieces parsed in parallel (on as many threads as TBB may use,
+/// at most one per piece) and joined in order. The result
 /// equals the one-piece parse; when a piece cannot be parsed on its own (a relative index reaching into an
 /// earlier piece) or the file has an error, the whole text is parsed as one piece, so errors name the first
 /// offending line exactly as a serial reader would. `parsed_serially`, when given, tells which happened.
