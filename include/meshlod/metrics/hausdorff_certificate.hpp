@@ -34,7 +34,7 @@ namespace meshlod {
 
 /// Options of certify_hausdorff_within().
 struct HausdorffCertificateSettings {
-  int max_depth = 7;  ///< 1:4 splits of one triangle at most (4^max_depth pieces), in [0, 16]
+  int max_depth = 10;  ///< 1:4 splits of one triangle at most (4^max_depth pieces), in [0, 16]
   int threads = 1;    ///< worker threads, >= 0; 0 = all cores. The result does not depend on it.
 };
 
