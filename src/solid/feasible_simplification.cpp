@@ -95,15 +95,16 @@ bool for_each_cell_met(const LevelSurface& surface, const Vec3& a, const Vec3& b
   return true;
 }
 
-/// Visits the cells of depth surface.level that the triangle (a, b, c) enters (meets beyond their shrunk_half()
-/// boxes): visit(grey index, or kInvalidIndex for a uniform cell or one outside the root); stops when visit returns
-/// false.
+/// Visits the cells of depth surface.level that the triangle (a, b, c) meets as boxes of half side `half` (by
+/// default shrunk_half(): the cells it enters): visit(grey index, or kInvalidIndex for a uniform cell or one outside
+/// the root; the cell's coordinates); stops when visit returns false.
 template <class Visit>
 bool for_each_entered_cell(const SolidOctree& octree, const LevelSurface& surface, const Vec3& a, const Vec3& b,
-                           const Vec3& c, Visit&& visit) {
+                           const Vec3& c, Visit&& visit, double half = 0) {
   const std::vector<std::uint64_t>& grey = octree.grey_cells(surface.level);
   const std::int64_t cells = std::int64_t{1} << surface.level;
-  return for_each_cell_met(surface, a, b, c, shrunk_half(surface), [&](const std::int64_t* cell) {
+  if (half == 0) half = shrunk_half(surface);
+  return for_each_cell_met(surface, a, b, c, half, [&](const std::int64_t* cell) {
     Index index = kInvalidIndex;
     if (std::min({cell[0], cell[1], cell[2]}) >= 0 && std::max({cell[0], cell[1], cell[2]}) < cells) {
       const std::uint64_t key = SolidOctree::key(static_cast<std::uint64_t>(cell[0]), static_cast<std::uint64_t>(cell[1]),
@@ -111,7 +112,7 @@ bool for_each_entered_cell(const SolidOctree& octree, const LevelSurface& surfac
       const auto it = std::lower_bound(grey.begin(), grey.end(), key);
       if (it != grey.end() && *it == key) index = static_cast<Index>(it - grey.begin());
     }
-    return visit(index);
+    return visit(index, cell);
   });
 }
 
@@ -168,10 +169,9 @@ class FeasibleCollapses final : public SimplifyObserver {
       for (int k = 0; k < 3; ++k) faces_of_[corners_[3 * f + k]].push_back(f);
       const Vec3 &a = positions_[corners_[3 * f]], &b = positions_[corners_[3 * f + 1]],
                  &c = positions_[corners_[3 * f + 2]];
-      (void)for_each_entered_cell(octree_, surface_, a, b, c, [&](Index cell) {
-        if (cell != kInvalidIndex) ++entering_[cell];
-        return true;
-      });
+      (void)count(a, b, c, 1);
+      for (const auto& entry : delta_) ++entering_[entry.first];
+      delta_.clear();
       if (!refuse_crossings_) continue;
       by_cell_.cells_met(a, b, c, cells_of_face_[f]);
       by_cell_.add(f, cells_of_face_[f]);
@@ -281,13 +281,22 @@ class FeasibleCollapses final : public SimplifyObserver {
     return false;
   }
 
-  /// Adds `change` to every grey cell the triangle enters; false (and stops) when it enters a uniform cell.
+  /// Adds `change` to every grey cell the triangle meets (its closed box: a surface touching a cell is within the
+  /// cell diagonal of all the input in it); false (and stops) when it enters a uniform cell.
   bool count(const Vec3& a, const Vec3& b, const Vec3& c, int change) {
-    return for_each_entered_cell(octree_, surface_, a, b, c, [&](Index cell) {
-      if (cell == kInvalidIndex) return false;
-      delta_.emplace_back(cell, change);
-      return true;
-    });
+    const double side = surface_.cell_side;
+    return for_each_entered_cell(
+        octree_, surface_, a, b, c,
+        [&](Index cell, const std::int64_t* at) {
+          if (cell != kInvalidIndex) {
+            delta_.emplace_back(cell, change);
+            return true;
+          }
+          const Vec3 centre = (Vec3(static_cast<double>(at[0]), static_cast<double>(at[1]), static_cast<double>(at[2])) +
+                               Vec3::Constant(0.5)) * side;
+          return !triangle_overlaps_box(centre, shrunk_half(surface_), a, b, c);  // touching a uniform cell is allowed
+        },
+        0.5 * side);
   }
 
   const SolidOctree& octree_;
@@ -310,7 +319,7 @@ class FeasibleCollapses final : public SimplifyObserver {
 
 bool in_grey_cells(const SolidOctree& octree, const LevelSurface& surface, const Vec3& a, const Vec3& b,
                    const Vec3& c) {
-  return for_each_entered_cell(octree, surface, a, b, c, [](Index cell) { return cell != kInvalidIndex; });
+  return for_each_entered_cell(octree, surface, a, b, c, [](Index cell, const std::int64_t*) { return cell != kInvalidIndex; });
 }
 
 void simplify_feasibly(const SolidOctree& octree, const LevelSurface& surface, std::vector<bool> locked,

@@ -4,8 +4,10 @@
 //   quadric edge collapses (simplify(), method qem: manifoldness and genus kept, flips refused), each accepted only if
 //     every new triangle overlaps no uniform cell of depth k (exact separating-axis test against the cell shrunk by
 //     a rounding margin): P_k stays in the union of the closed grey cells, dist(P_k -> P) <= the cell diagonal
-//     every grey cell the surface entered before still holds a triangle after: dist(P -> P_k) stays within the
-//     diagonal for the input points in those cells (the cells of features the grid cannot represent stay lost)
+//     every grey cell the surface met before (its closed box: touching it counts) is still met by a triangle after:
+//     dist(P -> P_k) stays within the diagonal for the input points in those cells (the cells of features the grid
+//     cannot represent stay lost); counting only cells entered beyond their faces let the surface slide off a cell
+//     whose dual vertex sat on its face (cheese's P_5 at 1.45x, then 1.63x the bound)
 #include "meshlod/core/indexed_mesh.hpp"
 #include "solid/detail/level_surface.hpp"
 
