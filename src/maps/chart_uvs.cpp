@@ -8,7 +8,7 @@
 #include <unordered_map>
 
 #include "detail/base_charts.hpp"
-#include "meshlod/core/connectivity.hpp"
+#include "detail/chart_unfolding.hpp"
 #include "meshlod/core/error.hpp"
 #include "meshlod/geometry/predicates.hpp"
 
@@ -28,106 +28,6 @@ struct Placement {
   std::array<Vec3, 3> barycentric{};
   double reach = std::numeric_limits<double>::infinity();
   bool is_positive = false;
-};
-
-// Unfolds the neighbourhood of base triangle t into t's barycentric coordinates (see chart_uvs.hpp).
-class ChartUnfolding {
- public:
-  ChartUnfolding(const Hierarchy& hierarchy, const detail::BaseCharts& charts)
-      : hierarchy_(hierarchy), charts_(charts), topology_(hierarchy.base) {
-    const IndexedMesh& base = hierarchy.base;
-    // Per half-edge h of t: the apex of the triangle across it, unfolded into t's plane, in t's barycentrics.
-    apex_.assign(base.indices.size(), Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
-    for (Index h = 0; h < topology_.halfedge_count(); ++h) {
-      const Index o = topology_.opposite(h);
-      if (o == kInvalidIndex) continue;
-      const auto t = base.triangle(h / 3);
-      const Vec3 p0 = base.positions[t[0]], e1 = base.positions[t[1]] - p0, e2 = base.positions[t[2]] - p0;
-      // t's plane in 2D: p0 at the origin, e1 along x.
-      const double l1 = e1.norm();
-      const Vec3 x = e1 / l1, y3 = e2 - e2.dot(x) * x;
-      if (!(l1 > 0) || !(y3.norm() > 0)) continue;  // a degenerate base triangle: the star charts instead
-      const Vec3 y = y3 / y3.norm();
-      auto flat = [&](const Vec3& p) { return Vec2((p - p0).dot(x), (p - p0).dot(y)); };
-      const Vec2 a = flat(base.positions[topology_.source(h)]), b = flat(base.positions[topology_.target(h)]);
-      const Vec3 a3 = base.positions[topology_.source(h)], e3 = base.positions[topology_.target(h)] - a3;
-      const Vec3 d3 = base.positions[topology_.source(Connectivity::prev(o))] - a3;
-      const double along = d3.dot(e3) / e3.squaredNorm();
-      const double across = (d3 - along * e3).norm() / e3.norm();
-      const Vec2 edge = b - a;
-      // Right of a -> b is outside t (t is counter-clockwise in its plane).
-      const Vec2 apex = a + along * edge + across * Vec2(edge.y(), -edge.x());
-      apex_[h] = detail::barycentric_2d(apex, flat(p0), flat(base.positions[t[1]]), flat(base.positions[t[2]]));
-    }
-  }
-
-  // Appends the base triangles whose closure holds d: d's own, or all around the base vertex or edge d lies on.
-  void add_holding_faces(const DomainPoint& d, std::vector<Index>& out) const {
-    const auto u = hierarchy_.base.triangle(d.face);
-    std::array<Index, 3> support{};
-    int used = 0;
-    for (int k = 0; k < 3; ++k) {
-      if (d.barycentric[k] != 0) support[static_cast<std::size_t>(used++)] = u[static_cast<std::size_t>(k)];
-    }
-    if (used == 3) {
-      out.push_back(d.face);
-      return;
-    }
-    for (const Index g : topology_.vertex_faces(support[0])) {
-      const auto w = hierarchy_.base.triangle(g);
-      if (used == 1 || std::find(w.begin(), w.end(), support[1]) != w.end()) out.push_back(g);
-    }
-  }
-
-  // d in t's barycentrics; false when no unfolding of t's neighbourhood holds it.
-  bool express(Index t, const DomainPoint& d, Vec3& out) const {
-    const IndexedMesh& base = hierarchy_.base;
-    const auto corners = base.triangle(t);
-    const auto u = base.triangle(d.face);
-    auto slot = [&](Index v) {
-      return corners[0] == v ? 0 : corners[1] == v ? 1 : corners[2] == v ? 2 : -1;
-    };
-    // In t's closure: the nonzero barycentrics belong to corners of t.
-    out = Vec3::Zero();
-    bool is_closed = true;
-    for (int k = 0; k < 3 && is_closed; ++k) {
-      if (d.barycentric[k] == 0) continue;
-      const int s = slot(u[static_cast<std::size_t>(k)]);
-      is_closed = s >= 0;
-      if (is_closed) out[s] += d.barycentric[k];
-    }
-    if (is_closed) return true;
-    // Across an edge of t: the hinge map.
-    for (int k = 0; k < 3; ++k) {
-      const Index h = 3 * t + static_cast<Index>(k);
-      const Index o = topology_.opposite(h);
-      if (o == kInvalidIndex || Connectivity::face(o) != d.face || std::isnan(apex_[h][0])) continue;
-      out = Vec3::Zero();
-      for (int j = 0; j < 3; ++j) {
-        const int s = slot(u[static_cast<std::size_t>(j)]);
-        out += d.barycentric[j] * (s >= 0 ? Vec3::Unit(s) : apex_[h]);
-      }
-      return true;
-    }
-    // Around one corner of t: that corner's star chart, then the extended charts.
-    for (const bool is_extended : {false, true}) {
-      for (const Index x : corners) {
-        Vec2 q;
-        const bool is_held = is_extended ? charts_.extended_point(x, d, q) : charts_.domain_point_in(x, d, q);
-        if (!is_held) continue;
-        out = detail::barycentric_2d(q, *charts_.base_point(x, corners[0]), *charts_.base_point(x, corners[1]),
-                                     *charts_.base_point(x, corners[2]));
-        return true;
-      }
-    }
-    return false;
-  }
-
- private:
-  const Hierarchy& hierarchy_;
-  const detail::BaseCharts& charts_;
-  Connectivity topology_;
-  std::vector<Vec3> apex_;
 };
 
 double reach_of(const std::array<Vec3, 3>& b) {
@@ -173,7 +73,7 @@ Vec3 ChartAtlas::barycentric(Index t, const Vec2& q) const {
 ChartUvs chart_uvs(const IndexedMesh& original, const Hierarchy& hierarchy) {
   if (!original.is_triangle_mesh()) throw InvalidInput("chart_uvs: the mesh must be a triangle mesh");
   const detail::BaseCharts charts(hierarchy);
-  const ChartUnfolding unfolding(hierarchy, charts);
+  const detail::ChartUnfolding unfolding(hierarchy, charts);
   ChartUvs out;
   const std::size_t faces = original.face_count();
   std::vector<Placement> placed(faces);
