@@ -2,12 +2,15 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 
 #include <gtest/gtest.h>
 
 #include "meshlod/core/error.hpp"
 #include "meshlod/core/generators.hpp"
+#include "meshlod/io/mesh_io.hpp"
 #include "meshlod/metrics/compare.hpp"
+#include "meshlod/simplify/simplify.hpp"
 #include "skip_under_sanitizers.hpp"
 
 namespace meshlod {
@@ -103,6 +106,33 @@ TEST(HausdorffCertificate, BoundsTheSampledMaximumOfCompareOnCurvedSurfaces) {
     const HausdorffCertificate below = certify_hausdorff_within(fine, coarse, 0.999 * sampled.hausdorff);
     EXPECT_FALSE(below.is_within);
     EXPECT_GE(below.upper_bound, sampled.hausdorff);
+  }
+}
+
+// Real meshes against their simplifications (MESHLOD_DATA_CACHE/cgal): a CAD part with feature edges and a sliver
+// CAD part. compare() (400,000 samples per side, peaks climbed) gives h; the proof holds 0.5 % above h,
+// with each one-sided bound at least compare()'s, and never 0.1 % below it.
+TEST(HausdorffCertificate, BoundsCompareOnRealMeshesAgainstTheirSimplifications) {
+  MESHLOD_SKIP_UNDER_SANITIZERS();
+  const char* cache = std::getenv("MESHLOD_DATA_CACHE");
+  if (cache == nullptr) GTEST_SKIP() << "MESHLOD_DATA_CACHE not set";
+  for (const char* name : {"fandisk.off", "anchor.off"}) {
+    SCOPED_TRACE(name);
+    const std::filesystem::path file = std::filesystem::path(cache) / "cgal" / name;
+    if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " missing";
+    const IndexedMesh original = read_mesh(file);
+    IndexedMesh simplified = original;
+    (void)simplify(simplified, {.target_ratio = 0.2});
+    const CompareResult sampled = compare(original, simplified, {.samples = 400000, .threads = 0});
+    const HausdorffCertificate proved =
+        certify_hausdorff_within(original, simplified, 1.005 * sampled.hausdorff, {.max_depth = 10, .threads = 0});
+    EXPECT_TRUE(proved.is_within);
+    EXPECT_GE(proved.a_to_b.upper_bound, sampled.a_to_b.max);
+    EXPECT_GE(proved.b_to_a.upper_bound, sampled.b_to_a.max);
+    EXPECT_LE(proved.lower_bound, sampled.hausdorff * (1 + 1e-9));
+    EXPECT_FALSE(
+        certify_hausdorff_within(original, simplified, 0.999 * sampled.hausdorff, {.max_depth = 10, .threads = 0})
+            .is_within);
   }
 }
 
