@@ -174,7 +174,7 @@ struct SimplifySettings {
   /// SimplifyMethod::cluster only: how each cell's representative is chosen.
   ClusterRepresentative cluster_representative = ClusterRepresentative::quadric;
 
-  /// Worker threads for the edge-evaluation sweeps and, on meshes of more than 16 384 vertices, the collapse
+  /// Worker threads for the edge-evaluation sweeps and, on meshes of more than 65 536 vertices, the collapse
   /// loop's block phase (qem and halfedge, above 16 384 faces; with an observer or corner attributes the blocks run
   /// on the calling thread); 0 = all hardware threads. The output does not depend on this value.
   int threads = 1;

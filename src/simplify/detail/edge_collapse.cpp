@@ -288,7 +288,7 @@ constexpr std::size_t kPrefetchFaceList = 8;  // candidates ahead: their face li
 constexpr std::size_t kParallelFaces = 16384;
 constexpr std::size_t kChunkFaces = 2048;
 // The collapse loop's blocks of vertex ids (Morton order: a block is a compact patch of the surface).
-constexpr int kBlockBits = 14;
+constexpr int kBlockBits = 16;
 constexpr std::size_t kBlockVertices = std::size_t{1} << kBlockBits;
 
 void Engine::prefetch_vertex(Index v) const {

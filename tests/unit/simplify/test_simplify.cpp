@@ -229,8 +229,8 @@ TEST(Simplify, DeterministicAcrossRunsAndThreadCounts) {
   }
 }
 
-// More than one block of 16 384 vertices: the collapse loop's block phase (several threads) is in the run.
-IndexedMesh blocks_mesh() { return generate::trefoil(512, 80); }  // 40 960 vertices, 3 blocks
+// More than one block of 65 536 vertices: the collapse loop's block phase (several threads) is in the run.
+IndexedMesh blocks_mesh() { return generate::trefoil(512, 160); }  // 81 920 vertices, 2 blocks
 
 TEST(Simplify, BlockPhaseGivesTheSameBytesForEveryThreadCount) {
   const KnownMesh known{"trefoil", blocks_mesh(), 0, 1, 0, 1};
