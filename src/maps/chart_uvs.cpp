@@ -2,10 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <limits>
+#include <map>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "detail/base_charts.hpp"
 #include "detail/chart_unfolding.hpp"
@@ -28,7 +27,12 @@ struct Placement {
   std::array<Vec3, 3> barycentric{};
   double reach = std::numeric_limits<double>::infinity();
   bool is_positive = false;
+  Index star = kInvalidIndex;  ///< the base vertex whose z^a chart laid the corners out; invalid: the unfolding
 };
+
+bool is_positive(const std::array<Vec3, 3>& b) {
+  return orient2d_fast(Vec2(b[0][1], b[0][2]), Vec2(b[1][1], b[1][2]), Vec2(b[2][1], b[2][2])) > 0;
+}
 
 double reach_of(const std::array<Vec3, 3>& b) {
   double lowest = 0;
@@ -78,7 +82,7 @@ ChartUvs chart_uvs(const IndexedMesh& original, const Hierarchy& hierarchy) {
   const std::size_t faces = original.face_count();
   std::vector<Placement> placed(faces);
   double reach = 0;
-  std::vector<Index> candidates;
+  std::vector<Index> candidates, stars;
   for (Index f = 0; f < faces; ++f) {
     const auto t = original.triangle(f);
     std::array<DomainPoint, 3> d;
@@ -101,12 +105,36 @@ ChartUvs chart_uvs(const IndexedMesh& original, const Hierarchy& hierarchy) {
       for (std::size_t k = 0; k < 3 && is_held; ++k) is_held = unfolding.express(p.chart, d[k], p.barycentric[k]);
       if (!is_held) continue;
       p.reach = reach_of(p.barycentric);
-      p.is_positive = orient2d_fast(Vec2(p.barycentric[0][1], p.barycentric[0][2]),
-                                    Vec2(p.barycentric[1][1], p.barycentric[1][2]),
-                                    Vec2(p.barycentric[2][1], p.barycentric[2][2])) > 0;
+      p.is_positive = is_positive(p.barycentric);
       if (best.chart == kInvalidIndex || (p.is_positive && !best.is_positive) ||
           (p.is_positive == best.is_positive && p.reach < best.reach)) {
         best = p;
+      }
+    }
+    // Positive in no unfolding (a thin triangle the hinge maps fold) but in the z^a chart of a base vertex whose
+    // star holds it: all three corners from that chart, in the star triangle they reach least far out of.
+    if (!best.is_positive) {
+      charts.candidate_charts(t, stars);
+      for (const Index x : stars) {
+        std::array<Vec2, 3> q;
+        bool is_held = true;
+        for (std::size_t k = 0; k < 3 && is_held; ++k) is_held = charts.original_point(x, t[k], q[k]);
+        if (!is_held || !(orient2d_fast(q[0], q[1], q[2]) > 0)) continue;
+        for (const Index candidate : candidates) {
+          const auto corners = hierarchy.base.triangle(candidate);
+          const Vec2 *a = charts.base_point(x, corners[0]), *b = charts.base_point(x, corners[1]),
+                     *c = charts.base_point(x, corners[2]);
+          if (a == nullptr || b == nullptr || c == nullptr || std::find(corners.begin(), corners.end(), x) == corners.end()) {
+            continue;  // not a triangle of X's star
+          }
+          Placement p;
+          p.chart = candidate;
+          p.star = x;
+          for (std::size_t k = 0; k < 3; ++k) p.barycentric[k] = detail::barycentric_2d(q[k], *a, *b, *c);
+          p.reach = reach_of(p.barycentric);
+          p.is_positive = is_positive(p.barycentric);
+          if (p.is_positive && (!best.is_positive || p.reach < best.reach)) best = p;
+        }
       }
     }
     if (best.chart == kInvalidIndex) {
@@ -128,10 +156,11 @@ ChartUvs chart_uvs(const IndexedMesh& original, const Hierarchy& hierarchy) {
   uvs.values.clear();
   uvs.indices.assign(original.indices.size(), 0);
   out.face_chart.assign(faces, kInvalidIndex);
-  // One UV per (vertex, chart): corners of the same vertex in the same chart share it.
-  std::unordered_map<std::uint64_t, Index> shared;
-  auto add_uv = [&](Index v, Index chart, const Vec2& uv) {
-    const auto [it, is_new] = shared.try_emplace((std::uint64_t{v} << 32) | chart, static_cast<Index>(uvs.values.size()));
+  // One UV per (vertex, chart): corners of the same vertex in the same chart share it, except a corner outside the
+  // chart's triangle laid out by a star's z^a chart instead of the unfolding: one UV per (vertex, chart, star).
+  std::map<std::array<Index, 3>, Index> shared;  // (vertex, chart, star or kInvalidIndex) -> UV
+  auto add_uv = [&](Index v, Index chart, Index star, const Vec2& uv) {
+    const auto [it, is_new] = shared.try_emplace({v, chart, star}, static_cast<Index>(uvs.values.size()));
     if (is_new) uvs.values.push_back(uv);
     return it->second;
   };
@@ -144,7 +173,8 @@ ChartUvs chart_uvs(const IndexedMesh& original, const Hierarchy& hierarchy) {
       const Index chart = p.chart != kInvalidIndex ? p.chart : hierarchy.parameter[t[k]].face;
       const Vec3 b = p.chart != kInvalidIndex ? p.barycentric[k] : hierarchy.parameter[t[k]].barycentric;
       corner[k] = out.atlas.uv(chart, b);
-      uvs.indices[3 * f + k] = add_uv(t[k], chart, corner[k]);
+      const bool is_outside = p.chart != kInvalidIndex && b.minCoeff() < -kRounding;
+      uvs.indices[3 * f + k] = add_uv(t[k], chart, is_outside ? p.star : kInvalidIndex, corner[k]);
     }
     out.face_chart[f] = p.chart;
     out.flipped_faces += !(orient2d_fast(corner[0], corner[1], corner[2]) > 0);

@@ -22,11 +22,12 @@
 ///                                                          the surface locator)
 ///            farther:                                       the extended chart of a corner of t (hinge maps
 ///                                                          ring after ring)
+///   a triangle positive in none of these but in the z^a chart of a base vertex X: all corners from X's chart
 ///   r: the largest such reach over all triangles, capped at kMaxChartReach; a texture's gutter of chart t holds
 ///      t's neighbourhood unfolded the same way.
 ///
 /// A vertex keeps one UV per chart it is used in (OBJ vt / glTF wedges: a seam where its triangles use
-/// different charts). The UV of a corner whose vertex Π maps into the chart's base triangle is exactly
+/// different charts; a corner outside the chart's triangle laid out by X's chart has one of its own). The UV of a corner whose vertex Π maps into the chart's base triangle is exactly
 /// b0·A_t + b1·B_t + b2·C_t for Π's barycentrics (b0, b1, b2): inside the atlas triangle. The affine maps keep
 /// orientation, so a triangle positive in its chart layout has a positive UV triangle.
 namespace meshlod::maps {
