@@ -195,15 +195,17 @@ OneSidedCertificate bound_direction(const IndexedMesh& source, const Target& tar
   std::vector<Corner> vertex(source.vertex_count());
   std::vector<char> is_referenced(source.vertex_count(), 0);
   for (Index v : source.indices) is_referenced[v] = 1;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertex.size(), 1024),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      Index hint = kInvalidIndex;
-                      for (std::size_t v = r.begin(); v < r.end(); ++v) {
-                        if (!is_referenced[v]) continue;
-                        vertex[v] = bounder.locate(source.positions[v], hint);
-                        hint = vertex[v].face;
-                      }
-                    });
+  // Fixed blocks, each restarting its hint: the hint can decide between equidistant faces, so the blocks must not
+  // depend on how the work is split between threads.
+  constexpr std::size_t kBlock = 1024;
+  tbb::parallel_for(std::size_t{0}, (vertex.size() + kBlock - 1) / kBlock, [&](std::size_t block) {
+    Index hint = kInvalidIndex;
+    for (std::size_t v = block * kBlock; v < std::min(vertex.size(), (block + 1) * kBlock); ++v) {
+      if (!is_referenced[v]) continue;
+      vertex[v] = bounder.locate(source.positions[v], hint);
+      hint = vertex[v].face;
+    }
+  });
   const std::size_t faces = source.face_count();
   std::vector<PieceBounds> per_face(faces);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, faces, 256), [&](const tbb::blocked_range<std::size_t>& r) {

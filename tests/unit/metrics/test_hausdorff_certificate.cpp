@@ -137,14 +137,22 @@ TEST(HausdorffCertificate, BoundsCompareOnRealMeshesAgainstTheirSimplifications)
 }
 
 TEST(HausdorffCertificate, ResultDoesNotDependOnTheThreadCount) {
-  const IndexedMesh a = generate::torus(40, 16, 1.0, 0.35);
-  const IndexedMesh b = generate::torus(18, 8, 1.0, 0.35);
-  const HausdorffCertificate one = certify_hausdorff_within(a, b, 0.02, {.max_depth = 7, .threads = 1});
-  const HausdorffCertificate two = certify_hausdorff_within(a, b, 0.02, {.max_depth = 7, .threads = 2});
-  EXPECT_EQ(one.is_within, two.is_within);
-  EXPECT_EQ(one.upper_bound, two.upper_bound);
-  EXPECT_EQ(one.lower_bound, two.lower_bound);
-  EXPECT_EQ(one.a_to_b.evaluations + one.b_to_a.evaluations, two.a_to_b.evaluations + two.b_to_a.evaluations);
+  // More vertices than one hint block (1024) on both sides, so blocks and threads interleave.
+  const IndexedMesh a = generate::torus(96, 24, 1.0, 0.35);
+  const IndexedMesh b = generate::torus(64, 20, 1.0, 0.35);
+  const HausdorffCertificate one = certify_hausdorff_within(a, b, 0.01, {.max_depth = 10, .threads = 1});
+  for (int threads : {2, 0}) {
+    SCOPED_TRACE(threads);
+    const HausdorffCertificate many = certify_hausdorff_within(a, b, 0.01, {.max_depth = 10, .threads = threads});
+    EXPECT_EQ(one.is_within, many.is_within);
+    EXPECT_EQ(one.upper_bound, many.upper_bound);
+    EXPECT_EQ(one.lower_bound, many.lower_bound);
+    for (const auto& [x, y] : {std::pair{one.a_to_b, many.a_to_b}, std::pair{one.b_to_a, many.b_to_a}}) {
+      EXPECT_EQ(x.upper_bound, y.upper_bound);
+      EXPECT_EQ(x.evaluations, y.evaluations);
+      EXPECT_EQ(x.unproved, y.unproved);
+    }
+  }
 }
 
 TEST(HausdorffCertificate, DepthZeroStillGivesAValidBound) {
