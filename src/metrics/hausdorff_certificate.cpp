@@ -113,8 +113,10 @@ class DirectionBounder {
         corner_largest + slack_ <= threshold_)
       return split(c0, c1, c2, depth, std::numeric_limits<double>::infinity(), out);
 
-    double best = std::numeric_limits<double>::infinity();
-    for (const Corner* c : {&c0, &c1, &c2}) best = std::min(best, covering_distance(p, c->face, best));
+    double best = covering_distance(p, c0.face, std::numeric_limits<double>::infinity());
+    if (!is_proved(best) && c1.face != c0.face) best = std::min(best, covering_distance(p, c1.face, best));
+    if (!is_proved(best) && c2.face != c0.face && c2.face != c1.face)
+      best = std::min(best, covering_distance(p, c2.face, best));
     if (is_proved(best)) return best + slack_;
 
     const Corner mid = locate(centre, c0.face);
