@@ -117,7 +117,7 @@ TEST(ChartUvs, StraddlingTrianglesReachIntoTheGutterOnly) {
   EXPECT_LE(outside, 3 * r.straddling_faces);
 }
 
-TEST(ChartUvs, RoundTripThroughTheObjWriter) {
+TEST(ChartUvs, RoundTripThroughTheObjAndGltfWriters) {
   const test::MapsMesh subject = test::maps_suite()[1];
   const Hierarchy h = build_hierarchy(subject.mesh);
   const ChartUvs r = chart_uvs(subject.mesh, h);
@@ -130,6 +130,16 @@ TEST(ChartUvs, RoundTripThroughTheObjWriter) {
   ASSERT_EQ(back.corner_uvs.indices.size(), r.mesh.corner_uvs.indices.size());
   for (std::size_t c = 0; c < back.corner_uvs.indices.size(); ++c) {
     EXPECT_EQ(back.corner_uvs.at_corner(c), r.mesh.corner_uvs.at_corner(c)) << "corner " << c;
+  }
+  // glTF splits the wedges into vertices of their own: each corner keeps its UV (as float).
+  const std::string glb = write_mesh_to_memory(r.mesh, FileFormat::glb);
+  const IndexedMesh from_glb = read_mesh_from_memory(std::as_bytes(std::span(glb.data(), glb.size())), FileFormat::glb,
+                                                     "chart_uvs.glb");
+  ASSERT_EQ(from_glb.face_count(), r.mesh.face_count());
+  ASSERT_EQ(from_glb.uvs.size(), from_glb.vertex_count());
+  for (std::size_t c = 0; c < from_glb.indices.size(); ++c) {
+    EXPECT_LT((from_glb.uvs[from_glb.indices[c]] - r.mesh.corner_uvs.at_corner(c)).norm(), 1e-7) << "corner " << c;
+    EXPECT_LT((from_glb.positions[from_glb.indices[c]] - r.mesh.positions[r.mesh.indices[c]]).norm(), 1e-6);
   }
 }
 
