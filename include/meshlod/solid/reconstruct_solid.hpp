@@ -27,7 +27,9 @@
 //             into planar polygons and vertices on a straight polygon edge between two polygons dropped, which
 //             leaves the surface exactly where it was, so it stays feasible; before merging, quadric edge
 //             collapses simplify curved parts, each accepted only if every new triangle stays in the grey cells
-//             and every grey cell the surface entered is still entered (feasible_simplification.hpp)
+//             and every grey cell the surface met (touching counts) is still met (feasible_simplification.hpp);
+//             a result that crosses itself is redone from a dual whose crossing vertices are moved into their
+//             cells, with collapses that would make triangles cross refused
 #include <cstdint>
 
 #include "meshlod/core/indexed_mesh.hpp"
