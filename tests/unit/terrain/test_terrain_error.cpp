@@ -26,6 +26,26 @@ TEST(TerrainError, FindsTheWorstSampleAndRms) {
   EXPECT_NEAR(r.rms_error, std::sqrt((9.0 + 1.0) / 9.0), 1e-6);
 }
 
+// A sample whose exact error is 1 (the plane through heights 662, 743, 740 gives 716 at it, on edge a-b two thirds
+// of the way, and the sample is 715; the triangle and heights of the Jacksboro DEM at 1 m, translated): the
+// barycentric evaluation in double reads 1.0000000000001137 there; the maximum must read exactly 1.
+TEST(TerrainError, AnErrorEqualToAnIntegerReadsExactly) {
+  HeightField f(2, 4, 700.0);
+  f.geo.cell_y = -1;
+  f.at(0, 0) = 662.0;
+  f.at(0, 3) = 743.0;
+  f.at(1, 3) = 740.0;
+  f.at(0, 1) = 689.0;  // on the plane
+  f.at(0, 2) = 715.0;
+  IndexedMesh mesh;
+  mesh.positions = {{0, 0, 662}, {0, -3, 743}, {1, -3, 740}};
+  mesh.add_triangle(0, 1, 2);
+  const TerrainErrorReport r = measure_terrain_error(mesh, f);
+  EXPECT_EQ(r.max_error, 1.0);
+  EXPECT_EQ(r.worst_column, 0u);
+  EXPECT_EQ(r.worst_row, 2u);
+}
+
 TEST(TerrainError, CountsUncoveredAndNoData) {
   HeightField f(4, 4, 1.0f);
   f.geo.cell_y = -1;
