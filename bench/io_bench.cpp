@@ -117,19 +117,62 @@ void BM_save_glb_meshlod(benchmark::State& state) { save(state, ".glb", {}); }
 }  // namespace
 
 // Loads report wall time and the CPU time of all threads: the OBJ reader parses pieces of the file on every core.
-BENCHMARK(BM_load_ply_meshlod)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime()->UseRealTime();
-BENCHMARK(BM_load_ply_assimp)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime()->UseRealTime();
-BENCHMARK(BM_load_obj_meshlod)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime()->UseRealTime();
-BENCHMARK(BM_load_obj_assimp)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime()->UseRealTime();
-BENCHMARK(BM_load_obj_meshlod_one_thread)
+// meshlod's loads first warm up for a moment: the first load of a size in a process can land in fresh memory the
+// host has taken back from the virtual machine (free page reporting), several times slower, and when that one load
+// outlasts MinTime it alone decides the iteration count of every repetition. docs/BENCHMARKS.md gives single loads
+// in fresh processes for that case. assimp's loads (seconds each) keep their two fixed iterations, which Google
+// Benchmark cannot combine with a warm-up.
+constexpr double kWarmUp = 0.5;
+BENCHMARK(BM_load_ply_meshlod)
     ->Unit(benchmark::kMillisecond)
+    ->MinWarmUpTime(kWarmUp)
     ->MinTime(2.0)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
-BENCHMARK(BM_load_off_meshlod)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime()->UseRealTime();
-BENCHMARK(BM_load_off_assimp)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime()->UseRealTime();
-BENCHMARK(BM_load_stl_meshlod)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime()->UseRealTime();
-BENCHMARK(BM_load_stl_assimp)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_load_ply_assimp)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_load_obj_meshlod)
+    ->Unit(benchmark::kMillisecond)
+    ->MinWarmUpTime(kWarmUp)
+    ->MinTime(2.0)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_load_obj_assimp)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_load_obj_meshlod_one_thread)
+    ->Unit(benchmark::kMillisecond)
+    ->MinWarmUpTime(kWarmUp)
+    ->MinTime(2.0)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_load_off_meshlod)
+    ->Unit(benchmark::kMillisecond)
+    ->MinWarmUpTime(kWarmUp)
+    ->MinTime(2.0)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_load_off_assimp)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_load_stl_meshlod)
+    ->Unit(benchmark::kMillisecond)
+    ->MinWarmUpTime(kWarmUp)
+    ->MinTime(2.0)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_load_stl_assimp)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 BENCHMARK(BM_save_ply_binary_meshlod)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_save_ply_ascii_meshlod)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_save_obj_meshlod)->Unit(benchmark::kMillisecond)->Iterations(2);
