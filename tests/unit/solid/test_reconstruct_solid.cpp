@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include "meshlod/core/error.hpp"
 #include "meshlod/core/generators.hpp"
@@ -65,61 +68,65 @@ bool faces_in_grey_cells(const SolidOctree& octree, int level, IndexedMesh mesh)
   return true;
 }
 
-class ReconstructSolid : public ::testing::TestWithParam<SolidMethod> {};
+class ReconstructSolidShape : public ::testing::TestWithParam<std::tuple<SolidMethod, std::string>> {};
 
-// Every level of every solid: a closed, oriented 2-manifold whose vertices lie in grey cells, within the bound of
-// the input both ways, with the input's genus at the finest level and never more handles at coarser ones.
-TEST_P(ReconstructSolid, IsAFeasibleClosedManifoldWithinTheBound) {
+// Every level of each solid (one test per solid and method, so that each stays short under the sanitizers): a
+// closed, oriented 2-manifold whose vertices and faces lie in grey cells, within the bound of the input both ways,
+// with the input's genus at the finest level and never more handles at coarser ones, and with no two faces that
+// share no vertex meeting. Known exception to the last, left out: two_boxes with marching cubes (box edges along
+// grid lines: crossings at grid corners are moved 1 % of a side along their edges, and the segments of two cells'
+// loops on the common face then cross). plate3 at level 5 with planar had 12 pairs: triangulate() laid a diagonal of
+// a merged polygon past a corner its neighbours share there, now avoided by starting that polygon at another corner.
+TEST_P(ReconstructSolidShape, IsAFeasibleEmbeddedClosedManifoldWithinTheBound) {
   constexpr int kDepth = 5;
-  for (const Solid& solid : solids()) {
-    const SolidOctree octree(solid.mesh, {.depth = kDepth});
-    for (int level = 3; level <= kDepth; ++level) {
-      SCOPED_TRACE(solid.name + " level " + std::to_string(level));
-      const SolidLevel p = reconstruct_solid(octree, level, {.method = GetParam()});
-      ASSERT_GT(p.mesh.face_count(), 0u);
-      const MeshInfo info = mesh_info(p.mesh);
-      EXPECT_TRUE(info.closed);
-      EXPECT_TRUE(info.manifold);
-      EXPECT_TRUE(info.oriented);
-      ASSERT_TRUE(info.volume.has_value());
-      EXPECT_GT(*info.volume, 0);
-      for (const Vec3& v : p.mesh.positions) ASSERT_TRUE(in_grey_cell(octree, level, octree.to_grid_units(v)));
-      ASSERT_TRUE(faces_in_grey_cells(octree, level, p.mesh));
-      const CompareResult distance = compare(solid.mesh, p.mesh, {.samples = 20000});
-      EXPECT_LE(distance.b_to_a.max, p.error_bound);
-      EXPECT_LE(distance.hausdorff, p.error_bound);
-      EXPECT_DOUBLE_EQ(p.error_bound, octree.error_bound(level));
-      EXPECT_EQ(p.octree_nodes, octree.counts(level).nodes);
-      if (solid.genus >= 0) {
-        ASSERT_TRUE(info.genus.has_value());
-        EXPECT_LE(*info.genus, solid.genus);
-        if (level == kDepth) {
-          EXPECT_EQ(*info.genus, solid.genus);
-        }
-      }
+  const auto& [method, name] = GetParam();
+  const std::vector<Solid> all = solids();
+  const Solid& solid = *std::find_if(all.begin(), all.end(), [&](const Solid& s) { return s.name == name; });
+  const SolidOctree octree(solid.mesh, {.depth = kDepth});
+  for (int level = 3; level <= kDepth; ++level) {
+    SCOPED_TRACE(solid.name + " level " + std::to_string(level));
+    const SolidLevel p = reconstruct_solid(octree, level, {.method = method});
+    ASSERT_GT(p.mesh.face_count(), 0u);
+    const MeshInfo info = mesh_info(p.mesh);
+    EXPECT_TRUE(info.closed);
+    EXPECT_TRUE(info.manifold);
+    EXPECT_TRUE(info.oriented);
+    ASSERT_TRUE(info.volume.has_value());
+    EXPECT_GT(*info.volume, 0);
+    for (const Vec3& v : p.mesh.positions) ASSERT_TRUE(in_grey_cell(octree, level, octree.to_grid_units(v)));
+    ASSERT_TRUE(faces_in_grey_cells(octree, level, p.mesh));
+    const CompareResult distance = compare(solid.mesh, p.mesh, {.samples = 20000});
+    EXPECT_LE(distance.b_to_a.max, p.error_bound);
+    EXPECT_LE(distance.hausdorff, p.error_bound);
+    EXPECT_DOUBLE_EQ(p.error_bound, octree.error_bound(level));
+    EXPECT_EQ(p.octree_nodes, octree.counts(level).nodes);
+    if (solid.genus >= 0) {
+      ASSERT_TRUE(info.genus.has_value());
+      EXPECT_LE(*info.genus, solid.genus);
       if (level == kDepth) {
-        EXPECT_EQ(info.components, solid.genus >= 0 ? 1u : 2u);
+        EXPECT_EQ(*info.genus, solid.genus);
       }
+    }
+    if (level == kDepth) {
+      EXPECT_EQ(info.components, solid.genus >= 0 ? 1u : 2u);
+    }
+    if (solid.name != "two_boxes" || method == SolidMethod::planar) {
+      EXPECT_EQ(find_self_intersections(p.mesh).pairs, 0u);
     }
   }
 }
 
-// No two faces that share no vertex meet, on the solids whose surface crosses no grid corner. Known exception, left
-// out: two_boxes with marching cubes (box edges along grid lines: crossings at grid corners are moved 1 % of a side
-// along their edges, and the segments of two cells' loops on the common face then cross). plate3 at level 5 with
-// planar had 12 pairs: triangulate() laid a diagonal of a merged polygon past a corner its neighbours share there,
-// now avoided by starting that polygon at another corner.
-TEST_P(ReconstructSolid, HasNoSelfIntersections) {
-  for (const Solid& solid : solids()) {
-    const bool planar = GetParam() == SolidMethod::planar;
-    if (solid.name == "two_boxes" && !planar) continue;
-    const SolidOctree octree(solid.mesh, {.depth = 5});
-    for (int level = 3; level <= 5; ++level) {
-      SCOPED_TRACE(solid.name + " level " + std::to_string(level));
-      EXPECT_EQ(find_self_intersections(reconstruct_solid(octree, level, {.method = GetParam()}).mesh).pairs, 0u);
-    }
-  }
-}
+INSTANTIATE_TEST_SUITE_P(MethodsAndSolids, ReconstructSolidShape,
+                         ::testing::Combine(::testing::Values(SolidMethod::marching_cubes, SolidMethod::planar),
+                                            ::testing::Values("sphere", "torus", "plate3", "cube", "rotated_cube",
+                                                              "two_boxes")),
+                         [](const auto& test) {
+                           return std::string(std::get<0>(test.param) == SolidMethod::planar ? "planar_"
+                                                                                              : "marching_cubes_") +
+                                  std::get<1>(test.param);
+                         });
+
+class ReconstructSolid : public ::testing::TestWithParam<SolidMethod> {};
 
 // Flat ellipsoids beside a box: at level 4 some grey cells without a sign change hold a rim of an ellipsoid more
 // than a quarter of a side from their centre, beside a cell with loops whose surface lies farther than a cell
