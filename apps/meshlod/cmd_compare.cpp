@@ -92,8 +92,9 @@ Action add_compare_command(CLI::App& app) {
                       "status 1 if not proved)")
       ->check(CLI::NonNegativeNumber);
   command->add_option("--certify-depth", options->certificate.max_depth,
-                      "Deepest 1:4 split of a triangle when certifying")
-      ->check(CLI::Range(0, 16));
+                      "Deepest 1:4 split of a triangle when certifying (at most 12: along an undecided crease "
+                      "each level doubles the pieces)")
+      ->check(CLI::Range(0, 12));
   add_common_flags(*command, options->common);
   return [options] {
     const IndexedMesh a = read_input(options->a, options->common);

@@ -42,6 +42,17 @@ struct Target {
     mesh = &as_triangle_mesh(input, storage);
   }
 
+  /// Multiplies every position by 2^exponent (exact, barring underflow far below the slack).
+  void scale(int exponent) {
+    if (exponent == 0) return;
+    if (mesh != &storage) {
+      storage = *mesh;
+      mesh = &storage;
+    }
+    for (Vec3& p : storage.positions) p = Vec3(std::ldexp(p.x(), exponent), std::ldexp(p.y(), exponent),
+                                               std::ldexp(p.z(), exponent));
+  }
+
   void build() {
     bvh = TriangleBvh(*mesh);
     first_face.assign(mesh->vertex_count() + 1, 0);
@@ -97,6 +108,7 @@ class DirectionBounder {
 
   [[nodiscard]] Corner locate(const Vec3& p, Index hint) const {
     const ClosestPoint q = target_.bvh.closest_point(p, std::numeric_limits<double>::infinity(), hint);
+    if (!q.found()) return {p, std::numeric_limits<double>::infinity(), kInvalidIndex};  // proves nothing
     return {p, q.distance, q.face};
   }
 
@@ -127,8 +139,9 @@ class DirectionBounder {
     if (mid.face != c0.face && mid.face != c1.face && mid.face != c2.face)
       best = std::min(best, covering_distance(p, mid.face, best));
     // The faces around f(c): each once (a face is in the fans of up to three of its corners), and none tested above.
-    const std::array<Index, 3> hub = target_.mesh->triangle(mid.face);
-    for (int k = 0; k < 3 && !is_proved(best); ++k) {
+    const std::array<Index, 3> hub =
+        mid.face == kInvalidIndex ? std::array<Index, 3>{} : target_.mesh->triangle(mid.face);
+    for (int k = 0; k < 3 && !is_proved(best) && mid.face != kInvalidIndex; ++k) {
       for (std::size_t i = target_.first_face[hub[k]]; i < target_.first_face[hub[k] + 1] && !is_proved(best); ++i) {
         const Index f = target_.faces_around[i];
         if (std::find(tested.begin(), tested.end(), f) != tested.end() || is_in_earlier_fan(f, hub, k)) continue;
@@ -172,6 +185,7 @@ class DirectionBounder {
   /// max_i d(p_i, face): every point of the triangle p lies within it of `face` (convexity). Stops early, returning
   /// at least `enough`, once it reaches `enough`.
   [[nodiscard]] double covering_distance(const std::array<Vec3, 3>& p, Index face, double enough) const {
+    if (face == kInvalidIndex) return enough;
     // |q - centre| - radius is at most d(q, face): a cheap refusal of the faces that are clearly too far.
     for (const Vec3& q : p)
       if ((q - target_.face_centre[face]).norm() - target_.face_radius[face] >= enough) return enough;
@@ -179,8 +193,10 @@ class DirectionBounder {
     double largest2 = 0;
     const double enough2 = enough * enough;
     for (const Vec3& q : p) {
-      largest2 = std::max(largest2, closest_point_on_triangle(q, t[0], t[1], t[2]).squared_distance);
-      if (largest2 >= enough2) return enough;
+      // Written so that a NaN distance counts as too far instead of being dropped by a max().
+      const double d2 = closest_point_on_triangle(q, t[0], t[1], t[2]).squared_distance;
+      if (!(d2 <= largest2)) largest2 = d2;
+      if (!(largest2 < enough2)) return enough;
     }
     return std::sqrt(largest2);
   }
@@ -246,17 +262,32 @@ HausdorffCertificate certify_hausdorff_within(const IndexedMesh& a, const Indexe
     throw InvalidInput(fmt::format("certify_hausdorff_within: threads = {} (must be >= 0)", settings.threads));
   Target ta(a, "A");
   Target tb(b, "B");
+  // Both surfaces are scaled by one power of two (exact) so that the largest coordinate lies in [0.5, 1): the
+  // point-triangle distance multiplies up to four coordinates, which overflows above ~1e77 and underflows below
+  // ~1e-150, and a NaN or a zero from either would pass for a proof.
+  int exponent = 0;
+  std::frexp(std::max(largest_magnitude(*ta.mesh), largest_magnitude(*tb.mesh)), &exponent);
+  ta.scale(-exponent);
+  tb.scale(-exponent);
+  const double scaled_threshold = std::min(std::ldexp(threshold, -exponent), std::numeric_limits<double>::max());
   const double slack = kRelativeSlack * std::max(largest_magnitude(*ta.mesh), largest_magnitude(*tb.mesh));
   HausdorffCertificate result;
   tbb::task_arena arena(settings.threads == 0 ? tbb::task_arena::automatic : settings.threads);
   arena.execute([&] {
     tbb::parallel_invoke([&] { ta.build(); }, [&] { tb.build(); });
-    result.a_to_b = bound_direction(*ta.mesh, tb, threshold, slack, settings.max_depth);
-    result.b_to_a = bound_direction(*tb.mesh, ta, threshold, slack, settings.max_depth);
+    result.a_to_b = bound_direction(*ta.mesh, tb, scaled_threshold, slack, settings.max_depth);
+    result.b_to_a = bound_direction(*tb.mesh, ta, scaled_threshold, slack, settings.max_depth);
   });
-  result.upper_bound = std::max(result.a_to_b.upper_bound, result.b_to_a.upper_bound);
-  result.lower_bound = std::max(result.a_to_b.lower_bound, result.b_to_a.lower_bound);
-  result.is_within = result.a_to_b.unproved == 0 && result.b_to_a.unproved == 0 && result.upper_bound <= threshold;
+  const double upper = std::max(result.a_to_b.upper_bound, result.b_to_a.upper_bound);
+  const double lower = std::max(result.a_to_b.lower_bound, result.b_to_a.lower_bound);
+  result.is_within = result.a_to_b.unproved == 0 && result.b_to_a.unproved == 0 && upper <= scaled_threshold &&
+                     lower <= upper;
+  for (OneSidedCertificate* side : {&result.a_to_b, &result.b_to_a}) {
+    side->upper_bound = std::ldexp(side->upper_bound, exponent);
+    side->lower_bound = std::ldexp(side->lower_bound, exponent);
+  }
+  result.upper_bound = std::ldexp(upper, exponent);
+  result.lower_bound = std::ldexp(lower, exponent);
   return result;
 }
 

@@ -47,6 +47,29 @@ TEST(HausdorffCertificate, PlaneAgainstItsOffsetIsProvedAboveTheOffsetOnly) {
   EXPECT_NEAR(below.lower_bound, d, 1e-15);
 }
 
+IndexedMesh scaled(IndexedMesh mesh, double by) {
+  for (Vec3& p : mesh.positions) p *= by;
+  return mesh;
+}
+
+// The point-triangle distance multiplies up to four coordinates: without rescaling, a plane 0.5·s over another
+// was "proved" within 0.01·s at s = 1e155 (overflow: NaN distances dropped, no closest face) and at s = 1e-170
+// (squared distances underflowing to 0). The result must be the unit case's, scaled.
+TEST(HausdorffCertificate, ExtremeCoordinateScalesGiveTheUnitScaleResult) {
+  const IndexedMesh a = generate::grid(6, 5, 2.0, 1.5);
+  const IndexedMesh b = translated(generate::grid(4, 3, 2.0, 1.5), Vec3(0, 0, 0.5));
+  for (const double s : {1.0, 1e155, 1e300, 1e-170, 1e-300}) {
+    const IndexedMesh as = scaled(a, s), bs = scaled(b, s);
+    const HausdorffCertificate near = certify_hausdorff_within(as, bs, 0.01 * s);
+    EXPECT_FALSE(near.is_within) << s;
+    EXPECT_NEAR(near.lower_bound / s, 0.5, 1e-9) << s;
+    const HausdorffCertificate far = certify_hausdorff_within(as, bs, 0.51 * s);
+    EXPECT_TRUE(far.is_within) << s;
+    EXPECT_GE(far.upper_bound / s, 0.5) << s;
+    EXPECT_LE(far.upper_bound / s, 0.51) << s;
+  }
+}
+
 // A regular icosahedron P and the concentric copy scaled by s: every point of P lies (s - 1)·h from sP (h the
 // inradius: P's faces are parallel to sP's), and sP's vertices, at (s - 1)·R from P, are the farthest of sP.
 TEST(HausdorffCertificate, ScaledIcosahedronHasTheAnalyticDistancesBothWays) {
