@@ -1171,12 +1171,12 @@ bool Engine::block_phase(const std::vector<Index>& ranks, std::size_t shift, boo
     if (b == block_of(sorted_[n].kept)) block_order_[fill[b]++] = n;
   }
   const std::size_t count = block_order_.size();
-  // Each block's slots grow into a region of its own, 2 entries per candidate: on a3 (1.66 M vertices) the blocks
+  // Each block's slots grow into a region of its own, 1 entry per candidate: on a3 (1.66 M vertices) the blocks
   // used none in the first pass and 0.03-0.5 per candidate later; the rest is wasted until the pool is compacted.
   std::vector<std::size_t> region(block_count + 1, 0);
   for (std::size_t b = 0; b < block_count; ++b) {
     const std::size_t n = start[b + 1] - start[b];
-    region[b + 1] = region[b] + (n > 0 ? 2 * n + 64 : 0);
+    region[b + 1] = region[b] + (n > 0 ? n + 64 : 0);
   }
   if (pool_.size() + region[block_count] > pool_.capacity()) compact_pool(region[block_count]);
   const std::size_t pool_base = pool_.size();
