@@ -9,12 +9,13 @@
 #include <cstddef>
 #include <initializer_list>
 
+#include "geometry/filtered_predicates.hpp"
+
 namespace meshlod {
 namespace {
 
 constexpr double kEpsilon = 0x1p-53;  // half an ulp of 1
 constexpr double kOrientBound = (3.0 + 16.0 * kEpsilon) * kEpsilon;
-constexpr double kInCircleBound = (10.0 + 96.0 * kEpsilon) * kEpsilon;
 constexpr double kOrient3dBound = (7.0 + 56.0 * kEpsilon) * kEpsilon;
 
 inline void two_sum(double a, double b, double& x, double& y) {
@@ -295,21 +296,8 @@ double orient2d(const Vec2& a, const Vec2& b, const Vec2& c) {
 }
 
 double incircle(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
-  const double adx = a.x() - d.x(), ady = a.y() - d.y();
-  const double bdx = b.x() - d.x(), bdy = b.y() - d.y();
-  const double cdx = c.x() - d.x(), cdy = c.y() - d.y();
-  const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
-  const double cdxady = cdx * ady, adxcdy = adx * cdy;
-  const double adxbdy = adx * bdy, bdxady = bdx * ady;
-  const double alift = adx * adx + ady * ady;
-  const double blift = bdx * bdx + bdy * bdy;
-  const double clift = cdx * cdx + cdy * cdy;
-  const double det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) + clift * (adxbdy - bdxady);
-  const double permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * alift +
-                           (std::abs(cdxady) + std::abs(adxcdy)) * blift +
-                           (std::abs(adxbdy) + std::abs(bdxady)) * clift;
-  const double bound = kInCircleBound * permanent;
-  if (det > bound || -det > bound) return det;
+  double det = 0.0;
+  if (geometry_detail::incircle_filter(a, b, c, d, det)) return det;
   if (all_small_integers({a.x(), a.y(), b.x(), b.y(), c.x(), c.y(), d.x(), d.y()}, 0x1p11)) return det;
   const double exact = incircle_exact(a, b, c, d);
   if (exact == 0.0) return 0.0;
