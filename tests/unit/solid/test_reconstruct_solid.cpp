@@ -81,7 +81,8 @@ TEST_P(ReconstructSolidShape, IsAFeasibleEmbeddedClosedManifoldWithinTheBound) {
   constexpr int kDepth = 5;
   const auto& [method, name] = GetParam();
   const std::vector<Solid> all = solids();
-  const Solid& solid = *std::find_if(all.begin(), all.end(), [&](const Solid& s) { return s.name == name; });
+  const auto& wanted = name;  // clang 14 cannot capture a structured binding
+  const Solid& solid = *std::find_if(all.begin(), all.end(), [&](const Solid& s) { return s.name == wanted; });
   const SolidOctree octree(solid.mesh, {.depth = kDepth});
   for (int level = 3; level <= kDepth; ++level) {
     SCOPED_TRACE(solid.name + " level " + std::to_string(level));
