@@ -4,7 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <stdexcept>
+
+#include <fmt/format.h>
 
 #include "detail/base_charts.hpp"
 #include "detail/chart_unfolding.hpp"
@@ -76,6 +77,11 @@ Vec3 ChartAtlas::barycentric(Index t, const Vec2& q) const {
 
 ChartUvs chart_uvs(const IndexedMesh& original, const Hierarchy& hierarchy) {
   if (!original.is_triangle_mesh()) throw InvalidInput("chart_uvs: the mesh must be a triangle mesh");
+  check_consistent(original);  // every index names a vertex
+  if (hierarchy.parameter.size() != original.vertex_count()) {
+    throw InvalidInput(fmt::format("chart_uvs: the hierarchy maps {} vertices, the mesh has {} (not built from it)",
+                                   hierarchy.parameter.size(), original.vertex_count()));
+  }
   const detail::BaseCharts charts(hierarchy);
   const detail::ChartUnfolding unfolding(hierarchy, charts);
   ChartUvs out;
@@ -88,8 +94,8 @@ ChartUvs chart_uvs(const IndexedMesh& original, const Hierarchy& hierarchy) {
     std::array<DomainPoint, 3> d;
     for (int k = 0; k < 3; ++k) {
       d[static_cast<std::size_t>(k)] = hierarchy.parameter[t[static_cast<std::size_t>(k)]];
-      if (d[static_cast<std::size_t>(k)].face == kInvalidIndex) {
-        throw std::logic_error("chart_uvs: a vertex of a face is not mapped by the hierarchy");
+      if (d[static_cast<std::size_t>(k)].face >= hierarchy.base.face_count()) {
+        throw InvalidInput("chart_uvs: a vertex of a face is not mapped by the hierarchy (not built from this mesh)");
       }
     }
     // Candidates: the base triangles holding a corner. The best holds all three, positive, nearest.

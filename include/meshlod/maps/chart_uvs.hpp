@@ -67,9 +67,9 @@ struct ChartUvs {
   std::size_t flipped_faces = 0;      ///< UV triangles of zero or negative area
 };
 
-/// Π of `hierarchy` (built from `original`) as corner UVs in the atlas of its base triangles. Faces whose
-/// vertices Π does not map (none for a hierarchy of this mesh) throw std::logic_error. O(original size · the
-/// valence of the base).
+/// Π of `hierarchy` (built from `original`) as corner UVs in the atlas of its base triangles. Throws InvalidInput
+/// for an inconsistent mesh or a hierarchy that does not map every vertex of it (one built from another mesh).
+/// O(original size · the valence of the base).
 [[nodiscard]] ChartUvs chart_uvs(const IndexedMesh& original, const Hierarchy& hierarchy);
 
 }  // namespace meshlod::maps

@@ -1101,9 +1101,11 @@ bool Engine::fan_within(Index v, Index lo, Index hi) const {
 
 // One candidate of a pass: stale (an endpoint was kept by a collapse of this pass, or removed), illegal, over the
 // error bound, deferred (in a block: its closed neighbourhood reaches out of the block, or k's face list would
-// outgrow the block's pool region), or applied. Both fans are inside the block before anything is written, so a
-// block reads and writes only its own vertices, the faces made of them and its own region: blocks cannot see one
-// another, whatever runs beside them.
+// outgrow the block's pool region), or applied. choose() (and a volume placement) runs before the fans are checked
+// and may read neighbours outside the block; that is safe because a vertex sharing a face with one of this block's
+// vertices never passes another block's fan check, so no block moves it while this one runs. Both fans are inside
+// the block before anything is written: a block writes only its own vertices, the faces made of them and its own
+// region, and the result does not depend on what runs beside it.
 Engine::Outcome Engine::collapse(const Candidate& top, Worker& w) {
   if ((vx_[top.removed].flags | vx_[top.kept].flags) & (kDead | kChanged)) return Outcome::skipped;
   Choice c;

@@ -117,6 +117,18 @@ TEST(ChartUvs, StraddlingTrianglesReachIntoTheGutterOnly) {
   EXPECT_LE(outside, 3 * r.straddling_faces);
 }
 
+// A hierarchy of another mesh would index its parameter array past the end.
+TEST(ChartUvs, RefusesAHierarchyOfAnotherMesh) {
+  const std::vector<test::MapsMesh> suite = test::maps_suite();
+  const Hierarchy h = build_hierarchy(suite[0].mesh);
+  const IndexedMesh* other = nullptr;
+  for (const test::MapsMesh& m : suite) {
+    if (m.mesh.vertex_count() != suite[0].mesh.vertex_count()) other = &m.mesh;
+  }
+  ASSERT_NE(other, nullptr);
+  EXPECT_THROW((void)chart_uvs(*other, h), InvalidInput);
+}
+
 TEST(ChartUvs, RoundTripThroughTheObjAndGltfWriters) {
   const test::MapsMesh subject = test::maps_suite()[1];
   const Hierarchy h = build_hierarchy(subject.mesh);

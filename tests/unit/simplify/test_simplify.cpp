@@ -232,26 +232,36 @@ TEST(Simplify, DeterministicAcrossRunsAndThreadCounts) {
 // More than one block of 65 536 vertices: the collapse loop's block phase (several threads) is in the run.
 IndexedMesh blocks_mesh() { return generate::trefoil(512, 160); }  // 81 920 vertices, 2 blocks
 
+// One ratio per method (the test runs under the sanitizers too), and the volume placement, which reads a
+// candidate's neighbours outside its block before the block checks its fans.
 TEST(Simplify, BlockPhaseGivesTheSameBytesForEveryThreadCount) {
   const KnownMesh known{"trefoil", blocks_mesh(), 0, 1, 0, 1};
-  for (const SimplifyMethod method : {SimplifyMethod::qem, SimplifyMethod::halfedge}) {
-    for (const double ratio : {0.1, 0.01}) {
-      SCOPED_TRACE(std::string(method_name(method)) + " " + std::to_string(ratio));
-      IndexedMesh one = known.mesh;
-      const SimplifyResult r1 = simplify(one, {.method = method, .target_ratio = ratio, .threads = 1});
-      const auto target = static_cast<std::size_t>(std::llround(ratio * static_cast<double>(r1.input_faces)));
-      EXPECT_EQ(r1.output_faces, target + target % 2);  // a closed mesh has an even face count: one above if odd
-      EXPECT_EQ(r1.stop_reason, StopReason::target_ratio);
-      test::expect_valid_simplification(known, one, r1.vertex_origin);
-      for (const int threads : {2, 4, 0}) {
-        IndexedMesh many = known.mesh;
-        const SimplifyResult rn = simplify(many, {.method = method, .target_ratio = ratio, .threads = threads});
-        EXPECT_TRUE(same_bytes(one, many)) << threads;
-        EXPECT_EQ(r1.vertex_origin, rn.vertex_origin) << threads;
-        EXPECT_EQ(r1.error, rn.error) << threads;
-        EXPECT_EQ(r1.collapses, rn.collapses) << threads;
-        EXPECT_EQ(r1.rejected, rn.rejected) << threads;
-      }
+  struct Case {
+    SimplifyMethod method;
+    double ratio;
+    bool preserve_volume;
+  };
+  for (const Case& c : {Case{SimplifyMethod::qem, 0.1, false}, Case{SimplifyMethod::halfedge, 0.01, false},
+                        Case{SimplifyMethod::qem, 0.05, true}}) {
+    SCOPED_TRACE(std::string(method_name(c.method)) + " " + std::to_string(c.ratio) +
+                 (c.preserve_volume ? " preserve_volume" : ""));
+    SimplifySettings settings{.method = c.method, .target_ratio = c.ratio, .threads = 1};
+    settings.preserve_volume = c.preserve_volume;
+    IndexedMesh one = known.mesh;
+    const SimplifyResult r1 = simplify(one, settings);
+    const auto target = static_cast<std::size_t>(std::llround(c.ratio * static_cast<double>(r1.input_faces)));
+    EXPECT_EQ(r1.output_faces, target + target % 2);  // a closed mesh has an even face count: one above if odd
+    EXPECT_EQ(r1.stop_reason, StopReason::target_ratio);
+    test::expect_valid_simplification(known, one, r1.vertex_origin);
+    for (const int threads : {2, 4}) {
+      IndexedMesh many = known.mesh;
+      settings.threads = threads;
+      const SimplifyResult rn = simplify(many, settings);
+      EXPECT_TRUE(same_bytes(one, many)) << threads;
+      EXPECT_EQ(r1.vertex_origin, rn.vertex_origin) << threads;
+      EXPECT_EQ(r1.error, rn.error) << threads;
+      EXPECT_EQ(r1.collapses, rn.collapses) << threads;
+      EXPECT_EQ(r1.rejected, rn.rejected) << threads;
     }
   }
 }

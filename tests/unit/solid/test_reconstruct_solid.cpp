@@ -82,7 +82,9 @@ TEST_P(ReconstructSolidShape, IsAFeasibleEmbeddedClosedManifoldWithinTheBound) {
   const auto& [method, name] = GetParam();
   const std::vector<Solid> all = solids();
   const auto& wanted = name;  // clang 14 cannot capture a structured binding
-  const Solid& solid = *std::find_if(all.begin(), all.end(), [&](const Solid& s) { return s.name == wanted; });
+  const auto found = std::find_if(all.begin(), all.end(), [&](const Solid& s) { return s.name == wanted; });
+  ASSERT_NE(found, all.end()) << name;
+  const Solid& solid = *found;
   const SolidOctree octree(solid.mesh, {.depth = kDepth});
   for (int level = 3; level <= kDepth; ++level) {
     SCOPED_TRACE(solid.name + " level " + std::to_string(level));
