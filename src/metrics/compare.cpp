@@ -18,6 +18,7 @@
 #include "meshlod/core/error.hpp"
 #include "meshlod/metrics/surface_sampling.hpp"
 #include "meshlod/metrics/triangle_bvh.hpp"
+#include "metrics/detail/power_of_two_scale.hpp"
 
 namespace meshlod {
 namespace {
@@ -25,6 +26,8 @@ namespace {
 constexpr std::size_t kChunk = 4096;
 constexpr std::size_t kMinAutoSamples = 1'000'000;
 constexpr std::size_t kAutoSamplesPerTriangle = 2;
+// Coordinates up to 2^200 (~1.6e60) keep the distance arithmetic's products of four coordinates finite and normal.
+constexpr int kLargestSafeExponent = 200;
 
 /// One mesh prepared for comparison: triangulated if needed, sampler and per-vertex use flags.
 struct Prepared {
@@ -157,6 +160,25 @@ ChunkStats run_task(const Task& task, const Direction& dir, std::uint64_t seed, 
 
 CompareResult compare(const IndexedMesh& a, const IndexedMesh& b, const CompareSettings& settings) {
   if (settings.threads < 0) throw InvalidInput(fmt::format("compare: threads = {} (must be >= 0)", settings.threads));
+  // Coordinates far from 1 (beyond 2^±200) overflow or underflow the distance arithmetic (NaN, infinite
+  // diagonal): such meshes are measured as copies scaled by a power of two, which is exact, and scaled back.
+  if (const int exponent = metrics_detail::unit_scale_exponent(a, b); std::abs(exponent) > kLargestSafeExponent) {
+    IndexedMesh scaled_a = a, scaled_b = b;
+    metrics_detail::scale_positions(scaled_a, -exponent);
+    metrics_detail::scale_positions(scaled_b, -exponent);
+    CompareResult result = compare(scaled_a, scaled_b, settings);
+    for (OneSidedDistance* side : {&result.a_to_b, &result.b_to_a}) {
+      side->max = std::ldexp(side->max, exponent);
+      side->mean = std::ldexp(side->mean, exponent);
+      side->rms = std::ldexp(side->rms, exponent);
+    }
+    result.hausdorff = std::ldexp(result.hausdorff, exponent);
+    result.diagonal = std::ldexp(result.diagonal, exponent);
+    for (std::vector<float>* distances : {&result.a_vertex_distance, &result.b_vertex_distance}) {
+      for (float& d : *distances) d = std::ldexp(d, exponent);  // a float: infinite beyond ~3e38
+    }
+    return result;
+  }
   const Prepared pa(a, "A");
   const Prepared pb(b, "B");
 

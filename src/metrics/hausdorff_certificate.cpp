@@ -16,6 +16,7 @@
 #include "meshlod/core/error.hpp"
 #include "meshlod/metrics/point_triangle_distance.hpp"
 #include "meshlod/metrics/triangle_bvh.hpp"
+#include "metrics/detail/power_of_two_scale.hpp"
 
 namespace meshlod {
 namespace {
@@ -49,8 +50,7 @@ struct Target {
       storage = *mesh;
       mesh = &storage;
     }
-    for (Vec3& p : storage.positions) p = Vec3(std::ldexp(p.x(), exponent), std::ldexp(p.y(), exponent),
-                                               std::ldexp(p.z(), exponent));
+    metrics_detail::scale_positions(storage, exponent);
   }
 
   void build() {
@@ -243,11 +243,6 @@ OneSidedCertificate bound_direction(const IndexedMesh& source, const Target& tar
   return {all.upper, all.lower, all.unproved, all.evaluations};
 }
 
-double largest_magnitude(const IndexedMesh& mesh) {
-  double m = 0;
-  for (const Vec3& p : mesh.positions) m = std::max(m, p.cwiseAbs().maxCoeff());
-  return m;
-}
 
 }  // namespace
 
@@ -265,12 +260,12 @@ HausdorffCertificate certify_hausdorff_within(const IndexedMesh& a, const Indexe
   // Both surfaces are scaled by one power of two (exact) so that the largest coordinate lies in [0.5, 1): the
   // point-triangle distance multiplies up to four coordinates, which overflows above ~1e77 and underflows below
   // ~1e-150, and a NaN or a zero from either would pass for a proof.
-  int exponent = 0;
-  std::frexp(std::max(largest_magnitude(*ta.mesh), largest_magnitude(*tb.mesh)), &exponent);
+  const int exponent = metrics_detail::unit_scale_exponent(*ta.mesh, *tb.mesh);
   ta.scale(-exponent);
   tb.scale(-exponent);
   const double scaled_threshold = std::min(std::ldexp(threshold, -exponent), std::numeric_limits<double>::max());
-  const double slack = kRelativeSlack * std::max(largest_magnitude(*ta.mesh), largest_magnitude(*tb.mesh));
+  const double slack = kRelativeSlack * std::max(metrics_detail::largest_magnitude(*ta.mesh),
+                                                    metrics_detail::largest_magnitude(*tb.mesh));
   HausdorffCertificate result;
   tbb::task_arena arena(settings.threads == 0 ? tbb::task_arena::automatic : settings.threads);
   arena.execute([&] {

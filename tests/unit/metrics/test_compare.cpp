@@ -34,6 +34,25 @@ TEST(Compare, PlaneAgainstItsOffsetIsTheOffsetBothWays) {
   EXPECT_EQ(r.b_to_a.samples, 20000u + b.vertex_count());
 }
 
+// Without the power-of-two rescaling, coordinates of 1e155 gave an infinite diagonal and NaN distances, and
+// 1e-170 squared distances that underflowed to 0. The figures must be the unit case's, scaled (exactly).
+TEST(Compare, ExtremeCoordinateScalesGiveTheUnitScaleFigures) {
+  const IndexedMesh a = generate::grid(6, 5, 2.0, 1.5);
+  const IndexedMesh b = translated(generate::grid(4, 3, 2.0, 1.5), Vec3(0, 0, 0.037));
+  const CompareResult unit = compare(a, b, {.samples = 5000, .per_vertex_error = true});
+  for (const double s : {0x1p500, 0x1p-560}) {
+    IndexedMesh as = a, bs = b;
+    for (Vec3& p : as.positions) p *= s;
+    for (Vec3& p : bs.positions) p *= s;
+    const CompareResult r = compare(as, bs, {.samples = 5000, .per_vertex_error = true});
+    EXPECT_EQ(r.hausdorff, unit.hausdorff * s) << s;
+    EXPECT_EQ(r.a_to_b.mean, unit.a_to_b.mean * s) << s;
+    EXPECT_EQ(r.b_to_a.rms, unit.b_to_a.rms * s) << s;
+    EXPECT_EQ(r.diagonal, unit.diagonal * s) << s;
+    ASSERT_EQ(r.a_vertex_distance.size(), unit.a_vertex_distance.size());
+  }
+}
+
 TEST(Compare, IdenticalMeshesGiveZero) {
   for (const test::KnownMesh& km : test::manifold_suite()) {
     SCOPED_TRACE(km.name);
