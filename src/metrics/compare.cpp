@@ -26,8 +26,6 @@ namespace {
 constexpr std::size_t kChunk = 4096;
 constexpr std::size_t kMinAutoSamples = 1'000'000;
 constexpr std::size_t kAutoSamplesPerTriangle = 2;
-// Coordinates up to 2^200 (~1.6e60) keep the distance arithmetic's products of four coordinates finite and normal.
-constexpr int kLargestSafeExponent = 200;
 
 /// One mesh prepared for comparison: triangulated if needed, sampler and per-vertex use flags.
 struct Prepared {
@@ -162,7 +160,7 @@ CompareResult compare(const IndexedMesh& a, const IndexedMesh& b, const CompareS
   if (settings.threads < 0) throw InvalidInput(fmt::format("compare: threads = {} (must be >= 0)", settings.threads));
   // Coordinates far from 1 (beyond 2^±200) overflow or underflow the distance arithmetic (NaN, infinite
   // diagonal): such meshes are measured as copies scaled by a power of two, which is exact, and scaled back.
-  if (const int exponent = metrics_detail::unit_scale_exponent(a, b); std::abs(exponent) > kLargestSafeExponent) {
+  if (const int exponent = metrics_detail::unit_scale_exponent(a, b); std::abs(exponent) > metrics_detail::kLargestSafeExponent) {
     IndexedMesh scaled_a = a, scaled_b = b;
     metrics_detail::scale_positions(scaled_a, -exponent);
     metrics_detail::scale_positions(scaled_b, -exponent);

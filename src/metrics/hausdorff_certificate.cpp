@@ -257,10 +257,11 @@ HausdorffCertificate certify_hausdorff_within(const IndexedMesh& a, const Indexe
     throw InvalidInput(fmt::format("certify_hausdorff_within: threads = {} (must be >= 0)", settings.threads));
   Target ta(a, "A");
   Target tb(b, "B");
-  // Both surfaces are scaled by one power of two (exact) so that the largest coordinate lies in [0.5, 1): the
-  // point-triangle distance multiplies up to four coordinates, which overflows above ~1e77 and underflows below
-  // ~1e-150, and a NaN or a zero from either would pass for a proof.
-  const int exponent = metrics_detail::unit_scale_exponent(*ta.mesh, *tb.mesh);
+  // Beyond 2^±200 both surfaces are scaled by one power of two (exact) so that the largest coordinate lies in
+  // [0.5, 1): the point-triangle distance multiplies up to four coordinates, which overflows above ~1e77 and
+  // underflows below ~1e-150, and a NaN or a zero from either would pass for a proof. Nearer 1, no copy is made.
+  int exponent = metrics_detail::unit_scale_exponent(*ta.mesh, *tb.mesh);
+  if (std::abs(exponent) <= metrics_detail::kLargestSafeExponent) exponent = 0;
   ta.scale(-exponent);
   tb.scale(-exponent);
   const double scaled_threshold = std::min(std::ldexp(threshold, -exponent), std::numeric_limits<double>::max());

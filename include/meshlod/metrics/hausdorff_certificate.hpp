@@ -21,10 +21,10 @@
 // covers the rounding of the distance arithmetic and of the midpoints (each off the true midpoint by an ulp, so the
 // children tile their parent only to that precision). A proved result means the true Hausdorff distance, and so
 // every sampled compare() of the same meshes, is at most the threshold. A region where a distance over the
-// threshold was evaluated is not refined: it is disproved there, and the lower bound says by how much. Both
-// surfaces are first scaled by one power of two (exact) so the largest coordinate lies in [0.5, 1): the distance
-// arithmetic would overflow above ~1e77 and underflow below ~1e-150, and a NaN, a zero or a missing closest face
-// counts as "not proved", never as a proof.
+// threshold was evaluated is not refined: it is disproved there, and the lower bound says by how much. Surfaces
+// with coordinates beyond 2^±200 are first scaled by one power of two (exact) so the largest lies in [0.5, 1): the
+// distance arithmetic would overflow above ~1e77 and underflow below ~1e-150; a NaN, a zero or a missing closest
+// face counts as "not proved", never as a proof.
 //
 // Determinism: each triangle is bounded independently and the maxima are exact, so the result is the same for every
 // thread count.

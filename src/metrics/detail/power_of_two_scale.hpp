@@ -25,6 +25,10 @@ inline int unit_scale_exponent(const IndexedMesh& a, const IndexedMesh& b) {
   return exponent;
 }
 
+/// Coordinates up to 2^200 (~1.6e60) keep the distance arithmetic's products of four coordinates finite and normal:
+/// only meshes beyond it need scaled copies.
+inline constexpr int kLargestSafeExponent = 200;
+
 /// Multiplies every position by 2^exponent: exact, barring underflow far below any distance that matters.
 inline void scale_positions(IndexedMesh& mesh, int exponent) {
   for (Vec3& p : mesh.positions) {
